@@ -1,0 +1,140 @@
+//! The simulation box: bounds, boundary styles per face, periodic wrapping and images.
+
+use crate::math::Vec3;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Boundary {
+    /// `p`: periodic.
+    Periodic,
+    /// `f`: fixed; a particle beyond it is lost.
+    Fixed,
+    /// `s`: shrink-wrapped to the particles.
+    Shrink,
+    /// `m`: shrink-wrapped, but never smaller than the initial bound.
+    ShrinkMin,
+}
+
+impl Boundary {
+    pub fn from_char(c: char) -> Option<Boundary> {
+        match c {
+            'p' => Some(Boundary::Periodic),
+            'f' => Some(Boundary::Fixed),
+            's' => Some(Boundary::Shrink),
+            'm' => Some(Boundary::ShrinkMin),
+            _ => None,
+        }
+    }
+    pub fn letter(self) -> char {
+        match self {
+            Boundary::Periodic => 'p',
+            Boundary::Fixed => 'f',
+            Boundary::Shrink => 's',
+            Boundary::ShrinkMin => 'm',
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Domain {
+    pub lo: Vec3,
+    pub hi: Vec3,
+    /// Boundary style of the lower and upper face in each dimension.
+    pub boundary: [[Boundary; 2]; 3],
+    pub dimension: usize,
+    /// Set once `create_box` or `read_data` has defined the box.
+    pub defined: bool,
+    /// Lower bounds for `m` boundaries, recorded when the box is made.
+    pub min_lo: Vec3,
+    pub min_hi: Vec3,
+}
+
+impl Default for Domain {
+    fn default() -> Self {
+        Domain {
+            lo: Vec3::new(-0.5, -0.5, -0.5),
+            hi: Vec3::new(0.5, 0.5, 0.5),
+            boundary: [[Boundary::Periodic; 2]; 3],
+            dimension: 3,
+            defined: false,
+            min_lo: Vec3::ZERO,
+            min_hi: Vec3::ZERO,
+        }
+    }
+}
+
+impl Domain {
+    pub fn periodic(&self, d: usize) -> bool {
+        self.boundary[d][0] == Boundary::Periodic
+    }
+    pub fn length(&self) -> Vec3 {
+        self.hi - self.lo
+    }
+    pub fn volume(&self) -> f64 {
+        let l = self.length();
+        if self.dimension == 2 {
+            l.x * l.y
+        } else {
+            l.x * l.y * l.z
+        }
+    }
+    /// Wrap x back into the box in periodic dimensions, counting the crossings in `image`.
+    #[inline]
+    pub fn remap(&self, x: &mut Vec3, image: &mut [i32; 3]) {
+        let l = self.length();
+        for d in 0..3 {
+            if !self.periodic(d) {
+                continue;
+            }
+            while x[d] < self.lo[d] {
+                x[d] += l[d];
+                image[d] -= 1;
+            }
+            while x[d] >= self.hi[d] {
+                x[d] -= l[d];
+                image[d] += 1;
+            }
+        }
+    }
+    /// The shortest periodic image of a separation vector.
+    #[inline]
+    pub fn minimum_image(&self, mut dx: Vec3) -> Vec3 {
+        let l = self.length();
+        for d in 0..3 {
+            if self.periodic(d) {
+                let half = 0.5 * l[d];
+                if dx[d] > half {
+                    dx[d] -= l[d];
+                } else if dx[d] < -half {
+                    dx[d] += l[d];
+                }
+            }
+        }
+        dx
+    }
+    /// Unwrapped coordinates (`xu yu zu`).
+    #[inline]
+    pub fn unwrap(&self, x: Vec3, image: [i32; 3]) -> Vec3 {
+        let l = self.length();
+        Vec3::new(
+            x.x + image[0] as f64 * l.x,
+            x.y + image[1] as f64 * l.y,
+            x.z + image[2] as f64 * l.z,
+        )
+    }
+    /// True if x is inside the box (half-open in periodic dimensions).
+    pub fn inside(&self, x: Vec3) -> bool {
+        (0..self.dimension).all(|d| x[d] >= self.lo[d] && x[d] < self.hi[d])
+    }
+    /// The LAMMPS boundary string for a data file or dump header, e.g. `pp pp ff`.
+    pub fn boundary_string(&self) -> [String; 3] {
+        let mut out: [String; 3] = Default::default();
+        for (d, s) in out.iter_mut().enumerate() {
+            *s = format!(
+                "{}{}",
+                self.boundary[d][0].letter(),
+                self.boundary[d][1].letter()
+            );
+        }
+        out
+    }
+}

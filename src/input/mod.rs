@@ -1,0 +1,3 @@
+//! The LAMMPS input language: words with spans, variables, expressions, and the script driver.
+
+pub mod words;

@@ -1,0 +1,3 @@
+fn main() {
+    println!("csh-dem {}", env!("CARGO_PKG_VERSION"));
+}
