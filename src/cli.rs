@@ -1,0 +1,190 @@
+//! Command line: `lmp`-style flags for the deck runner (-in, -var, -log, -echo, -screen,
+//! -nocite, -h) plus `-check`, and the tool subcommands.
+
+use crate::error::{Error, Result};
+use crate::input::script;
+use crate::screen::Screen;
+use crate::sim::Simulation;
+use std::path::PathBuf;
+
+/// Tool subcommands beside the deck runner. Each is its own module with a `--help`.
+const SUBCOMMANDS: &[(&str, &str)] = &[];
+
+struct Options {
+    input: Option<PathBuf>,
+    vars: Vec<(String, Vec<String>)>,
+    log: Option<String>,
+    echo: String,
+    screen: Option<String>,
+    check: bool,
+}
+
+const USAGE: &str = "usage: csh-dem [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-echo none|screen|log|both]
+               [-screen none|FILE] [-nocite] [-check] [-h]
+       csh-dem SUBCOMMAND --help";
+
+fn parse(args: &[String]) -> Result<Option<Options>> {
+    let mut o = Options {
+        input: None,
+        vars: Vec::new(),
+        log: Some("log.csh-dem".into()),
+        echo: "log".into(),
+        screen: None,
+        check: false,
+    };
+    let mut k = 0;
+    let need = |k: usize, flag: &str| -> Result<String> {
+        args.get(k + 1)
+            .cloned()
+            .ok_or_else(|| Error::new(format!("command line: '{flag}' needs a value\n{USAGE}")))
+    };
+    while k < args.len() {
+        let a = args[k].as_str();
+        match a {
+            "-in" | "-i" => {
+                o.input = Some(PathBuf::from(need(k, a)?));
+                k += 2;
+            }
+            "-var" | "-v" => {
+                let name = need(k, a)?;
+                let mut vals = Vec::new();
+                k += 2;
+                while k < args.len() && !args[k].starts_with('-') {
+                    vals.push(args[k].clone());
+                    k += 1;
+                }
+                // A value may itself start with '-' if it is a number.
+                while k < args.len() && vals.is_empty() && args[k].parse::<f64>().is_ok() {
+                    vals.push(args[k].clone());
+                    k += 1;
+                }
+                if vals.is_empty() {
+                    return Err(Error::new(format!("command line: -var {name} needs at least one value")));
+                }
+                o.vars.push((name, vals));
+            }
+            "-log" | "-l" => {
+                let v = need(k, a)?;
+                o.log = if v == "none" { None } else { Some(v) };
+                k += 2;
+            }
+            "-echo" | "-e" => {
+                let v = need(k, a)?;
+                if !["none", "screen", "log", "both"].contains(&v.as_str()) {
+                    return Err(Error::new(format!("command line: -echo takes none, screen, log or both, not '{v}'")));
+                }
+                o.echo = v;
+                k += 2;
+            }
+            "-screen" | "-sc" => {
+                o.screen = Some(need(k, a)?);
+                k += 2;
+            }
+            "-nocite" | "-nc" => k += 1,
+            "-check" => {
+                o.check = true;
+                k += 1;
+            }
+            "-h" | "-help" | "--help" => {
+                print_help();
+                return Ok(None);
+            }
+            _ => return Err(Error::new(format!("command line: unknown flag '{a}'\n{USAGE}"))),
+        }
+    }
+    Ok(Some(o))
+}
+
+fn print_help() {
+    println!("csh-dem {}: discrete element engine for C-S-H nanoindentation", env!("CARGO_PKG_VERSION"));
+    println!("{USAGE}\n");
+    println!("Flags (as LAMMPS's lmp):");
+    println!("  -in FILE          read the deck from FILE (standard input when absent)");
+    println!("  -var NAME V ...   define an index variable before the deck runs (repeatable)");
+    println!("  -log FILE|none    log file (default log.csh-dem)");
+    println!("  -echo STYLE       echo commands to none|screen|log|both (default log)");
+    println!("  -screen none|FILE send screen output elsewhere");
+    println!("  -nocite           accepted for compatibility");
+    println!("  -check            parse and validate the deck without running it (extension)\n");
+    let list = |title: &str, names: &[&str]| {
+        println!("{title}:");
+        let mut line = String::from(" ");
+        for n in names {
+            if line.len() + n.len() > 90 {
+                println!("{line}");
+                line = String::from(" ");
+            }
+            line.push(' ');
+            line.push_str(n);
+        }
+        println!("{line}\n");
+    };
+    let mut commands: Vec<&str> = crate::commands::COMMANDS.to_vec();
+    commands.extend_from_slice(script::FLOW_COMMANDS);
+    commands.sort_unstable();
+    list("Commands", &commands);
+    list("Pair styles", crate::pair::STYLES);
+    list("Fix styles", crate::fix::STYLES);
+    list("Compute styles", crate::compute::STYLES);
+    list("Dump styles", crate::output::DUMP_STYLES);
+    list("Region styles", crate::region::STYLES);
+    list("Lattice styles", crate::lattice::STYLES);
+    if !SUBCOMMANDS.is_empty() {
+        println!("Subcommands:");
+        for (n, d) in SUBCOMMANDS {
+            println!("  {n:16} {d}");
+        }
+    }
+}
+
+/// Entry point; returns the process exit status.
+pub fn main(args: &[String]) -> i32 {
+    match run(args) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("{e}");
+            1
+        }
+    }
+}
+
+fn run(args: &[String]) -> Result<()> {
+    let Some(o) = parse(args)? else {
+        return Ok(());
+    };
+    let screen = match o.screen.as_deref() {
+        None => Screen::stdout(),
+        Some("none") => Screen::new(None, false),
+        Some(path) => {
+            let f = std::fs::File::create(path)
+                .map_err(|e| Error::new(format!("cannot open screen file '{path}': {e}")))?;
+            Screen::new(Some(Box::new(f)), false)
+        }
+    };
+    if let Some(path) = &o.log {
+        let f = std::fs::File::create(path)
+            .map_err(|e| Error::new(format!("cannot open log file '{path}': {e}")))?;
+        screen.set_log(Some(f));
+    }
+    let mut sim = Simulation::new(screen);
+    sim.check_only = o.check;
+    sim.screen.line(&format!("csh-dem {}", env!("CARGO_PKG_VERSION")));
+    crate::driver::set_echo(&mut sim, &o.echo)?;
+    for (name, vals) in &o.vars {
+        sim.vars.define_command_line(name, vals)?;
+    }
+    let r = match &o.input {
+        Some(p) => script::run_file(&mut sim, p),
+        None => {
+            let mut text = String::new();
+            std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)?;
+            script::run_str(&mut sim, "<stdin>", &text)
+        }
+    };
+    sim.screen.flush();
+    r?;
+    if o.check {
+        sim.screen.to_screen("check: the deck parsed and validated without errors");
+    }
+    Ok(())
+}

@@ -1,0 +1,751 @@
+//! Commands that make and modify the box and the particles: region, lattice, create_box,
+//! create_atoms, read_data, write_data, mass, set, group, velocity, displace_atoms, delete_atoms.
+
+use crate::error::{Error, Result};
+use crate::fix::value::ValueArg;
+use crate::input::words::{parse_f64, unknown, Args, Command, Word};
+use crate::lattice::Lattice;
+use crate::math::Vec3;
+use crate::pair::type_bounds;
+use crate::region::Region;
+use crate::sim::Simulation;
+use std::f64::consts::PI;
+
+/// The lattice in force (LAMMPS starts with `lattice none 1.0`).
+fn lattice(sim: &Simulation) -> Lattice {
+    sim.lattice.clone().unwrap_or_else(|| Lattice::none(1.0))
+}
+
+/// Scale factors for `units lattice` (the default) or `units box`.
+fn unit_scale(sim: &Simulation, box_units: bool) -> Vec3 {
+    if box_units {
+        Vec3::new(1.0, 1.0, 1.0)
+    } else {
+        lattice(sim).spacings()
+    }
+}
+
+/// Read `units box|lattice` where a command allows it.
+fn units_keyword(a: &mut Args) -> Result<bool> {
+    Ok(a.choice("units", &["box", "lattice"])?.text == "box")
+}
+
+pub fn region(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let lat = lattice(sim);
+    let region = Region::parse(&mut a, &lat, &sim.regions)?;
+    if let Some(k) = sim.regions.iter().position(|r| r.name() == region.name()) {
+        return Err(cmd.args[0].err(format!(
+            "region '{}' already exists (defined as region {})",
+            region.name(),
+            k + 1
+        )));
+    }
+    sim.regions.push(region);
+    Ok(())
+}
+
+pub fn lattice_cmd(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let l = Lattice::parse(&mut a, &sim.units, sim.domain.dimension)?;
+    sim.lattice = Some(l);
+    Ok(())
+}
+pub use lattice_cmd as lattice;
+
+pub fn create_box(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    if sim.domain.defined {
+        return Err(cmd.name.err("the simulation box is already defined"));
+    }
+    let mut a = cmd.args();
+    let nw = a.peek().cloned();
+    let ntypes = a.usize("N")?;
+    if ntypes == 0 {
+        return Err(nw.unwrap().err("create_box needs at least one atom type"));
+    }
+    let rw = a.word("region ID")?;
+    let k = sim.region_index(rw)?;
+    // Keywords for bonds/angles/extra per-atom data have no meaning for spheres.
+    while let Some(kw) = a.next_keyword() {
+        return Err(unknown(kw, "create_box keyword (csh-dem has no bonds)", &[]));
+    }
+    let (lo, hi) = sim.regions[k].bounding_box().ok_or_else(|| {
+        rw.err(format!("region '{}' has no finite extent and cannot define a box", rw.text))
+    })?;
+    set_box(sim, lo, hi, ntypes);
+    Ok(())
+}
+
+pub fn set_box(sim: &mut Simulation, lo: Vec3, hi: Vec3, ntypes: usize) {
+    sim.domain.lo = lo;
+    sim.domain.hi = hi;
+    sim.domain.min_lo = lo;
+    sim.domain.min_hi = hi;
+    sim.domain.defined = true;
+    sim.atoms.ntypes = ntypes;
+    sim.atoms.type_mass = vec![None; ntypes + 1];
+    sim.screen.line(&format!(
+        "Created orthogonal box = ({} {} {}) to ({} {} {})",
+        lo.x, lo.y, lo.z, hi.x, hi.y, hi.z
+    ));
+}
+
+fn atom_type(sim: &Simulation, w: &Word) -> Result<usize> {
+    let t: usize = w
+        .text
+        .parse()
+        .map_err(|_| w.err(format!("expected an atom type, found '{}'", w.text)))?;
+    if t < 1 || t > sim.atoms.ntypes {
+        return Err(w.err(format!("atom type {t} is outside 1..{}", sim.atoms.ntypes)));
+    }
+    Ok(t)
+}
+
+/// A new particle as LAMMPS atom_style sphere makes it: diameter 1, density 1.
+fn add_particle(sim: &mut Simulation, tag: i64, t: usize, x: Vec3) {
+    let r = 0.5;
+    let m = if sim.domain.dimension == 3 {
+        4.0 * PI / 3.0 * r * r * r
+    } else {
+        PI * r * r
+    };
+    sim.atoms.push(tag, t, x, r, m);
+}
+
+pub fn create_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    sim.require_box(&cmd.name)?;
+    let mut a = cmd.args();
+    let t = atom_type(sim, a.word("type")?)?;
+    let style = a.choice("style", &["single", "box", "region", "random"])?;
+    enum What {
+        Single(Vec3),
+        Box,
+        Region(usize),
+        Random(usize, i32, Option<usize>),
+    }
+    let what = match style.text.as_str() {
+        "single" => What::Single(Vec3::new(a.f64("x")?, a.f64("y")?, a.f64("z")?)),
+        "box" => What::Box,
+        "region" => What::Region(sim.region_index(a.word("region ID")?)?),
+        "random" => {
+            let n = a.usize("N")?;
+            let sw = a.word("seed")?;
+            let seed: i32 = sw
+                .text
+                .parse()
+                .ok()
+                .filter(|&s: &i32| s > 0)
+                .ok_or_else(|| sw.err("seed must be a positive integer"))?;
+            let rw = a.word("region ID")?;
+            let r = if rw.text == "NULL" { None } else { Some(sim.region_index(rw)?) };
+            What::Random(n, seed, r)
+        }
+        _ => unreachable!(),
+    };
+    let mut box_units = false;
+    let mut remap = false;
+    let mut overlap = None;
+    let mut maxtry = 10;
+    while let Some(kw) = a.next_keyword() {
+        match kw.text.as_str() {
+            "units" => box_units = units_keyword(&mut a)?,
+            "remap" => remap = a.yes_no("remap")?,
+            "overlap" => overlap = Some(a.positive("overlap")?),
+            "maxtry" => maxtry = a.usize("maxtry")?,
+            "basis" => {
+                return Err(kw.err("create_atoms basis is not supported yet (one atom type per command)"))
+            }
+            _ => return Err(unknown(kw, "create_atoms keyword", &["units", "remap", "overlap", "maxtry"])),
+        }
+    }
+    let _ = maxtry;
+    let mut tag = sim.atoms.max_tag();
+    let before = sim.atoms.len();
+    let lat = lattice(sim);
+    match what {
+        What::Single(x) => {
+            let s = unit_scale(sim, box_units);
+            let mut x = Vec3::new(x.x * s.x, x.y * s.y, x.z * s.z);
+            if remap {
+                let mut img = [0; 3];
+                sim.domain.remap(&mut x, &mut img);
+            }
+            if inside_for_create(sim, x) {
+                tag += 1;
+                add_particle(sim, tag, t, x);
+            }
+        }
+        What::Box => {
+            for (x, _) in lat.create_atoms_box(&sim.domain) {
+                tag += 1;
+                add_particle(sim, tag, t, x);
+            }
+        }
+        What::Region(k) => {
+            let region = sim.regions[k].clone();
+            let pts = lat.create_atoms_region(&sim.domain, region.bounding_box(), |x| region.contains(x));
+            for (x, _) in pts {
+                tag += 1;
+                add_particle(sim, tag, t, x);
+            }
+        }
+        What::Random(n, seed, r) => {
+            let region = r.map(|k| sim.regions[k].clone());
+            let ins = crate::random::RandomInsertion {
+                box_lo: sim.domain.lo,
+                box_hi: sim.domain.hi,
+                periodic: [sim.domain.periodic(0), sim.domain.periodic(1), sim.domain.periodic(2)],
+                dimension: sim.domain.dimension,
+                region_extent: region.as_ref().and_then(|r| r.bounding_box()),
+                inside: &|x| region.as_ref().map_or(true, |r| r.contains(x)),
+                overlap,
+                maxtry,
+            };
+            let (pts, _) = crate::random::create_random_points(&ins, seed, n, &sim.atoms.x)
+                .map_err(|_| style.err("create_atoms random could not place all particles"))?;
+            for x in pts {
+                tag += 1;
+                add_particle(sim, tag, t, x);
+            }
+        }
+    }
+    sim.list.valid = false;
+    sim.screen.line(&format!("Created {} atoms", sim.atoms.len() - before));
+    Ok(())
+}
+
+/// LAMMPS creates a single atom only inside the box (periodic upper faces excluded).
+fn inside_for_create(sim: &Simulation, x: Vec3) -> bool {
+    let d = &sim.domain;
+    (0..3).all(|k| {
+        if d.periodic(k) {
+            x[k] >= d.lo[k] && x[k] < d.hi[k]
+        } else {
+            x[k] >= d.lo[k] && x[k] <= d.hi[k]
+        }
+    })
+}
+
+pub fn read_data(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    crate::output::data::read_data_command(sim, cmd)
+}
+
+pub fn write_data(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    crate::output::data::write_data_command(sim, cmd)
+}
+
+pub fn mass(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    sim.require_box(&cmd.name)?;
+    let mut a = cmd.args();
+    let (lo, hi) = type_bounds(a.word("I")?, sim.atoms.ntypes)?;
+    let m = a.positive("mass")?;
+    a.done()?;
+    // atom_style sphere keeps a mass per particle; the per-type mass is kept for reference.
+    for t in lo..=hi {
+        sim.atoms.type_mass[t] = Some(m);
+    }
+    Ok(())
+}
+
+/// Which particles a `set`, `velocity`-like selector picks.
+fn select(sim: &Simulation, style: &Word, a: &mut Args) -> Result<Vec<usize>> {
+    let n = sim.atoms.len();
+    Ok(match style.text.as_str() {
+        "atom" => {
+            let w = a.word("atom ID range")?;
+            let (lo, hi) = id_bounds(w, sim.atoms.max_tag())?;
+            (0..n).filter(|&i| sim.atoms.tag[i] >= lo && sim.atoms.tag[i] <= hi).collect()
+        }
+        "type" => {
+            let (lo, hi) = type_bounds(a.word("type range")?, sim.atoms.ntypes)?;
+            (0..n).filter(|&i| sim.atoms.type_[i] >= lo && sim.atoms.type_[i] <= hi).collect()
+        }
+        "group" => {
+            let b = sim.group_bit(a.word("group ID")?)?;
+            (0..n).filter(|&i| sim.atoms.mask[i] & b != 0).collect()
+        }
+        "region" => {
+            let k = sim.region_index(a.word("region ID")?)?;
+            (0..n).filter(|&i| sim.regions[k].contains(sim.atoms.x[i])).collect()
+        }
+        _ => return Err(unknown(style, "set style", &["atom", "type", "group", "region"])),
+    })
+}
+
+/// Atom ID ranges as LAMMPS bounds: `*`, `n`, `n*`, `*n`, `m*n`.
+fn id_bounds(w: &Word, max: i64) -> Result<(i64, i64)> {
+    let t = w.text.as_str();
+    let p = |s: &str| s.parse::<i64>().map_err(|_| w.err(format!("expected an atom ID or range, found '{t}'")));
+    Ok(if t == "*" {
+        (1, max)
+    } else if let Some(r) = t.strip_prefix('*') {
+        (1, p(r)?)
+    } else if let Some(r) = t.strip_suffix('*') {
+        (p(r)?, max)
+    } else if let Some((x, y)) = t.split_once('*') {
+        (p(x)?, p(y)?)
+    } else {
+        let v = p(t)?;
+        (v, v)
+    })
+}
+
+pub fn set(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    sim.require_box(&cmd.name)?;
+    let mut a = cmd.args();
+    let style = a.word("style")?;
+    let sel = select(sim, style, &mut a)?;
+    if a.is_empty() {
+        return Err(a.missing("keyword"));
+    }
+    const KEYS: &[&str] = &[
+        "type", "x", "y", "z", "vx", "vy", "vz", "mass", "diameter", "density", "omega", "image",
+    ];
+    while let Some(kw) = a.next_keyword() {
+        let count;
+        match kw.text.as_str() {
+            "type" => {
+                let t = atom_type(sim, a.word("type")?)?;
+                for &i in &sel {
+                    sim.atoms.type_[i] = t;
+                }
+                count = sel.len();
+            }
+            "x" | "y" | "z" | "vx" | "vy" | "vz" | "mass" | "diameter" | "density" => {
+                let v = ValueArg::parse(a.word("value")?, &kw.text, false)?.eval(sim)?;
+                for &i in &sel {
+                    let val = v.get(i).unwrap();
+                    let at = &mut sim.atoms;
+                    match kw.text.as_str() {
+                        "x" => at.x[i].x = val,
+                        "y" => at.x[i].y = val,
+                        "z" => at.x[i].z = val,
+                        "vx" => at.v[i].x = val,
+                        "vy" => at.v[i].y = val,
+                        "vz" => at.v[i].z = val,
+                        "mass" => {
+                            if val <= 0.0 {
+                                return Err(kw.err(format!("mass must be positive, got {val}")));
+                            }
+                            at.rmass[i] = val
+                        }
+                        "diameter" => {
+                            if val < 0.0 {
+                                return Err(kw.err(format!("diameter must not be negative, got {val}")));
+                            }
+                            at.radius[i] = 0.5 * val
+                        }
+                        "density" => {
+                            if val <= 0.0 {
+                                return Err(kw.err(format!("density must be positive, got {val}")));
+                            }
+                            // As LAMMPS: the mass follows the current radius.
+                            let r = at.radius[i];
+                            if r > 0.0 {
+                                at.rmass[i] = if sim.domain.dimension == 3 {
+                                    4.0 * PI / 3.0 * r * r * r * val
+                                } else {
+                                    PI * r * r * val
+                                };
+                            } else {
+                                at.rmass[i] = val;
+                            }
+                        }
+                        _ => unreachable!(),
+                    }
+                }
+                count = sel.len();
+            }
+            "omega" => {
+                let vals = [
+                    ValueArg::parse(a.word("wx")?, "wx", false)?.eval(sim)?,
+                    ValueArg::parse(a.word("wy")?, "wy", false)?.eval(sim)?,
+                    ValueArg::parse(a.word("wz")?, "wz", false)?.eval(sim)?,
+                ];
+                for &i in &sel {
+                    sim.atoms.omega[i] = Vec3::new(vals[0].get(i).unwrap(), vals[1].get(i).unwrap(), vals[2].get(i).unwrap());
+                }
+                count = sel.len();
+            }
+            "image" => {
+                let mut img = [None; 3];
+                for (d, slot) in img.iter_mut().enumerate() {
+                    let w = a.word(["nx", "ny", "nz"][d])?;
+                    if w.text != "NULL" {
+                        *slot = Some(w.text.parse::<i32>().map_err(|_| w.err("expected an integer or NULL"))?);
+                    }
+                }
+                for &i in &sel {
+                    for d in 0..3 {
+                        if let Some(v) = img[d] {
+                            sim.atoms.image[i][d] = v;
+                        }
+                    }
+                }
+                count = sel.len();
+            }
+            _ => return Err(unknown(kw, "set keyword", KEYS)),
+        }
+        sim.screen.line(&format!("  {count} settings made for {}", kw.text));
+    }
+    sim.list.valid = false;
+    Ok(())
+}
+
+pub fn group(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let idw = a.word("group ID")?;
+    let style = a.word("style")?;
+    let n = sim.atoms.len();
+    if style.text == "delete" {
+        if idw.text == "all" {
+            return Err(idw.err("group 'all' cannot be deleted"));
+        }
+        let bit = sim
+            .groups
+            .delete(&idw.text)
+            .ok_or_else(|| idw.err(format!("unknown group '{}'", idw.text)))?;
+        for m in sim.atoms.mask.iter_mut() {
+            *m &= !bit;
+        }
+        return a.done();
+    }
+    if idw.text == "all" {
+        return Err(idw.err("group 'all' cannot be changed"));
+    }
+    let mut members = vec![false; n];
+    match style.text.as_str() {
+        "clear" | "empty" => {}
+        "region" => {
+            let k = sim.region_index(a.word("region ID")?)?;
+            for i in 0..n {
+                members[i] = sim.regions[k].contains(sim.atoms.x[i]);
+            }
+        }
+        "type" | "id" => {
+            let is_type = style.text == "type";
+            let value = |i: usize| if is_type { sim.atoms.type_[i] as i64 } else { sim.atoms.tag[i] };
+            let first = a.word("values")?;
+            let ops = ["<", "<=", ">", ">=", "==", "!=", "<>"];
+            if ops.contains(&first.text.as_str()) {
+                let v1 = a.i64("value")?;
+                let v2 = if first.text == "<>" { a.i64("value 2")? } else { 0 };
+                for i in 0..n {
+                    let x = value(i);
+                    members[i] = match first.text.as_str() {
+                        "<" => x < v1,
+                        "<=" => x <= v1,
+                        ">" => x > v1,
+                        ">=" => x >= v1,
+                        "==" => x == v1,
+                        "!=" => x != v1,
+                        _ => x >= v1 && x <= v2,
+                    };
+                }
+            } else {
+                let mut words = vec![first];
+                words.extend(a.rest());
+                for w in words {
+                    // `a:b` or `a:b:stride`
+                    let parts: Vec<&str> = w.text.split(':').collect();
+                    let p = |s: &str| s.parse::<i64>().map_err(|_| w.err(format!("expected an integer or a:b[:c] range, found '{}'", w.text)));
+                    let (lo, hi, stride) = match parts.as_slice() {
+                        [x] => (p(x)?, p(x)?, 1),
+                        [x, y] => (p(x)?, p(y)?, 1),
+                        [x, y, z] => (p(x)?, p(y)?, p(z)?.max(1)),
+                        _ => return Err(w.err("bad range")),
+                    };
+                    for i in 0..n {
+                        let x = value(i);
+                        if x >= lo && x <= hi && (x - lo) % stride == 0 {
+                            members[i] = true;
+                        }
+                    }
+                }
+            }
+        }
+        "subtract" | "union" | "intersect" => {
+            let names = a.rest();
+            if names.is_empty() {
+                return Err(a.missing("group ID"));
+            }
+            let bits: Vec<u32> = names.iter().map(|w| sim.group_bit(w)).collect::<Result<_>>()?;
+            for i in 0..n {
+                let m = sim.atoms.mask[i];
+                members[i] = match style.text.as_str() {
+                    "union" => bits.iter().any(|b| m & b != 0),
+                    "intersect" => bits.iter().all(|b| m & b != 0),
+                    _ => m & bits[0] != 0 && bits[1..].iter().all(|b| m & b == 0),
+                };
+            }
+        }
+        "variable" => {
+            let w = a.word("variable name")?;
+            let v = sim.per_atom_reference(&Word::new(format!("v_{}", w.text), w.span.clone()))?;
+            for i in 0..n {
+                members[i] = v[i] != 0.0;
+            }
+        }
+        _ => {
+            return Err(unknown(
+                style,
+                "group style",
+                &["region", "type", "id", "subtract", "union", "intersect", "variable", "delete", "clear", "empty"],
+            ))
+        }
+    }
+    a.done()?;
+    let bit = sim.groups.find_or_create(&idw.text).map_err(|e| e.or_at(&idw.span))?;
+    let mut count = 0;
+    for i in 0..n {
+        if style.text == "clear" {
+            sim.atoms.mask[i] &= !bit;
+        } else if members[i] {
+            sim.atoms.mask[i] |= bit;
+        }
+        if sim.atoms.mask[i] & bit != 0 {
+            count += 1;
+        }
+    }
+    sim.screen.line(&format!("{count} atoms in group {}", idw.text));
+    Ok(())
+}
+
+pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    sim.require_box(&cmd.name)?;
+    let mut a = cmd.args();
+    let bit = sim.group_bit(a.word("group ID")?)?;
+    let style = a.choice("style", &["create", "set", "scale", "ramp", "zero"])?;
+    enum Op {
+        Create(f64, i32),
+        Set([ValueArg; 3]),
+        Scale(f64),
+        Zero(bool),
+    }
+    let op = match style.text.as_str() {
+        "create" => {
+            let t = a.non_negative("temp")?;
+            let sw = a.word("seed")?;
+            let seed = sw.text.parse::<i32>().ok().filter(|&s| s > 0).ok_or_else(|| sw.err("seed must be a positive integer"))?;
+            Op::Create(t, seed)
+        }
+        "set" => Op::Set(crate::fix::value::parse_xyz(&mut a, true)?),
+        "scale" => Op::Scale(a.non_negative("temp")?),
+        "zero" => Op::Zero(a.choice("linear or angular", &["linear", "angular"])?.text == "linear"),
+        _ => return Err(style.err("velocity ramp is not supported yet")),
+    };
+    let mut box_units = false;
+    let mut sum = false;
+    let mut mom = true;
+    let mut dist_gauss = false;
+    let mut loop_mode = "all".to_string();
+    while let Some(kw) = a.next_keyword() {
+        match kw.text.as_str() {
+            "units" => box_units = units_keyword(&mut a)?,
+            "sum" => sum = a.yes_no("sum")?,
+            "mom" => mom = a.yes_no("mom")?,
+            "rot" => {
+                if a.yes_no("rot")? {
+                    return Err(kw.err("velocity rot yes is not supported yet"));
+                }
+            }
+            "dist" => dist_gauss = a.choice("dist", &["uniform", "gaussian"])?.text == "gaussian",
+            "loop" => loop_mode = a.choice("loop", &["all", "local", "geom"])?.text.clone(),
+            "temp" | "bias" => return Err(kw.err(format!("velocity {} is not supported yet", kw.text))),
+            _ => return Err(unknown(kw, "velocity keyword", &["units", "sum", "mom", "rot", "dist", "loop"])),
+        }
+    }
+    let sel: Vec<usize> = (0..sim.atoms.len()).filter(|&i| sim.atoms.mask[i] & bit != 0).collect();
+    match op {
+        Op::Set(vals) => {
+            let s = unit_scale(sim, box_units);
+            let ev = [vals[0].eval(sim)?, vals[1].eval(sim)?, vals[2].eval(sim)?];
+            for &i in &sel {
+                for d in 0..3 {
+                    if let Some(v) = ev[d].get(i) {
+                        let v = v * s[d];
+                        if sum {
+                            sim.atoms.v[i][d] += v;
+                        } else {
+                            sim.atoms.v[i][d] = v;
+                        }
+                    }
+                }
+            }
+        }
+        Op::Zero(linear) => {
+            if linear {
+                let mut p = Vec3::ZERO;
+                let mut m = 0.0;
+                for &i in &sel {
+                    p += sim.atoms.v[i] * sim.atoms.rmass[i];
+                    m += sim.atoms.rmass[i];
+                }
+                if m > 0.0 {
+                    let vcm = p / m;
+                    for &i in &sel {
+                        sim.atoms.v[i] -= vcm;
+                    }
+                }
+            } else {
+                return Err(style.err("velocity zero angular is not supported yet"));
+            }
+        }
+        Op::Scale(t) => scale_to(sim, &sel, t)?,
+        Op::Create(t, seed) => {
+            if loop_mode != "all" {
+                return Err(style.err("velocity create supports loop all only (the LAMMPS default)"));
+            }
+            // LAMMPS loop all: one generator, a triple per atom ID 1..max, kept for group members.
+            let mut rng = crate::random::RanPark::new(seed);
+            let maxtag = sim.atoms.max_tag();
+            let mut vnew = vec![None; sim.atoms.len()];
+            for tag in 1..=maxtag {
+                let triple = crate::random::velocity_triple(&mut rng, dist_gauss);
+                if let Some(i) = sim.atoms.index_of(tag) {
+                    if sim.atoms.mask[i] & bit != 0 {
+                        // LAMMPS divides by sqrt(mass) so every particle gets the same temperature.
+                        vnew[i] = Some(triple / sim.atoms.rmass[i].sqrt());
+                    }
+                }
+            }
+            for (i, v) in vnew.into_iter().enumerate() {
+                if let Some(v) = v {
+                    sim.atoms.v[i] = v;
+                }
+            }
+            if mom {
+                let mut p = Vec3::ZERO;
+                let mut m = 0.0;
+                for &i in &sel {
+                    p += sim.atoms.v[i] * sim.atoms.rmass[i];
+                    m += sim.atoms.rmass[i];
+                }
+                if m > 0.0 {
+                    for &i in &sel {
+                        sim.atoms.v[i] -= p / m;
+                    }
+                }
+            }
+            scale_to(sim, &sel, t)?;
+        }
+    }
+    Ok(())
+}
+
+/// Rescale velocities of `sel` to temperature t (compute temp on the group).
+fn scale_to(sim: &mut Simulation, sel: &[usize], t: f64) -> Result<()> {
+    let dim = sim.domain.dimension as f64;
+    let dof = dim * sel.len() as f64 - dim;
+    let ke2: f64 = sel.iter().map(|&i| sim.atoms.rmass[i] * sim.atoms.v[i].norm2()).sum();
+    if dof <= 0.0 || ke2 <= 0.0 {
+        return Err(Error::new("cannot scale velocities of a group with no temperature"));
+    }
+    let t_now = ke2 * sim.units.mvv2e / (dof * sim.units.boltz);
+    let f = (t / t_now).sqrt();
+    for &i in sel {
+        sim.atoms.v[i] *= f;
+    }
+    Ok(())
+}
+
+pub fn displace_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    sim.require_box(&cmd.name)?;
+    let mut a = cmd.args();
+    let bit = sim.group_bit(a.word("group ID")?)?;
+    let style = a.choice("style", &["move", "ramp", "random", "rotate"])?;
+    if style.text != "move" {
+        return Err(style.err(format!("displace_atoms {} is not supported yet", style.text)));
+    }
+    let d = crate::fix::value::parse_xyz(&mut a, false)?;
+    let mut box_units = false;
+    while let Some(kw) = a.next_keyword() {
+        match kw.text.as_str() {
+            "units" => box_units = units_keyword(&mut a)?,
+            _ => return Err(unknown(kw, "displace_atoms keyword", &["units"])),
+        }
+    }
+    let s = unit_scale(sim, box_units);
+    let ev = [d[0].eval(sim)?, d[1].eval(sim)?, d[2].eval(sim)?];
+    for i in 0..sim.atoms.len() {
+        if sim.atoms.mask[i] & bit != 0 {
+            for k in 0..3 {
+                sim.atoms.x[i][k] += ev[k].get(i).unwrap() * s[k];
+            }
+        }
+    }
+    for i in 0..sim.atoms.len() {
+        let mut x = sim.atoms.x[i];
+        let mut img = sim.atoms.image[i];
+        sim.domain.remap(&mut x, &mut img);
+        sim.atoms.x[i] = x;
+        sim.atoms.image[i] = img;
+    }
+    sim.list.valid = false;
+    Ok(())
+}
+
+pub fn delete_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    sim.require_box(&cmd.name)?;
+    let mut a = cmd.args();
+    let style = a.choice("style", &["group", "region", "overlap"])?;
+    let n = sim.atoms.len();
+    let mut kill = vec![false; n];
+    match style.text.as_str() {
+        "group" => {
+            let b = sim.group_bit(a.word("group ID")?)?;
+            for i in 0..n {
+                kill[i] = sim.atoms.mask[i] & b != 0;
+            }
+        }
+        "region" => {
+            let k = sim.region_index(a.word("region ID")?)?;
+            for i in 0..n {
+                kill[i] = sim.regions[k].contains(sim.atoms.x[i]);
+            }
+        }
+        _ => {
+            let cut = a.positive("cutoff")?;
+            let b1 = sim.group_bit(a.word("group1")?)?;
+            let b2 = sim.group_bit(a.word("group2")?)?;
+            // Of each overlapping pair, delete the one with the higher ID (as LAMMPS does).
+            for i in 0..n {
+                if sim.atoms.mask[i] & b1 == 0 {
+                    continue;
+                }
+                for j in 0..n {
+                    if i == j || kill[j] || sim.atoms.mask[j] & b2 == 0 {
+                        continue;
+                    }
+                    let d = sim.domain.minimum_image(sim.atoms.x[i] - sim.atoms.x[j]);
+                    if d.norm() < cut && sim.atoms.tag[i] > sim.atoms.tag[j] {
+                        kill[i] = true;
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    let mut compress = true;
+    while let Some(kw) = a.next_keyword() {
+        match kw.text.as_str() {
+            "compress" => compress = a.yes_no("compress")?,
+            _ => return Err(unknown(kw, "delete_atoms keyword", &["compress"])),
+        }
+    }
+    let keep: Vec<usize> = (0..n).filter(|&i| !kill[i]).collect();
+    let deleted = n - keep.len();
+    sim.permute_atoms(&keep);
+    if compress {
+        // Renumber IDs 1..N in the order of the old IDs.
+        let mut order: Vec<usize> = (0..sim.atoms.len()).collect();
+        order.sort_by_key(|&i| sim.atoms.tag[i]);
+        for (k, &i) in order.iter().enumerate() {
+            sim.atoms.tag[i] = k as i64 + 1;
+        }
+        sim.atoms.rebuild_map();
+    }
+    sim.screen.line(&format!("Deleted {deleted} atoms, new total = {}", sim.atoms.len()));
+    let _ = parse_f64;
+    Ok(())
+}

@@ -1,0 +1,73 @@
+//! The command table: every deck command other than the flow-control ones the script driver
+//! handles (variable, label, jump, include, if, print, next, quit). Each command parses its
+//! words with `Args` in the order of its LAMMPS manual page.
+//! To add a command: add its name to `COMMANDS` and a match arm in `execute`.
+
+use crate::error::Result;
+use crate::input::words::{unknown, Command};
+use crate::sim::Simulation;
+
+mod atoms;
+mod setup;
+mod styles;
+
+pub const COMMANDS: &[&str] = &[
+    "atom_modify", "atom_style", "boundary", "comm_modify", "communicate", "compute",
+    "create_atoms", "create_box", "delete_atoms", "dimension", "displace_atoms", "dump",
+    "dump_modify", "fix", "fix_modify", "group", "lattice", "mass", "neigh_modify", "neighbor",
+    "newton", "pair_coeff", "pair_style", "processors", "read_data", "region", "reset_timestep",
+    "run", "set", "thermo", "thermo_modify", "thermo_style", "timestep", "uncompute", "undump",
+    "unfix", "units", "velocity", "write_data", "write_dump",
+];
+
+/// Run one command. In check mode (`-check`), `run` validates but does not advance.
+pub fn execute(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let r = match cmd.name.text.as_str() {
+        "units" => setup::units(sim, cmd),
+        "dimension" => setup::dimension(sim, cmd),
+        "boundary" => setup::boundary(sim, cmd),
+        "atom_style" => setup::atom_style(sim, cmd),
+        "atom_modify" => setup::atom_modify(sim, cmd),
+        "newton" => setup::newton(sim, cmd),
+        "comm_modify" | "communicate" => setup::comm_modify(sim, cmd),
+        "processors" => setup::processors(sim, cmd),
+        "timestep" => setup::timestep(sim, cmd),
+        "neighbor" => setup::neighbor(sim, cmd),
+        "neigh_modify" => setup::neigh_modify(sim, cmd),
+        "reset_timestep" => setup::reset_timestep(sim, cmd),
+        "run" => setup::run(sim, cmd),
+        "region" => atoms::region(sim, cmd),
+        "lattice" => atoms::lattice(sim, cmd),
+        "create_box" => atoms::create_box(sim, cmd),
+        "create_atoms" => atoms::create_atoms(sim, cmd),
+        "read_data" => atoms::read_data(sim, cmd),
+        "write_data" => atoms::write_data(sim, cmd),
+        "mass" => atoms::mass(sim, cmd),
+        "set" => atoms::set(sim, cmd),
+        "group" => atoms::group(sim, cmd),
+        "velocity" => atoms::velocity(sim, cmd),
+        "displace_atoms" => atoms::displace_atoms(sim, cmd),
+        "delete_atoms" => atoms::delete_atoms(sim, cmd),
+        "pair_style" => styles::pair_style(sim, cmd),
+        "pair_coeff" => styles::pair_coeff(sim, cmd),
+        "fix" => styles::fix(sim, cmd),
+        "unfix" => styles::unfix(sim, cmd),
+        "fix_modify" => styles::fix_modify(sim, cmd),
+        "compute" => styles::compute(sim, cmd),
+        "uncompute" => styles::uncompute(sim, cmd),
+        "dump" => styles::dump(sim, cmd),
+        "undump" => styles::undump(sim, cmd),
+        "dump_modify" => styles::dump_modify(sim, cmd),
+        "write_dump" => styles::write_dump(sim, cmd),
+        "thermo" => crate::thermo::cmd_thermo(sim, cmd),
+        "thermo_style" => crate::thermo::cmd_thermo_style(sim, cmd),
+        "thermo_modify" => crate::thermo::cmd_thermo_modify(sim, cmd),
+        _ => {
+            let mut known: Vec<&str> = COMMANDS.to_vec();
+            known.extend_from_slice(crate::input::script::FLOW_COMMANDS);
+            known.sort_unstable();
+            return Err(unknown(&cmd.name, "command", &known));
+        }
+    };
+    r.map_err(|e| e.or_at(&cmd.name.span))
+}

@@ -1,0 +1,260 @@
+//! Settings commands: units, dimension, boundary, atom_style, communication and neighbor
+//! settings, timestep, run.
+
+use crate::domain::Boundary;
+use crate::error::Result;
+use crate::input::words::{unknown, Command};
+use crate::sim::Simulation;
+use crate::units::Units;
+
+fn before_box(sim: &Simulation, cmd: &Command) -> Result<()> {
+    if sim.domain.defined {
+        return Err(cmd.name.err(format!("'{}' must come before the simulation box is defined", cmd.name.text)));
+    }
+    Ok(())
+}
+
+pub fn units(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    before_box(sim, cmd)?;
+    let mut a = cmd.args();
+    let w = a.word("style")?;
+    let u = Units::from_name(&w.text).ok_or_else(|| unknown(w, "units style", &Units::NAMES))?;
+    a.done()?;
+    sim.units = u;
+    sim.units_set = true;
+    if !sim.dt_set {
+        sim.dt = u.default_dt;
+    }
+    if !sim.neighbor.skin_set {
+        sim.neighbor.skin = u.default_skin;
+    }
+    Ok(())
+}
+
+pub fn dimension(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    before_box(sim, cmd)?;
+    let mut a = cmd.args();
+    let d = a.choice("N", &["2", "3"])?;
+    a.done()?;
+    sim.domain.dimension = if d.text == "2" { 2 } else { 3 };
+    Ok(())
+}
+
+pub fn boundary(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    before_box(sim, cmd)?;
+    let mut a = cmd.args();
+    for (d, name) in ["x", "y", "z"].iter().enumerate() {
+        let w = a.word(&format!("{name} boundary"))?;
+        let chars: Vec<char> = w.text.chars().collect();
+        let pair = match chars.as_slice() {
+            [c] => [*c, *c],
+            [c1, c2] => [*c1, *c2],
+            _ => return Err(w.err(format!("boundary '{}' must be one or two of p f s m", w.text))),
+        };
+        match (Boundary::from_char(pair[0]), Boundary::from_char(pair[1])) {
+            (Some(lo), Some(hi)) => {
+                if (lo == Boundary::Periodic) != (hi == Boundary::Periodic) {
+                    return Err(w.err("both sides of a periodic dimension must be p"));
+                }
+                sim.domain.boundary[d] = [lo, hi];
+            }
+            _ => return Err(w.err(format!("boundary '{}' must be one or two of p f s m", w.text))),
+        }
+    }
+    a.done()
+}
+
+pub fn atom_style(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    before_box(sim, cmd)?;
+    let mut a = cmd.args();
+    let w = a.word("style")?;
+    match w.text.as_str() {
+        // LIGGGHTS calls the same per-atom data `granular`.
+        "sphere" | "granular" => {}
+        _ => return Err(unknown(w, "atom style (csh-dem models spheres)", &["sphere", "granular"])),
+    }
+    if let Some(extra) = a.peek() {
+        // atom_style sphere takes an optional dynamic-radius flag (0/1).
+        if extra.text == "0" || extra.text == "1" {
+            a.next_word();
+        }
+    }
+    a.done()?;
+    sim.atom_style = Some(w.text.clone());
+    Ok(())
+}
+
+pub fn atom_modify(_sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    if a.is_empty() {
+        return Err(a.missing("keyword"));
+    }
+    while let Some(kw) = a.next_keyword() {
+        match kw.text.as_str() {
+            "map" => {
+                a.choice("map style", &["array", "hash", "yes"])?;
+            }
+            "sort" => {
+                a.f64("Nfreq")?;
+                a.f64("binsize")?;
+            }
+            "id" => {
+                a.yes_no("id")?;
+            }
+            _ => return Err(unknown(kw, "atom_modify keyword", &["map", "sort", "id"])),
+        }
+    }
+    Ok(())
+}
+
+pub fn newton(_sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    // Pairs are always computed once with Newton's third law; the setting is accepted for
+    // compatibility and does not change results.
+    let mut a = cmd.args();
+    a.yes_no("pair")?;
+    if !a.is_empty() {
+        a.yes_no("bond")?;
+    }
+    a.done()
+}
+
+pub fn comm_modify(_sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    // One shared-memory domain: nothing to communicate. Accept the LAMMPS and LIGGGHTS
+    // (`communicate single vel yes`) spellings and check their words.
+    let mut a = cmd.args();
+    while let Some(kw) = a.next_keyword() {
+        match kw.text.as_str() {
+            "vel" => {
+                a.yes_no("vel")?;
+            }
+            "cutoff" => {
+                a.f64("cutoff")?;
+            }
+            "mode" => {
+                a.choice("mode", &["single", "multi"])?;
+            }
+            "single" | "multi" if cmd.name.text == "communicate" => {}
+            "group" => {
+                a.word("group")?;
+            }
+            _ => {
+                return Err(unknown(
+                    kw,
+                    &format!("{} keyword", cmd.name.text),
+                    &["vel", "cutoff", "mode", "group"],
+                ))
+            }
+        }
+    }
+    Ok(())
+}
+
+pub fn processors(_sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    for d in ["Px", "Py", "Pz"] {
+        let w = a.word(d)?;
+        if w.text != "*" && w.text.parse::<u32>().is_err() {
+            return Err(w.err(format!("expected * or a count for '{d}', found '{}'", w.text)));
+        }
+    }
+    // Remaining keywords tune the MPI grid LAMMPS would use; one domain here.
+    a.rest();
+    Ok(())
+}
+
+pub fn timestep(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let dt = a.positive("dt")?;
+    a.done()?;
+    // Keep the simulated time continuous across a change of dt.
+    sim.time_at = sim.time();
+    sim.time_step = sim.step;
+    sim.dt = dt;
+    sim.dt_set = true;
+    Ok(())
+}
+
+pub fn neighbor(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let skin = a.non_negative("skin")?;
+    a.choice("style", &["bin", "nsq", "multi"])?;
+    a.done()?;
+    sim.neighbor.skin = skin;
+    sim.neighbor.skin_set = true;
+    sim.list.valid = false;
+    Ok(())
+}
+
+pub fn neigh_modify(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    if a.is_empty() {
+        return Err(a.missing("keyword"));
+    }
+    while let Some(kw) = a.next_keyword() {
+        match kw.text.as_str() {
+            "every" => sim.neighbor.every = a.usize("every")?.max(1) as i64,
+            "delay" => sim.neighbor.delay = a.usize("delay")? as i64,
+            "check" => sim.neighbor.check = a.yes_no("check")?,
+            "once" => {
+                a.yes_no("once")?;
+            }
+            "page" | "one" | "binsize" => {
+                a.f64(&kw.text)?;
+            }
+            "cluster" => {
+                a.yes_no("cluster")?;
+            }
+            _ => {
+                return Err(unknown(
+                    kw,
+                    "neigh_modify keyword",
+                    &["every", "delay", "check", "once", "page", "one", "binsize", "cluster"],
+                ))
+            }
+        }
+    }
+    Ok(())
+}
+
+pub fn reset_timestep(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let n = a.i64("N")?;
+    let mut time = None;
+    while let Some(kw) = a.next_keyword() {
+        match kw.text.as_str() {
+            "time" => time = Some(a.f64("time")?),
+            _ => return Err(unknown(kw, "reset_timestep keyword", &["time"])),
+        }
+    }
+    sim.time_at = time.unwrap_or_else(|| sim.time());
+    sim.time_step = n;
+    sim.step = n;
+    Ok(())
+}
+
+pub fn run(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let nw = a.peek().cloned();
+    let n = a.i64("N")?;
+    if n < 0 {
+        return Err(nw.unwrap().err("run length must not be negative"));
+    }
+    let mut upto = false;
+    while let Some(kw) = a.next_keyword() {
+        match kw.text.as_str() {
+            "upto" => upto = true,
+            "pre" | "post" => {
+                a.yes_no(&kw.text)?;
+            }
+            "start" | "stop" => {
+                a.i64(&kw.text)?;
+            }
+            _ => return Err(unknown(kw, "run keyword", &["upto", "pre", "post", "start", "stop"])),
+        }
+    }
+    sim.require_box(&cmd.name)?;
+    if sim.check_only {
+        return Ok(());
+    }
+    sim.run(n, upto, true)
+}

@@ -1,0 +1,117 @@
+//! Commands that create styles: pair_style, pair_coeff, fix, unfix, fix_modify, compute,
+//! uncompute, dump, undump, dump_modify, write_dump.
+
+use crate::error::Result;
+use crate::fix::FixHead;
+use crate::input::words::Command;
+use crate::pair::Pair;
+use crate::sim::Simulation;
+
+pub fn pair_style(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    sim.require_box(&cmd.name)?;
+    sim.pair = Some(Pair::from_style(cmd, sim.atoms.ntypes)?);
+    sim.list.valid = false;
+    sim.list.history.clear();
+    Ok(())
+}
+
+pub fn pair_coeff(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let pair = sim
+        .pair
+        .as_mut()
+        .ok_or_else(|| cmd.name.err("pair_coeff before pair_style"))?;
+    pair.coeff(cmd)
+}
+
+pub fn fix(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let id = a.word("fix ID")?;
+    let group = a.word("group ID")?;
+    let style = a.word("fix style")?;
+    let head = FixHead {
+        id,
+        group,
+        group_bit: sim.group_bit(group)?,
+        style,
+    };
+    let f = crate::fix::create(sim, &head, &mut a)?;
+    // Redefining a fix with the same ID replaces it in place, as LAMMPS does.
+    match sim.fix_index(&id.text) {
+        Some(k) => {
+            if sim.fixes[k].as_ref().map(|f| f.style()) != Some(style.text.as_str()) {
+                return Err(id.err(format!("fix '{}' exists with another style: unfix it first", id.text)));
+            }
+            sim.fixes[k] = Some(f);
+        }
+        None => sim.fixes.push(Some(f)),
+    }
+    Ok(())
+}
+
+pub fn unfix(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let id = a.word("fix ID")?;
+    a.done()?;
+    let k = sim
+        .fix_index(&id.text)
+        .ok_or_else(|| id.err(format!("unknown fix '{}'", id.text)))?;
+    sim.fixes.remove(k);
+    Ok(())
+}
+
+pub fn fix_modify(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let id = a.word("fix ID")?;
+    let k = sim
+        .fix_index(&id.text)
+        .ok_or_else(|| id.err(format!("unknown fix '{}'", id.text)))?;
+    let mut f = sim.fixes[k].take().unwrap();
+    let r = (|| {
+        while !a.is_empty() {
+            f.modify(&mut a)?;
+        }
+        Ok(())
+    })();
+    sim.fixes[k] = Some(f);
+    r
+}
+
+pub fn compute(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let id = a.word("compute ID")?;
+    let group = a.word("group ID")?;
+    let bit = sim.group_bit(group)?;
+    let style = a.word("compute style")?;
+    if sim.compute(&id.text).is_some() {
+        return Err(id.err(format!("compute '{}' already exists", id.text)));
+    }
+    let c = crate::compute::create(sim, id, bit, style, &mut a)?;
+    sim.computes.push(c);
+    Ok(())
+}
+
+pub fn uncompute(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let id = a.word("compute ID")?;
+    a.done()?;
+    let k = sim
+        .computes
+        .iter()
+        .position(|c| c.id() == id.text)
+        .ok_or_else(|| id.err(format!("unknown compute '{}'", id.text)))?;
+    sim.computes.remove(k);
+    Ok(())
+}
+
+pub fn dump(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    crate::output::dump_command(sim, cmd)
+}
+pub fn undump(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    crate::output::undump_command(sim, cmd)
+}
+pub fn dump_modify(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    crate::output::dump_modify_command(sim, cmd)
+}
+pub fn write_dump(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    crate::output::write_dump_command(sim, cmd)
+}

@@ -1,0 +1,74 @@
+//! The simulation as the script driver sees it: ordinary commands go to the command table,
+//! `print` and `echo` to the screen and log, `log` switches the log file.
+
+use crate::error::{Error, Result};
+use crate::input::expr::ExprContext;
+use crate::input::script::Executor;
+use crate::input::variable::Variables;
+use crate::input::words::Command;
+use crate::sim::Simulation;
+
+pub fn set_echo(sim: &mut Simulation, style: &str) -> Result<()> {
+    sim.echo = match style {
+        "none" => (false, false),
+        "screen" => (true, false),
+        "log" => (false, true),
+        "both" => (true, true),
+        _ => return Err(Error::new(format!("echo style must be none, screen, log or both, not '{style}'"))),
+    };
+    Ok(())
+}
+
+impl Executor for Simulation {
+    fn execute(&mut self, cmd: &Command) -> Result<()> {
+        match cmd.name.text.as_str() {
+            "log" => {
+                let mut a = cmd.args();
+                let w = a.word("file")?;
+                let append = match a.next_keyword() {
+                    Some(k) if k.text == "append" => true,
+                    Some(k) => return Err(k.err("expected 'append'")),
+                    None => false,
+                };
+                a.done()?;
+                if w.text == "none" {
+                    self.screen.set_log(None);
+                    return Ok(());
+                }
+                let f = std::fs::OpenOptions::new()
+                    .create(true)
+                    .write(true)
+                    .append(append)
+                    .truncate(!append)
+                    .open(&w.text)
+                    .map_err(|e| w.err(format!("cannot open log file '{}': {e}", w.text)))?;
+                self.screen.set_log(Some(f));
+                Ok(())
+            }
+            "echo" => {
+                let mut a = cmd.args();
+                let w = a.choice("style", &["none", "screen", "log", "both"])?;
+                a.done()?;
+                set_echo(self, &w.text)
+            }
+            _ => crate::commands::execute(self, cmd),
+        }
+    }
+    fn variables(&mut self) -> &mut Variables {
+        &mut self.vars
+    }
+    fn context(&self) -> &dyn ExprContext {
+        self
+    }
+    fn print(&mut self, text: &str) {
+        self.screen.line(text);
+    }
+    fn echo(&mut self, line: &str) {
+        if self.echo.0 {
+            self.screen.to_screen(line);
+        }
+        if self.echo.1 {
+            self.screen.to_log(line);
+        }
+    }
+}

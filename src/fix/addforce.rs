@@ -1,0 +1,85 @@
+//! `fix addforce ID group fx fy fz [every N] [region R]`: add a force to each particle.
+//! Its vector f_ID[1..3] is the total force on the group before the addition.
+
+use super::value::{parse_xyz, ValueArg};
+use super::Fix;
+use crate::error::Result;
+use crate::input::words::{unknown, Args};
+use crate::math::Vec3;
+use crate::sim::Simulation;
+
+pub struct AddForce {
+    id: String,
+    group: u32,
+    value: [ValueArg; 3],
+    every: i64,
+    region: Option<usize>,
+    before: Vec3,
+}
+
+impl AddForce {
+    pub fn parse(id: String, group: u32, sim: &Simulation, args: &mut Args) -> Result<Self> {
+        let value = parse_xyz(args, false)?;
+        let mut region = None;
+        let mut every = 1;
+        while let Some(kw) = args.next_keyword() {
+            match kw.text.as_str() {
+                "region" => region = Some(sim.region_index(args.word("region ID")?)?),
+                "every" => every = args.usize("every")?.max(1) as i64,
+                "energy" => {
+                    return Err(kw.err("fix addforce 'energy' is not supported (granular runs have no potential energy)"))
+                }
+                _ => return Err(unknown(kw, "fix addforce keyword", &["every", "region"])),
+            }
+        }
+        Ok(AddForce {
+            id,
+            group,
+            value,
+            every,
+            region,
+            before: Vec3::ZERO,
+        })
+    }
+}
+
+impl Fix for AddForce {
+    fn id(&self) -> &str {
+        &self.id
+    }
+    fn style(&self) -> &str {
+        "addforce"
+    }
+    fn post_force(&mut self, sim: &mut Simulation) -> Result<()> {
+        if sim.step % self.every != 0 {
+            return Ok(());
+        }
+        let vals = [self.value[0].eval(sim)?, self.value[1].eval(sim)?, self.value[2].eval(sim)?];
+        let mut before = Vec3::ZERO;
+        for i in 0..sim.atoms.len() {
+            if sim.atoms.mask[i] & self.group == 0 {
+                continue;
+            }
+            if let Some(r) = self.region {
+                if !sim.regions[r].contains(sim.atoms.x[i]) {
+                    continue;
+                }
+            }
+            before += sim.atoms.f[i];
+            for (d, v) in vals.iter().enumerate() {
+                sim.atoms.f[i][d] += v.get(i).unwrap_or(0.0);
+            }
+        }
+        self.before = before;
+        Ok(())
+    }
+    fn value(&self, index: &[usize]) -> Option<f64> {
+        match index {
+            [k @ 1..=3] => Some(self.before[k - 1]),
+            _ => None,
+        }
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}

@@ -1,0 +1,104 @@
+//! Fixes: operations applied during a run at fixed points of the timestep, as in LAMMPS.
+//!
+//! A fix implements the hooks it needs. The step order (LAMMPS Verlet) is: initial_integrate,
+//! neighbor check, force clear, pair forces, post_force, final_integrate, end_of_step, output.
+//! At run setup, forces are computed and `setup` is called (by default: post_force).
+//! To add a fix: write a module with a struct implementing `Fix`, and add its style to `create`.
+
+use crate::error::Result;
+use crate::input::words::{unknown, Args, Word};
+use crate::sim::Simulation;
+use std::any::Any;
+
+pub mod addforce;
+pub mod aveforce;
+pub mod freeze;
+pub mod gravity;
+pub mod nve_sphere;
+pub mod setforce;
+pub mod value;
+pub mod viscous;
+
+pub trait Fix: Send + Any {
+    fn id(&self) -> &str;
+    fn style(&self) -> &str;
+    /// Called at the start of each run, before forces are computed.
+    fn init(&mut self, _sim: &mut Simulation) -> Result<()> {
+        Ok(())
+    }
+    /// Called once forces are computed at run setup; post_force fixes apply themselves here.
+    fn setup(&mut self, sim: &mut Simulation) -> Result<()> {
+        self.post_force(sim)
+    }
+    fn initial_integrate(&mut self, _sim: &mut Simulation) -> Result<()> {
+        Ok(())
+    }
+    fn post_force(&mut self, _sim: &mut Simulation) -> Result<()> {
+        Ok(())
+    }
+    fn final_integrate(&mut self, _sim: &mut Simulation) -> Result<()> {
+        Ok(())
+    }
+    fn end_of_step(&mut self, _sim: &mut Simulation) -> Result<()> {
+        Ok(())
+    }
+    /// Global scalar (`f_ID`), vector element (`f_ID[i]`, 1-based) or array element.
+    fn value(&self, _index: &[usize]) -> Option<f64> {
+        None
+    }
+    /// Per-atom values (`f_ID` or `f_ID[i]` in dumps and atom-style variables).
+    fn per_atom(&self, _sim: &Simulation, _col: Option<usize>) -> Option<Vec<f64>> {
+        None
+    }
+    /// Particles were reordered: new index k holds old index order[k]. Per-atom state follows.
+    fn permute(&mut self, _order: &[usize]) {}
+    /// The group bit of a `fix freeze` (pair styles treat those particles as infinitely heavy).
+    fn freeze_bit(&self) -> Option<u32> {
+        None
+    }
+    /// `fix_modify` keywords.
+    fn modify(&mut self, args: &mut Args) -> Result<()> {
+        let w = args.word("fix_modify keyword")?;
+        Err(w.err(format!("fix {} takes no fix_modify keyword '{}'", self.style(), w.text)))
+    }
+    fn as_any(&self) -> &dyn Any;
+}
+
+/// Styles `create` knows.
+pub const STYLES: &[&str] = &[
+    "nve/sphere",
+    "setforce",
+    "freeze",
+    "viscous",
+    "addforce",
+    "aveforce",
+    "gravity",
+    "move",
+    "print",
+    "ave/time",
+    "wall/gran",
+];
+
+/// Common head of every fix command: `fix ID group style ...`.
+pub struct FixHead<'a> {
+    pub id: &'a Word,
+    pub group: &'a Word,
+    pub group_bit: u32,
+    pub style: &'a Word,
+}
+
+/// Build a fix from `fix ID group style args...`.
+pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<Box<dyn Fix>> {
+    let id = head.id.text.clone();
+    let bit = head.group_bit;
+    Ok(match head.style.text.as_str() {
+        "nve/sphere" => Box::new(nve_sphere::NveSphere::parse(id, bit, sim, args)?),
+        "setforce" => Box::new(setforce::SetForce::parse(id, bit, sim, args)?),
+        "freeze" => Box::new(freeze::Freeze::parse(id, bit, args)?),
+        "viscous" => Box::new(viscous::Viscous::parse(id, bit, sim, args)?),
+        "addforce" => Box::new(addforce::AddForce::parse(id, bit, sim, args)?),
+        "aveforce" => Box::new(aveforce::AveForce::parse(id, bit, sim, args)?),
+        "gravity" => Box::new(gravity::Gravity::parse(id, bit, sim, args)?),
+        _ => return Err(unknown(head.style, "fix style", STYLES)),
+    })
+}

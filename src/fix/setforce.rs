@@ -1,0 +1,77 @@
+//! `fix setforce ID group fx fy fz [region R]`: set force components (NULL leaves one alone).
+//! Its vector f_ID[1..3] is the total force on the group before it was set.
+
+use super::value::{parse_xyz, ValueArg};
+use super::Fix;
+use crate::error::Result;
+use crate::input::words::{unknown, Args};
+use crate::math::Vec3;
+use crate::sim::Simulation;
+
+pub struct SetForce {
+    id: String,
+    group: u32,
+    value: [ValueArg; 3],
+    region: Option<usize>,
+    before: Vec3,
+}
+
+impl SetForce {
+    pub fn parse(id: String, group: u32, sim: &Simulation, args: &mut Args) -> Result<Self> {
+        let value = parse_xyz(args, true)?;
+        let mut region = None;
+        while let Some(kw) = args.next_keyword() {
+            match kw.text.as_str() {
+                "region" => region = Some(sim.region_index(args.word("region ID")?)?),
+                _ => return Err(unknown(kw, "fix setforce keyword", &["region"])),
+            }
+        }
+        Ok(SetForce {
+            id,
+            group,
+            value,
+            region,
+            before: Vec3::ZERO,
+        })
+    }
+}
+
+impl Fix for SetForce {
+    fn id(&self) -> &str {
+        &self.id
+    }
+    fn style(&self) -> &str {
+        "setforce"
+    }
+    fn post_force(&mut self, sim: &mut Simulation) -> Result<()> {
+        let vals = [self.value[0].eval(sim)?, self.value[1].eval(sim)?, self.value[2].eval(sim)?];
+        let mut before = Vec3::ZERO;
+        for i in 0..sim.atoms.len() {
+            if sim.atoms.mask[i] & self.group == 0 {
+                continue;
+            }
+            if let Some(r) = self.region {
+                if !sim.regions[r].contains(sim.atoms.x[i]) {
+                    continue;
+                }
+            }
+            before += sim.atoms.f[i];
+            for (d, v) in vals.iter().enumerate() {
+                if let Some(v) = v.get(i) {
+                    sim.atoms.f[i][d] = v;
+                }
+            }
+        }
+        self.before = before;
+        Ok(())
+    }
+    fn value(&self, index: &[usize]) -> Option<f64> {
+        match index {
+            [k @ 1..=3] => Some(self.before[k - 1]),
+            _ => None,
+        }
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}

@@ -1,0 +1,381 @@
+//! Verlet neighbor lists for granular pairs: cell binning, a half list in CSR form with periodic
+//! image shifts, a skin, a displacement-triggered rebuild, and per-pair contact history that
+//! survives rebuilds.
+//!
+//! Each pair (i, j) is stored once (Newton's third law), under the lower local index `i`. The
+//! history of a pair is keyed by the particles' tags, so it survives re-sorting and deletion; when
+//! a pair's orientation flips (the tags swap sides), its history is negated, as LAMMPS's
+//! `fix neigh/history` does for the partner's copy.
+//!
+//! Forces are made deterministic and independent of the thread count by computing each pair's
+//! result into its own slot and then summing per particle in a fixed order (`partners`).
+
+use crate::atoms::Atoms;
+use crate::domain::Domain;
+use crate::error::{Error, Result};
+use crate::math::Vec3;
+use rayon::prelude::*;
+
+#[derive(Clone, Debug)]
+pub struct NeighborSettings {
+    pub skin: f64,
+    pub every: i64,
+    pub delay: i64,
+    pub check: bool,
+    /// True once `neighbor` set the skin explicitly (otherwise the unit default applies).
+    pub skin_set: bool,
+}
+
+impl Default for NeighborSettings {
+    fn default() -> Self {
+        NeighborSettings {
+            skin: 0.3,
+            every: 1,
+            delay: 0,
+            check: true,
+            skin_set: false,
+        }
+    }
+}
+
+/// Interaction range of a pair of particles, supplied by the pair style.
+pub trait PairRange: Sync {
+    /// Centre distance beyond which types `ti`, `tj` with radii `ri`, `rj` cannot interact.
+    fn range(&self, ti: usize, tj: usize, ri: f64, rj: f64) -> f64;
+    /// An upper bound of `range` over all particles present (for binning).
+    fn max_range(&self, max_radius: f64) -> f64;
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct NeighList {
+    /// CSR offsets: pairs of particle i are `offsets[i]..offsets[i+1]`.
+    pub offsets: Vec<usize>,
+    /// Partner local index of each pair.
+    pub partner: Vec<u32>,
+    /// Index into `shifts` of the periodic image of the partner.
+    pub image: Vec<u8>,
+    /// First member (local index) of each pair.
+    pub first: Vec<u32>,
+    /// The 27 image shift vectors: x_j + shifts[image] is the partner's image nearest i.
+    pub shifts: [Vec3; 27],
+    /// Contact history, `nhist` doubles per pair.
+    pub history: Vec<f64>,
+    pub nhist: usize,
+    /// For each particle, the pairs it takes part in as the second member (`second_offsets` CSR).
+    pub second_offsets: Vec<usize>,
+    pub second_pairs: Vec<u32>,
+    /// Positions at the last build, for the displacement trigger.
+    x_at_build: Vec<Vec3>,
+    natoms_at_build: usize,
+    pub builds: u64,
+    pub last_build_step: i64,
+    pub valid: bool,
+}
+
+/// The image code of offsets (a, b, c) in -1..=1.
+#[inline]
+fn image_code(a: i32, b: i32, c: i32) -> u8 {
+    ((a + 1) * 9 + (b + 1) * 3 + (c + 1)) as u8
+}
+
+impl NeighList {
+    pub fn npairs(&self) -> usize {
+        self.partner.len()
+    }
+
+    /// True if some particle moved more than half the skin since the last build.
+    pub fn needs_rebuild(&self, atoms: &Atoms, skin: f64) -> bool {
+        if !self.valid || atoms.len() != self.natoms_at_build {
+            return true;
+        }
+        let trigger = 0.25 * skin * skin;
+        atoms
+            .x
+            .par_iter()
+            .zip(self.x_at_build.par_iter())
+            .any(|(&x, &x0)| (x - x0).norm2() > trigger)
+    }
+
+    /// Rebuild the list for the current positions, carrying over contact histories.
+    pub fn build(
+        &mut self,
+        atoms: &Atoms,
+        domain: &Domain,
+        range: &dyn PairRange,
+        skin: f64,
+        nhist: usize,
+    ) -> Result<()> {
+        let n = atoms.len();
+        let saved = self.save_history(atoms);
+        self.nhist = nhist;
+        let l = domain.length();
+        for a in -1..=1 {
+            for b in -1..=1 {
+                for c in -1..=1 {
+                    self.shifts[image_code(a, b, c) as usize] =
+                        Vec3::new(a as f64 * l.x, b as f64 * l.y, c as f64 * l.z);
+                }
+            }
+        }
+        let max_radius = atoms.radius.iter().cloned().fold(0.0, f64::max);
+        let cut = range.max_range(max_radius) + skin;
+        if !(cut > 0.0) || !cut.is_finite() {
+            return Err(Error::new(format!(
+                "neighbor cutoff {cut} is not positive: particles need a diameter and the pair style a range"
+            )));
+        }
+        for d in 0..domain.dimension {
+            if domain.periodic(d) && l[d] < 2.0 * cut {
+                return Err(Error::new(format!(
+                    "periodic box length {} in dimension {} is less than twice the neighbor cutoff {cut}",
+                    l[d],
+                    ["x", "y", "z"][d]
+                )));
+            }
+        }
+        let bins = Bins::new(atoms, domain, cut);
+        let per_atom: Vec<Vec<(u32, u8)>> = (0..n)
+            .into_par_iter()
+            .map(|i| bins.neighbors_of(i, atoms, range, skin, &self.shifts))
+            .collect();
+        self.offsets.clear();
+        self.offsets.reserve(n + 1);
+        self.partner.clear();
+        self.image.clear();
+        self.first.clear();
+        self.offsets.push(0);
+        for (i, list) in per_atom.iter().enumerate() {
+            for &(j, img) in list {
+                self.first.push(i as u32);
+                self.partner.push(j);
+                self.image.push(img);
+            }
+            self.offsets.push(self.partner.len());
+        }
+        self.build_second_index(n);
+        self.restore_history(atoms, saved);
+        self.x_at_build.clear();
+        self.x_at_build.extend_from_slice(&atoms.x);
+        self.natoms_at_build = n;
+        self.builds += 1;
+        self.valid = true;
+        Ok(())
+    }
+
+    fn build_second_index(&mut self, n: usize) {
+        let mut count = vec![0usize; n + 1];
+        for &j in &self.partner {
+            count[j as usize + 1] += 1;
+        }
+        for k in 0..n {
+            count[k + 1] += count[k];
+        }
+        self.second_offsets = count.clone();
+        self.second_pairs = vec![0; self.partner.len()];
+        // Pairs are visited in increasing index, so each particle's list is in a fixed order.
+        for p in 0..self.partner.len() {
+            let j = self.partner[p] as usize;
+            self.second_pairs[count[j]] = p as u32;
+            count[j] += 1;
+        }
+    }
+
+    /// Histories of the current pairs that hold anything, keyed by (lower tag, higher tag).
+    fn save_history(&self, atoms: &Atoms) -> Vec<(i64, i64, usize)> {
+        if self.nhist == 0 || !self.valid || atoms.len() != self.natoms_at_build {
+            return Vec::new();
+        }
+        let mut saved = Vec::new();
+        for i in 0..self.offsets.len().saturating_sub(1) {
+            for p in self.offsets[i]..self.offsets[i + 1] {
+                let h = &self.history[p * self.nhist..(p + 1) * self.nhist];
+                if h.iter().any(|&v| v != 0.0) {
+                    let ti = atoms.tag[i];
+                    let tj = atoms.tag[self.partner[p] as usize];
+                    saved.push((ti, tj, p));
+                }
+            }
+        }
+        saved
+    }
+
+    fn restore_history(&mut self, atoms: &Atoms, saved: Vec<(i64, i64, usize)>) {
+        let nh = self.nhist;
+        let old = std::mem::take(&mut self.history);
+        self.history = vec![0.0; self.partner.len() * nh];
+        if saved.is_empty() {
+            return;
+        }
+        // Key each saved history by the ordered tag pair; `flip` marks a stored (higher, lower).
+        let mut keyed: Vec<((i64, i64), bool, usize)> = saved
+            .into_iter()
+            .map(|(a, b, p)| if a < b { ((a, b), false, p) } else { ((b, a), true, p) })
+            .collect();
+        keyed.sort_unstable_by_key(|k| k.0);
+        for i in 0..self.offsets.len() - 1 {
+            for p in self.offsets[i]..self.offsets[i + 1] {
+                let ti = atoms.tag[i];
+                let tj = atoms.tag[self.partner[p] as usize];
+                let (key, flip) = if ti < tj { ((ti, tj), false) } else { ((tj, ti), true) };
+                if let Ok(k) = keyed.binary_search_by_key(&key, |e| e.0) {
+                    let (_, old_flip, q) = keyed[k];
+                    let sign = if old_flip == flip { 1.0 } else { -1.0 };
+                    for m in 0..nh {
+                        self.history[p * nh + m] = sign * old[q * nh + m];
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Particles sorted into cubic-ish cells at least one cutoff wide.
+struct Bins {
+    n: [i32; 3],
+    periodic: [bool; 3],
+    /// CSR: particles of bin b are `order[start[b]..start[b+1]]`.
+    start: Vec<usize>,
+    order: Vec<u32>,
+    bin_of: Vec<[i32; 3]>,
+}
+
+impl Bins {
+    fn new(atoms: &Atoms, domain: &Domain, cut: f64) -> Bins {
+        let mut lo = domain.lo;
+        let mut hi = domain.hi;
+        let mut periodic = [false; 3];
+        for d in 0..3 {
+            periodic[d] = domain.periodic(d);
+            if !periodic[d] {
+                // Non-periodic dimensions bin the particles' actual extent (shrink-wrap, lost atoms).
+                for x in &atoms.x {
+                    lo[d] = lo[d].min(x[d]);
+                    hi[d] = hi[d].max(x[d]);
+                }
+            }
+        }
+        let mut n = [1i32; 3];
+        let mut inv = Vec3::ZERO;
+        for d in 0..3 {
+            let len = (hi[d] - lo[d]).max(cut);
+            let nb = ((len / cut).floor() as i64).clamp(1, 1 << 20) as i32;
+            n[d] = nb;
+            inv[d] = nb as f64 / len;
+        }
+        // Keep the bin count within memory for sparse systems.
+        while (n[0] as i64) * (n[1] as i64) * (n[2] as i64) > 8 * atoms.len() as i64 + 64 {
+            for d in 0..3 {
+                if n[d] > 1 {
+                    n[d] = (n[d] + 1) / 2;
+                    let len = (hi[d] - lo[d]).max(cut);
+                    inv[d] = n[d] as f64 / len;
+                }
+            }
+        }
+        let nb = (n[0] * n[1] * n[2]) as usize;
+        let bin_of: Vec<[i32; 3]> = atoms
+            .x
+            .iter()
+            .map(|x| {
+                let mut b = [0i32; 3];
+                for d in 0..3 {
+                    let k = ((x[d] - lo[d]) * inv[d]).floor() as i64;
+                    b[d] = k.clamp(0, n[d] as i64 - 1) as i32;
+                }
+                b
+            })
+            .collect();
+        let flat = |b: [i32; 3]| ((b[2] * n[1] + b[1]) * n[0] + b[0]) as usize;
+        let mut start = vec![0usize; nb + 1];
+        for b in &bin_of {
+            start[flat(*b) + 1] += 1;
+        }
+        for k in 0..nb {
+            start[k + 1] += start[k];
+        }
+        let mut fill = start.clone();
+        let mut order = vec![0u32; atoms.len()];
+        for (i, b) in bin_of.iter().enumerate() {
+            let f = flat(*b);
+            order[fill[f]] = i as u32;
+            fill[f] += 1;
+        }
+        Bins {
+            n,
+            periodic,
+            start,
+            order,
+            bin_of,
+        }
+    }
+
+    /// Partners j > i of particle i within range + skin, in increasing j, with their image codes.
+    fn neighbors_of(
+        &self,
+        i: usize,
+        atoms: &Atoms,
+        range: &dyn PairRange,
+        skin: f64,
+        shifts: &[Vec3; 27],
+    ) -> Vec<(u32, u8)> {
+        let bi = self.bin_of[i];
+        let xi = atoms.x[i];
+        let (ri, ti) = (atoms.radius[i], atoms.type_[i]);
+        let mut out = Vec::new();
+        let mut seen_bins: [(usize, u8); 27] = [(usize::MAX, 0); 27];
+        let mut nseen = 0;
+        for dz in -1..=1 {
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let off = [dx, dy, dz];
+                    let mut b = [0i32; 3];
+                    let mut img = [0i32; 3];
+                    let mut skip = false;
+                    for d in 0..3 {
+                        let mut k = bi[d] + off[d];
+                        if k < 0 || k >= self.n[d] {
+                            if !self.periodic[d] {
+                                skip = true;
+                                break;
+                            }
+                            if k < 0 {
+                                k += self.n[d];
+                                img[d] = -1;
+                            } else {
+                                k -= self.n[d];
+                                img[d] = 1;
+                            }
+                        }
+                        b[d] = k;
+                    }
+                    if skip {
+                        continue;
+                    }
+                    let flat = ((b[2] * self.n[1] + b[1]) * self.n[0] + b[0]) as usize;
+                    let code = image_code(img[0], img[1], img[2]);
+                    // With fewer than 3 bins a dimension, one bin can be reached twice with
+                    // the same image; visit each (bin, image) once.
+                    if seen_bins[..nseen].contains(&(flat, code)) {
+                        continue;
+                    }
+                    seen_bins[nseen] = (flat, code);
+                    nseen += 1;
+                    let shift = shifts[code as usize];
+                    for &j in &self.order[self.start[flat]..self.start[flat + 1]] {
+                        let j = j as usize;
+                        if j <= i {
+                            continue;
+                        }
+                        let xj = atoms.x[j] + shift;
+                        let r = range.range(ti, atoms.type_[j], ri, atoms.radius[j]) + skin;
+                        if (xi - xj).norm2() < r * r {
+                            out.push((j as u32, code));
+                        }
+                    }
+                }
+            }
+        }
+        out.sort_unstable();
+        out
+    }
+}

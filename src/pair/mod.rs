@@ -1,0 +1,510 @@
+//! Pair styles: granular contact laws between particle pairs, and `hybrid` / `hybrid/overlay`
+//! that assign sub-styles to type pairs.
+//!
+//! The force loop runs over the half neighbor list, one independent slot per pair, then sums per
+//! particle in a fixed order: results do not depend on the number of threads.
+//! To add a pair style: add a variant to `SubStyle`, its parser in `Pair::from_style`/`coeff`,
+//! and its per-pair evaluation in `SubStyle::eval`.
+
+use crate::atoms::Atoms;
+use crate::contact::{Contact, ContactForce, ContactModel};
+use crate::domain::Domain;
+use crate::error::{Error, Result};
+use crate::input::words::{unknown, Args, Command, Word};
+use crate::math::Vec3;
+use crate::neighbor::{NeighList, PairRange};
+use rayon::prelude::*;
+
+pub const STYLES: &[&str] = &[
+    "granular",
+    "gran/hooke",
+    "gran/hooke/history",
+    "gran/hertz/history",
+    "hybrid",
+    "hybrid/overlay",
+    "zero",
+];
+
+/// One pair style with its per-type-pair coefficients.
+#[derive(Clone, Debug)]
+pub enum SubStyle {
+    /// `pair_style granular`: a ContactModel per type pair from pair_coeff.
+    Granular { models: TypeTable<ContactModel> },
+    /// `gran/hooke`, `gran/hooke/history`, `gran/hertz/history`: one law for all types.
+    Gran { name: String, model: ContactModel },
+    /// `zero cutoff`: a neighbor range and no force.
+    Zero { cutoff: f64 },
+}
+
+/// A symmetric table over type pairs, 1-based.
+#[derive(Clone, Debug, Default)]
+pub struct TypeTable<T> {
+    pub n: usize,
+    cells: Vec<Option<T>>,
+    /// Whether a cell was set explicitly (not by mixing).
+    explicit: Vec<bool>,
+}
+
+impl<T: Clone> TypeTable<T> {
+    pub fn new(n: usize) -> Self {
+        TypeTable {
+            n,
+            cells: vec![None; (n + 1) * (n + 1)],
+            explicit: vec![false; (n + 1) * (n + 1)],
+        }
+    }
+    #[inline]
+    pub fn get(&self, i: usize, j: usize) -> Option<&T> {
+        self.cells[i * (self.n + 1) + j].as_ref()
+    }
+    pub fn set(&mut self, i: usize, j: usize, v: T) {
+        self.cells[i * (self.n + 1) + j] = Some(v.clone());
+        self.cells[j * (self.n + 1) + i] = Some(v);
+        self.explicit[i * (self.n + 1) + j] = true;
+        self.explicit[j * (self.n + 1) + i] = true;
+    }
+    pub fn is_explicit(&self, i: usize, j: usize) -> bool {
+        self.explicit[i * (self.n + 1) + j]
+    }
+    fn set_mixed(&mut self, i: usize, j: usize, v: T) {
+        self.cells[i * (self.n + 1) + j] = Some(v.clone());
+        self.cells[j * (self.n + 1) + i] = Some(v);
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Pair {
+    pub style: String,
+    pub subs: Vec<SubStyle>,
+    /// For hybrid styles: which sub-styles act on each type pair (indices into `subs`).
+    assign: Vec<Vec<usize>>,
+    /// History slot offset of each sub-style within a pair's history.
+    hist_offset: Vec<usize>,
+    nhist: usize,
+    ntypes: usize,
+    hybrid: bool,
+}
+
+/// Parse `i`, `j` type ranges as LAMMPS `utils::bounds` does: `*`, `n`, `n*`, `*n`, `m*n`.
+pub fn type_bounds(w: &Word, ntypes: usize) -> Result<(usize, usize)> {
+    let t = w.text.as_str();
+    let parse = |s: &str| -> Result<usize> {
+        s.parse::<usize>()
+            .map_err(|_| w.err(format!("expected an atom type or range, found '{t}'")))
+    };
+    let (lo, hi) = if t == "*" {
+        (1, ntypes)
+    } else if let Some(rest) = t.strip_prefix('*') {
+        (1, parse(rest)?)
+    } else if let Some(rest) = t.strip_suffix('*') {
+        (parse(rest)?, ntypes)
+    } else if let Some((a, b)) = t.split_once('*') {
+        (parse(a)?, parse(b)?)
+    } else {
+        let v = parse(t)?;
+        (v, v)
+    };
+    if lo < 1 || hi > ntypes || lo > hi {
+        return Err(w.err(format!(
+            "atom type range '{t}' is outside 1..{ntypes}"
+        )));
+    }
+    Ok((lo, hi))
+}
+
+impl Pair {
+    /// `pair_style STYLE args...`.
+    pub fn from_style(cmd: &Command, ntypes: usize) -> Result<Pair> {
+        let mut args = cmd.args();
+        let w = args.word("pair style")?;
+        let mut pair = Pair {
+            style: w.text.clone(),
+            subs: Vec::new(),
+            assign: Vec::new(),
+            hist_offset: Vec::new(),
+            nhist: 0,
+            ntypes,
+            hybrid: false,
+        };
+        match w.text.as_str() {
+            "hybrid" | "hybrid/overlay" => {
+                pair.hybrid = true;
+                while let Some(sw) = args.next_keyword() {
+                    let sub = Self::parse_sub(sw, &mut args, ntypes)?;
+                    pair.subs.push(sub);
+                }
+                if pair.subs.is_empty() {
+                    return Err(args.missing("sub-style"));
+                }
+            }
+            _ => {
+                let sub = Self::parse_sub(w, &mut args, ntypes)?;
+                pair.subs.push(sub);
+            }
+        }
+        args.done()?;
+        pair.assign = vec![Vec::new(); (ntypes + 1) * (ntypes + 1)];
+        if !pair.hybrid {
+            for v in pair.assign.iter_mut() {
+                v.push(0);
+            }
+        }
+        Ok(pair)
+    }
+
+    fn parse_sub(w: &Word, args: &mut Args, ntypes: usize) -> Result<SubStyle> {
+        Ok(match w.text.as_str() {
+            "granular" => {
+                // Optional global cutoff is not supported by the 2021 syntax; nothing to read.
+                SubStyle::Granular {
+                    models: TypeTable::new(ntypes),
+                }
+            }
+            "gran/hooke" | "gran/hooke/history" | "gran/hertz/history" => SubStyle::Gran {
+                name: w.text.clone(),
+                model: ContactModel::parse_gran(&w.text, args)?,
+            },
+            "zero" => {
+                let cutoff = args.positive("cutoff")?;
+                // `nocoeff` lets pair_coeff lines carry extra words.
+                if args.peek().map(|p| p.text == "nocoeff").unwrap_or(false) {
+                    args.next_word();
+                }
+                SubStyle::Zero { cutoff }
+            }
+            "hybrid" | "hybrid/overlay" => {
+                return Err(w.err("hybrid styles cannot be nested"))
+            }
+            _ => return Err(unknown(w, "pair style", STYLES)),
+        })
+    }
+
+    /// `pair_coeff I J args...`.
+    pub fn coeff(&mut self, cmd: &Command) -> Result<()> {
+        let mut args = cmd.args();
+        let wi = args.word("I")?;
+        let wj = args.word("J")?;
+        let (ilo, ihi) = type_bounds(wi, self.ntypes)?;
+        let (jlo, jhi) = type_bounds(wj, self.ntypes)?;
+        let sub_index = if self.hybrid {
+            let sw = args.word("sub-style")?;
+            let matches: Vec<usize> = self
+                .subs
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| s.name() == sw.text)
+                .map(|(k, _)| k)
+                .collect();
+            match matches.as_slice() {
+                [k] => Some(*k),
+                [] if sw.text == "none" => None,
+                [] => {
+                    let names: Vec<&str> = self.subs.iter().map(|s| s.name()).collect();
+                    return Err(unknown(sw, "sub-style of this hybrid pair style", &names));
+                }
+                _ => {
+                    return Err(sw.err(
+                        "sub-style used more than once: give its instance number (not supported yet)",
+                    ))
+                }
+            }
+        } else {
+            Some(0)
+        };
+        if let Some(k) = sub_index {
+            match &mut self.subs[k] {
+                SubStyle::Granular { models } => {
+                    let model = ContactModel::parse_granular(&mut args)?;
+                    args.done()?;
+                    let mut any = false;
+                    for i in ilo..=ihi {
+                        for j in jlo.max(i)..=jhi {
+                            models.set(i, j, model.clone());
+                            any = true;
+                        }
+                    }
+                    if !any {
+                        return Err(wi.err("pair_coeff type ranges select no type pair with I <= J"));
+                    }
+                }
+                SubStyle::Gran { .. } => {
+                    args.done()?;
+                }
+                SubStyle::Zero { .. } => {
+                    // pair_coeff I J [cutoff]
+                    if !args.is_empty() {
+                        args.f64("cutoff")?;
+                    }
+                    args.done()?;
+                }
+            }
+        } else {
+            args.done()?;
+        }
+        let n = self.ntypes + 1;
+        for i in ilo..=ihi {
+            for j in jlo..=jhi {
+                if self.hybrid {
+                    let cell = &mut self.assign[i * n + j];
+                    match sub_index {
+                        None => cell.clear(),
+                        Some(k) => {
+                            if self.style == "hybrid" {
+                                cell.clear();
+                            }
+                            if !cell.contains(&k) {
+                                cell.push(k);
+                            }
+                        }
+                    }
+                    let v = cell.clone();
+                    self.assign[j * n + i] = v;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Fill unlike type pairs by mixing and check every pair is covered (LAMMPS init_one).
+    pub fn init(&mut self, ntypes: usize) -> Result<()> {
+        if ntypes != self.ntypes {
+            return Err(Error::new("the number of atom types changed after pair_style"));
+        }
+        let mut offset = 0;
+        self.hist_offset.clear();
+        for sub in self.subs.iter_mut() {
+            self.hist_offset.push(offset);
+            if let SubStyle::Granular { models } = sub {
+                for i in 1..=ntypes {
+                    for j in i + 1..=ntypes {
+                        if models.is_explicit(i, j) {
+                            continue;
+                        }
+                        match (models.get(i, i), models.get(j, j)) {
+                            (Some(a), Some(b)) => {
+                                let m = ContactModel::mix(a, b)?;
+                                models.set_mixed(i, j, m);
+                            }
+                            _ => {
+                                if !self.hybrid {
+                                    return Err(Error::new(format!(
+                                        "pair granular: no coefficients for types {i} {j} and they cannot be mixed (set {i} {i} and {j} {j}, or {i} {j})"
+                                    )));
+                                }
+                            }
+                        }
+                    }
+                }
+                if !self.hybrid {
+                    for i in 1..=ntypes {
+                        if models.get(i, i).is_none() {
+                            return Err(Error::new(format!(
+                                "pair granular: all pair coeffs are not set (type {i} {i} missing)"
+                            )));
+                        }
+                    }
+                }
+            }
+            offset += sub.history_size();
+        }
+        self.nhist = offset;
+        Ok(())
+    }
+
+    pub fn history_size(&self) -> usize {
+        self.nhist
+    }
+
+    #[inline]
+    fn subs_for(&self, ti: usize, tj: usize) -> &[usize] {
+        &self.assign[ti * (self.ntypes + 1) + tj]
+    }
+
+    /// Forces and torques on all particles; returns the pair virial (xx yy zz xy xz yz).
+    pub fn compute(
+        &self,
+        atoms: &mut Atoms,
+        domain: &Domain,
+        list: &mut NeighList,
+        dt: f64,
+        freeze: u32,
+    ) -> [f64; 6] {
+        let _ = domain;
+        let npairs = list.npairs();
+        let nh = list.nhist;
+        let mut out = vec![ContactForce::default(); npairs];
+        let hist_stride = nh.max(1);
+        if list.history.len() < npairs * hist_stride {
+            list.history.resize(npairs * hist_stride, 0.0);
+        }
+        let a: &Atoms = atoms;
+        let first = &list.first;
+        let partner = &list.partner;
+        let image = &list.image;
+        let shifts = list.shifts;
+        let hist = &mut list.history[..npairs * hist_stride];
+        out.par_iter_mut()
+            .zip(hist.par_chunks_mut(hist_stride))
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(p, (o, h))| {
+                let i = first[p] as usize;
+                let j = partner[p] as usize;
+                let xj = a.x[j] + shifts[image[p] as usize];
+                let (mi, mj) = (a.rmass[i], a.rmass[j]);
+                let mut meff = mi * mj / (mi + mj);
+                if a.mask[i] & freeze != 0 {
+                    meff = mj;
+                }
+                if a.mask[j] & freeze != 0 {
+                    meff = mi;
+                }
+                let c = Contact {
+                    dx: a.x[i] - xj,
+                    ri: a.radius[i],
+                    rj: a.radius[j],
+                    meff,
+                    vi: a.v[i],
+                    vj: a.v[j],
+                    omegai: a.omega[i],
+                    omegaj: a.omega[j],
+                    dt,
+                };
+                *o = self.eval(a.type_[i], a.type_[j], &c, &mut h[..nh]);
+            });
+        // Sum per particle in list order: deterministic whatever the thread count.
+        let offsets = &list.offsets;
+        let second_offsets = &list.second_offsets;
+        let second_pairs = &list.second_pairs;
+        let out_ref = &out;
+        let n = atoms.len();
+        let (f, t): (Vec<Vec3>, Vec<Vec3>) = (0..n)
+            .into_par_iter()
+            .with_min_len(512)
+            .map(|i| {
+                let mut f = Vec3::ZERO;
+                let mut t = Vec3::ZERO;
+                for o in &out_ref[offsets[i]..offsets[i + 1]] {
+                    f += o.f;
+                    t += o.torque_i;
+                }
+                for &p in &second_pairs[second_offsets[i]..second_offsets[i + 1]] {
+                    let o = &out_ref[p as usize];
+                    f -= o.f;
+                    t += o.torque_j;
+                }
+                (f, t)
+            })
+            .unzip();
+        for i in 0..n {
+            atoms.f[i] += f[i];
+            atoms.torque[i] += t[i];
+        }
+        // Virial: sum over pairs of dx_ij * F_ij, in pair order.
+        let mut w = [0.0; 6];
+        for p in 0..npairs {
+            let o = &out[p];
+            if !o.touching {
+                continue;
+            }
+            let i = list.first[p] as usize;
+            let j = list.partner[p] as usize;
+            let d = atoms.x[i] - (atoms.x[j] + list.shifts[list.image[p] as usize]);
+            w[0] += d.x * o.f.x;
+            w[1] += d.y * o.f.y;
+            w[2] += d.z * o.f.z;
+            w[3] += d.x * o.f.y;
+            w[4] += d.x * o.f.z;
+            w[5] += d.y * o.f.z;
+        }
+        w
+    }
+
+    /// One pair's force from every sub-style assigned to its types.
+    #[inline]
+    fn eval(&self, ti: usize, tj: usize, c: &Contact, h: &mut [f64]) -> ContactForce {
+        if !self.hybrid {
+            return self.subs[0].eval(ti, tj, c, h);
+        }
+        let mut total = ContactForce::default();
+        for &k in self.subs_for(ti, tj) {
+            let sub = &self.subs[k];
+            let off = self.hist_offset[k];
+            let r = sub.eval(ti, tj, c, &mut h[off..off + sub.history_size()]);
+            total.f += r.f;
+            total.torque_i += r.torque_i;
+            total.torque_j += r.torque_j;
+            total.touching |= r.touching;
+        }
+        total
+    }
+}
+
+impl SubStyle {
+    pub fn name(&self) -> &str {
+        match self {
+            SubStyle::Granular { .. } => "granular",
+            SubStyle::Gran { name, .. } => name,
+            SubStyle::Zero { .. } => "zero",
+        }
+    }
+    fn history_size(&self) -> usize {
+        match self {
+            SubStyle::Granular { models } => {
+                let mut n = 0;
+                for i in 1..=models.n {
+                    for j in i..=models.n {
+                        if let Some(m) = models.get(i, j) {
+                            n = n.max(m.history_size());
+                        }
+                    }
+                }
+                n
+            }
+            SubStyle::Gran { model, .. } => model.history_size(),
+            SubStyle::Zero { .. } => 0,
+        }
+    }
+    #[inline]
+    fn eval(&self, ti: usize, tj: usize, c: &Contact, h: &mut [f64]) -> ContactForce {
+        match self {
+            SubStyle::Granular { models } => match models.get(ti, tj) {
+                Some(m) => m.compute(c, h),
+                None => ContactForce::default(),
+            },
+            SubStyle::Gran { model, .. } => model.compute(c, h),
+            SubStyle::Zero { .. } => ContactForce::default(),
+        }
+    }
+    fn range(&self, ti: usize, tj: usize, ri: f64, rj: f64) -> f64 {
+        match self {
+            SubStyle::Granular { models } => models
+                .get(ti, tj)
+                .map(|m| m.interaction_distance(ri, rj))
+                .unwrap_or(0.0),
+            SubStyle::Gran { model, .. } => model.interaction_distance(ri, rj),
+            SubStyle::Zero { cutoff } => *cutoff,
+        }
+    }
+}
+
+impl PairRange for Pair {
+    fn range(&self, ti: usize, tj: usize, ri: f64, rj: f64) -> f64 {
+        if !self.hybrid {
+            return self.subs[0].range(ti, tj, ri, rj);
+        }
+        self.subs_for(ti, tj)
+            .iter()
+            .map(|&k| self.subs[k].range(ti, tj, ri, rj))
+            .fold(0.0, f64::max)
+    }
+    fn max_range(&self, max_radius: f64) -> f64 {
+        let mut m: f64 = 0.0;
+        for ti in 1..=self.ntypes {
+            for tj in ti..=self.ntypes {
+                m = m.max(self.range(ti, tj, max_radius, max_radius));
+            }
+        }
+        m
+    }
+}

@@ -1,0 +1,375 @@
+//! The Simulation: all state a deck builds (box, particles, styles, fixes, outputs) and the run
+//! loop that advances it, in LAMMPS's Verlet step order.
+
+use crate::atoms::Atoms;
+use crate::compute::Compute;
+use crate::domain::Domain;
+use crate::error::{Error, Result};
+use crate::fix::Fix;
+use crate::group::Groups;
+use crate::input::variable::Variables;
+use crate::input::words::Word;
+use crate::math::Vec3;
+use crate::neighbor::{NeighList, NeighborSettings};
+use crate::screen::Screen;
+use crate::pair::Pair;
+use crate::thermo::Thermo;
+use crate::units::Units;
+use std::time::Instant;
+
+pub struct Simulation {
+    pub units: Units,
+    pub units_set: bool,
+    pub domain: Domain,
+    pub atoms: Atoms,
+    pub atom_style: Option<String>,
+    pub groups: Groups,
+    pub regions: Vec<crate::region::Region>,
+    pub lattice: Option<crate::lattice::Lattice>,
+    pub pair: Option<Pair>,
+    pub neighbor: NeighborSettings,
+    pub list: NeighList,
+    /// Fixes in definition order; a slot is `None` only while its own hook runs.
+    pub fixes: Vec<Option<Box<dyn Fix>>>,
+    pub computes: Vec<Box<dyn Compute>>,
+    pub vars: Variables,
+    pub thermo: Thermo,
+    pub dumps: Vec<crate::output::Dump>,
+    pub dt: f64,
+    pub dt_set: bool,
+    pub step: i64,
+    /// Simulated time at `time_step` (LAMMPS atime/atimestep: time survives dt changes).
+    pub time_at: f64,
+    pub time_step: i64,
+    /// First and last step of the current run (for thermo `cpuremain`, fixes with start/stop).
+    pub run_first: i64,
+    pub run_last: i64,
+    pub run_start: Instant,
+    pub start: Instant,
+    pub screen: Screen,
+    /// Pair virial sum_i r_i . F_i split into xx yy zz xy xz yz.
+    pub virial: [f64; 6],
+    /// Set by `-check`: parse and validate every command, but do not run.
+    pub check_only: bool,
+    /// Whether particles may be lost through fixed boundaries (`thermo_modify lost`).
+    pub lost_ok: bool,
+    /// Echo commands to (screen, log).
+    pub echo: (bool, bool),
+}
+
+impl Simulation {
+    pub fn new(screen: Screen) -> Simulation {
+        let units = Units::default();
+        Simulation {
+            units,
+            units_set: false,
+            domain: Domain::default(),
+            atoms: Atoms::default(),
+            atom_style: None,
+            groups: Groups::default(),
+            regions: Vec::new(),
+            lattice: None,
+            pair: None,
+            neighbor: NeighborSettings {
+                skin: units.default_skin,
+                ..Default::default()
+            },
+            list: NeighList::default(),
+            fixes: Vec::new(),
+            computes: Vec::new(),
+            vars: Variables::default(),
+            thermo: Thermo::default(),
+            dumps: Vec::new(),
+            dt: units.default_dt,
+            dt_set: false,
+            step: 0,
+            time_at: 0.0,
+            time_step: 0,
+            run_first: 0,
+            run_last: 0,
+            run_start: Instant::now(),
+            start: Instant::now(),
+            screen,
+            virial: [0.0; 6],
+            check_only: false,
+            lost_ok: false,
+            echo: (false, true),
+        }
+    }
+
+    /// Simulated time now.
+    pub fn time(&self) -> f64 {
+        self.time_at + (self.step - self.time_step) as f64 * self.dt
+    }
+
+    pub fn group_bit(&self, w: &Word) -> Result<u32> {
+        self.groups.bit(&w.text).ok_or_else(|| {
+            w.err(format!(
+                "unknown group '{}' (known: {})",
+                w.text,
+                self.groups.names().collect::<Vec<_>>().join(", ")
+            ))
+        })
+    }
+
+    pub fn require_box(&self, w: &Word) -> Result<()> {
+        if !self.domain.defined {
+            return Err(w.err(format!("'{}' needs a simulation box: use create_box or read_data first", w.text)));
+        }
+        Ok(())
+    }
+
+    pub fn fix_index(&self, id: &str) -> Option<usize> {
+        self.fixes
+            .iter()
+            .position(|f| f.as_ref().map(|f| f.id() == id).unwrap_or(false))
+    }
+    pub fn fix(&self, id: &str) -> Option<&dyn Fix> {
+        self.fixes
+            .iter()
+            .flatten()
+            .find(|f| f.id() == id)
+            .map(|f| f.as_ref())
+    }
+    pub fn compute(&self, id: &str) -> Option<&dyn Compute> {
+        self.computes
+            .iter()
+            .find(|c| c.id() == id)
+            .map(|c| c.as_ref())
+    }
+
+    /// Bits of groups frozen by `fix freeze` (pair styles give them infinite mass).
+    pub fn freeze_bits(&self) -> u32 {
+        self.fixes
+            .iter()
+            .flatten()
+            .filter_map(|f| f.freeze_bit())
+            .fold(0, |a, b| a | b)
+    }
+
+    /// Run one hook of every fix, in definition order.
+    fn each_fix(&mut self, hook: fn(&mut dyn Fix, &mut Simulation) -> Result<()>) -> Result<()> {
+        for k in 0..self.fixes.len() {
+            let Some(mut fix) = self.fixes[k].take() else {
+                continue;
+            };
+            let r = hook(fix.as_mut(), self);
+            self.fixes[k] = Some(fix);
+            r?;
+        }
+        Ok(())
+    }
+
+    /// Reorder particles (sort or delete); every per-atom store follows.
+    pub fn permute_atoms(&mut self, order: &[usize]) {
+        self.atoms.permute(order);
+        for f in self.fixes.iter_mut().flatten() {
+            f.permute(order);
+        }
+        self.list.valid = false;
+    }
+
+    /// Wrap particles into periodic boxes and check fixed boundaries.
+    fn remap_and_check(&mut self) -> Result<()> {
+        let d = &self.domain;
+        for i in 0..self.atoms.len() {
+            let mut x = self.atoms.x[i];
+            let mut img = self.atoms.image[i];
+            d.remap(&mut x, &mut img);
+            self.atoms.x[i] = x;
+            self.atoms.image[i] = img;
+        }
+        let mut lost = Vec::new();
+        for i in 0..self.atoms.len() {
+            let x = self.atoms.x[i];
+            if !x.is_finite() {
+                return Err(Error::new(format!(
+                    "step {}: particle {} has a non-finite position ({}, {}, {}): the run blew up (timestep too large or overlaps too deep?)",
+                    self.step, self.atoms.tag[i], x.x, x.y, x.z
+                )));
+            }
+            for dim in 0..3 {
+                let fixed_lo = self.domain.boundary[dim][0] == crate::domain::Boundary::Fixed;
+                let fixed_hi = self.domain.boundary[dim][1] == crate::domain::Boundary::Fixed;
+                if (fixed_lo && x[dim] < self.domain.lo[dim]) || (fixed_hi && x[dim] > self.domain.hi[dim]) {
+                    lost.push(i);
+                    break;
+                }
+            }
+        }
+        if !lost.is_empty() {
+            let i = lost[0];
+            let x = self.atoms.x[i];
+            if !self.lost_ok {
+                return Err(Error::new(format!(
+                    "step {}: particle {} lost through a fixed boundary at ({}, {}, {}) ({} particle(s) lost)",
+                    self.step,
+                    self.atoms.tag[i],
+                    x.x,
+                    x.y,
+                    x.z,
+                    lost.len()
+                )));
+            }
+            let mut kill = vec![false; self.atoms.len()];
+            for &i in &lost {
+                kill[i] = true;
+            }
+            let keep: Vec<usize> = (0..self.atoms.len()).filter(|&i| !kill[i]).collect();
+            self.permute_atoms(&keep);
+        }
+        // Shrink-wrapped boundaries follow the particles.
+        self.shrink_wrap();
+        Ok(())
+    }
+
+    pub fn shrink_wrap(&mut self) {
+        use crate::domain::Boundary::{Shrink, ShrinkMin};
+        if self.atoms.is_empty() {
+            return;
+        }
+        for d in 0..3 {
+            for side in 0..2 {
+                let b = self.domain.boundary[d][side];
+                if b != Shrink && b != ShrinkMin {
+                    continue;
+                }
+                let ext = if side == 0 {
+                    self.atoms.x.iter().map(|x| x[d]).fold(f64::INFINITY, f64::min)
+                } else {
+                    self.atoms.x.iter().map(|x| x[d]).fold(f64::NEG_INFINITY, f64::max)
+                };
+                // LAMMPS pads shrink-wrapped bounds by a small fraction of the box.
+                let small = 1.0e-4 * (self.domain.hi[d] - self.domain.lo[d]).abs().max(1e-300);
+                if side == 0 {
+                    let mut v = ext - small;
+                    if b == ShrinkMin {
+                        v = v.min(self.domain.min_lo[d]);
+                    }
+                    self.domain.lo[d] = v;
+                } else {
+                    let mut v = ext + small;
+                    if b == ShrinkMin {
+                        v = v.max(self.domain.min_hi[d]);
+                    }
+                    self.domain.hi[d] = v;
+                }
+            }
+        }
+    }
+
+    fn build_neighbors(&mut self) -> Result<()> {
+        let Some(pair) = &self.pair else {
+            return Ok(());
+        };
+        let nhist = pair.history_size();
+        self.list.build(&self.atoms, &self.domain, pair, self.neighbor.skin, nhist)?;
+        self.list.last_build_step = self.step;
+        Ok(())
+    }
+
+    /// LAMMPS `neighbor->decide()`: every/delay/check.
+    fn neighbor_due(&self) -> bool {
+        if !self.list.valid {
+            return true;
+        }
+        let ago = self.step - self.list.last_build_step;
+        let s = &self.neighbor;
+        if ago < s.delay || ago % s.every.max(1) != 0 {
+            return false;
+        }
+        !s.check || self.list.needs_rebuild(&self.atoms, s.skin)
+    }
+
+    fn compute_forces(&mut self) -> Result<()> {
+        for f in self.atoms.f.iter_mut() {
+            *f = Vec3::ZERO;
+        }
+        for t in self.atoms.torque.iter_mut() {
+            *t = Vec3::ZERO;
+        }
+        self.virial = [0.0; 6];
+        if let Some(pair) = &self.pair {
+            let freeze = self.freeze_bits();
+            self.virial = pair.compute(&mut self.atoms, &self.domain, &mut self.list, self.dt, freeze);
+        }
+        Ok(())
+    }
+
+    /// Everything a run needs before its first step: settings checks, neighbors, forces, step-0 output.
+    pub fn setup_run(&mut self) -> Result<()> {
+        if let Some(pair) = &mut self.pair {
+            pair.init(self.atoms.ntypes)?;
+        }
+        self.each_fix(|f, s| f.init(s))?;
+        self.remap_and_check()?;
+        self.list.valid = false;
+        self.build_neighbors()?;
+        self.compute_forces()?;
+        self.each_fix(|f, s| f.setup(s))?;
+        Ok(())
+    }
+
+    /// `run N`: advance N steps with output at the requested intervals.
+    pub fn run(&mut self, nsteps: i64, upto: bool, pre: bool) -> Result<()> {
+        let last = if upto { nsteps } else { self.step + nsteps };
+        if last < self.step {
+            return Err(Error::new(format!(
+                "run upto {last} is before the current step {}",
+                self.step
+            )));
+        }
+        self.run_first = self.step;
+        self.run_last = last;
+        self.run_start = Instant::now();
+        let _ = pre;
+        self.setup_run()?;
+        crate::thermo::header_and_first(self)?;
+        self.output_dumps(true)?;
+        let mut progress = crate::screen::Progress::new(&self.screen, last - self.step);
+        while self.step < last {
+            self.step += 1;
+            self.one_step()?;
+            self.output_step()?;
+            progress.tick(&self.screen);
+        }
+        progress.finish(&self.screen);
+        crate::thermo::finish_run(self)?;
+        Ok(())
+    }
+
+    fn one_step(&mut self) -> Result<()> {
+        self.each_fix(|f, s| f.initial_integrate(s))?;
+        if self.neighbor_due() {
+            self.remap_and_check()?;
+            self.build_neighbors()?;
+        }
+        self.compute_forces()?;
+        self.each_fix(|f, s| f.post_force(s))?;
+        self.each_fix(|f, s| f.final_integrate(s))?;
+        self.each_fix(|f, s| f.end_of_step(s))?;
+        Ok(())
+    }
+
+    fn output_step(&mut self) -> Result<()> {
+        let every = self.thermo.every;
+        if (every > 0 && self.step % every == 0) || self.step == self.run_last {
+            crate::thermo::line(self)?;
+        }
+        self.output_dumps(false)
+    }
+
+    fn output_dumps(&mut self, first: bool) -> Result<()> {
+        let mut dumps = std::mem::take(&mut self.dumps);
+        let r = (|| {
+            for d in dumps.iter_mut() {
+                if d.due(self.step, first) {
+                    d.write(self)?;
+                }
+            }
+            Ok(())
+        })();
+        self.dumps = dumps;
+        r
+    }
+}
