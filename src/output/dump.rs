@@ -1,0 +1,664 @@
+//! `dump ID group custom N file col1 col2 ...`, its `dump_modify` keywords, and `write_dump`.
+//!
+//! Text frames exactly as LAMMPS 29 Sep 2021 writes them: optional `ITEM: UNITS` and `ITEM: TIME`,
+//! then `ITEM: TIMESTEP`, `ITEM: NUMBER OF ATOMS`, `ITEM: BOX BOUNDS` with the boundary letters
+//! and `%-1.16e` bounds, `ITEM: ATOMS` with the column names, one line per atom with the
+//! columns joined by single spaces; integers `%d`, floats `%g` unless `dump_modify format` says
+//! otherwise. To add a `dump_modify` keyword, add an arm to `DumpCustom::modify` and its name to
+//! [`MODIFY_KEYWORDS`].
+
+use super::columns::{Column, ColumnRef};
+use super::{check_file_name, frame_name, Frame, GroupLookup, Schedule};
+use crate::error::{Error, Result};
+use crate::input::words::{unknown, Args, Command, Word};
+use crate::printf::{format_int, format_number};
+use std::fmt::Write as _;
+use std::fs::{File, OpenOptions};
+use std::io::Write as _;
+
+pub const MODIFY_KEYWORDS: &[&str] = &[
+    "append", "delay", "every", "first", "flush", "format", "pad", "sort", "time", "units",
+];
+
+/// Order of the atom lines in a frame (`dump_modify sort`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sort {
+    /// Local order (LAMMPS: "indeterminate").
+    Off,
+    Id,
+    /// By the value of the 0-based column, ascending if true.
+    Column(usize, bool),
+}
+
+/// The user's `dump_modify format` settings; precedence per column: M, then int/float, then line.
+#[derive(Clone, Debug, Default)]
+pub struct Formats {
+    pub line: Option<Vec<String>>,
+    pub int: Option<String>,
+    pub float: Option<String>,
+    pub column: Vec<Option<String>>,
+}
+
+impl Formats {
+    /// The printf format of column c.
+    pub fn resolve(&self, c: usize, is_int: bool) -> String {
+        if let Some(Some(f)) = self.column.get(c) {
+            return f.clone();
+        }
+        let kind = if is_int { &self.int } else { &self.float };
+        if let Some(f) = kind {
+            return f.clone();
+        }
+        if let Some(l) = &self.line {
+            return l[c].clone();
+        }
+        if is_int { "%d" } else { "%g" }.to_string()
+    }
+
+    /// Parse `format line "..." | int fmt | float fmt | M fmt | none` for `ncol` columns.
+    pub fn modify(&mut self, a: &mut Args, ncol: usize) -> Result<()> {
+        let what = a.word("format kind")?;
+        match what.text.as_str() {
+            "none" => *self = Formats::default(),
+            "line" => {
+                let w = a.word("format line string")?;
+                let words: Vec<String> = w.text.split_whitespace().map(String::from).collect();
+                if words.len() < ncol {
+                    return Err(w.err(format!(
+                        "format line is too short: {} fields for {ncol} columns",
+                        words.len()
+                    )));
+                }
+                self.line = Some(words[..ncol].to_vec());
+            }
+            "int" => self.int = Some(a.str("int format")?.to_string()),
+            "float" => self.float = Some(a.str("float format")?.to_string()),
+            _ => {
+                let m = what
+                    .text
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|&m| m >= 1 && m <= ncol);
+                let m = m.ok_or_else(|| {
+                    what.err(format!(
+                        "expected line, int, float, none or a column number 1..{ncol}, found '{}'",
+                        what.text
+                    ))
+                })?;
+                self.column.resize(ncol, None);
+                self.column[m - 1] = Some(a.str("column format")?.to_string());
+            }
+        }
+        Ok(())
+    }
+}
+
+pub struct DumpCustom {
+    pub id: String,
+    pub groupbit: u32,
+    pub sched: Schedule,
+    /// The file name as given; `*` is replaced by the step.
+    pub file: String,
+    pub pad: usize,
+    pub columns: Vec<Column>,
+    pub names: Vec<String>,
+    pub formats: Formats,
+    pub sort: Sort,
+    pub append: bool,
+    pub time: bool,
+    pub units: bool,
+    out: Option<File>,
+    buf: String,
+}
+
+impl DumpCustom {
+    /// Parse `dump ID group custom N file col ...`.
+    pub fn parse(cmd: &Command, group: GroupLookup) -> Result<DumpCustom> {
+        let mut a = cmd.args();
+        let id = a.str("dump ID")?.to_string();
+        let g = a.word("group-ID")?;
+        let groupbit = group(g)?;
+        a.word("dump style")?;
+        let nw = a.peek().cloned();
+        let every = a.i64("N")?;
+        if every <= 0 {
+            return Err(nw.unwrap().err("dump frequency N must be > 0"));
+        }
+        let d = Self::from_parts(id, groupbit, every, &mut a)?;
+        a.done()?;
+        Ok(d)
+    }
+
+    /// The file word and the column words, up to the end or to `modify` (for `write_dump`).
+    fn from_parts(id: String, groupbit: u32, every: i64, a: &mut Args) -> Result<DumpCustom> {
+        let fw = a.word("file")?;
+        check_file_name(fw)?;
+        let mut columns = Vec::new();
+        let mut names = Vec::new();
+        while let Some(w) = a.peek() {
+            if w.text == "modify" {
+                break;
+            }
+            a.next_word();
+            columns.push(Column::parse(w)?);
+            names.push(w.text.clone());
+        }
+        if columns.is_empty() {
+            return Err(a.missing("column"));
+        }
+        Ok(DumpCustom {
+            id,
+            groupbit,
+            sched: Schedule::new(every),
+            file: fw.text.clone(),
+            pad: 0,
+            columns,
+            names,
+            formats: Formats::default(),
+            sort: Sort::Off,
+            append: false,
+            time: false,
+            units: false,
+            out: None,
+            buf: String::new(),
+        })
+    }
+
+    /// Apply `dump_modify` keywords (the words after the dump ID).
+    pub fn modify(&mut self, a: &mut Args) -> Result<()> {
+        if a.is_empty() {
+            return Err(a.missing("dump_modify keyword"));
+        }
+        while let Some(kw) = a.next_keyword() {
+            match kw.text.as_str() {
+                "append" => self.append = a.yes_no("append")?,
+                "first" => self.sched.first = a.yes_no("first")?,
+                // Every frame is flushed anyway.
+                "flush" => {
+                    a.yes_no("flush")?;
+                }
+                "time" => self.time = a.yes_no("time")?,
+                "units" => self.units = a.yes_no("units")?,
+                "delay" => self.sched.delay = a.i64("Dstep")?,
+                "every" => {
+                    let w = a.peek().cloned();
+                    if w.as_ref().is_some_and(|w| w.text.starts_with("v_")) {
+                        return Err(w.unwrap().err("dump_modify every v_name is not supported"));
+                    }
+                    let n = a.i64("every N")?;
+                    if n <= 0 {
+                        return Err(w.unwrap().err("dump_modify every N must be > 0"));
+                    }
+                    self.sched.every = n;
+                }
+                "pad" => self.pad = a.usize("pad Nchar")?,
+                "format" => self.formats.modify(a, self.columns.len())?,
+                "sort" => self.sort = parse_sort(a, self.columns.len())?,
+                "precision" | "sfactor" | "tfactor" => {
+                    return Err(kw.err(format!("dump_modify {} applies only to dump xtc", kw.text)))
+                }
+                _ => return Err(unknown(kw, "dump_modify keyword", MODIFY_KEYWORDS)),
+            }
+        }
+        Ok(())
+    }
+
+    /// Format and write one frame.
+    pub fn write(&mut self, fr: &Frame) -> Result<()> {
+        let mut buf = std::mem::take(&mut self.buf);
+        buf.clear();
+        let r = self
+            .format_frame(fr, &mut buf)
+            .and_then(|_| self.emit(fr.step, &buf));
+        self.buf = buf;
+        if r.is_ok() {
+            self.sched.written(fr.step);
+        }
+        r
+    }
+
+    fn emit(&mut self, step: i64, text: &str) -> Result<()> {
+        let multi = self.file.contains('*');
+        let name = frame_name(&self.file, step, self.pad);
+        let io =
+            |e: std::io::Error| Error::new(format!("dump {}: cannot write '{name}': {e}", self.id));
+        if multi || self.out.is_none() {
+            let f = OpenOptions::new()
+                .create(true)
+                .write(true)
+                .append(self.append)
+                .truncate(!self.append)
+                .open(&name)
+                .map_err(io)?;
+            self.out = Some(f);
+        }
+        let f = self.out.as_mut().unwrap();
+        f.write_all(text.as_bytes()).map_err(io)?;
+        f.flush().map_err(io)?;
+        if multi {
+            self.out = None;
+        }
+        Ok(())
+    }
+
+    fn fmt_err(&self, e: String) -> Error {
+        Error::new(format!("dump {}: {e}", self.id))
+    }
+
+    /// The whole frame as text.
+    pub fn format_frame(&self, fr: &Frame, out: &mut String) -> Result<()> {
+        let atoms = fr.atoms;
+        let dom = fr.domain;
+        let sel: Vec<usize> = (0..atoms.len())
+            .filter(|&i| atoms.mask[i] & self.groupbit != 0)
+            .collect();
+        let extra = self.extra_values(fr)?;
+        let order = self.order(sel, fr, &extra);
+
+        // LAMMPS writes the units once, at the top of each file.
+        let new_file = self.file.contains('*') || self.out.is_none();
+        if self.units && new_file {
+            let _ = write!(out, "ITEM: UNITS\n{}\n", fr.units);
+        }
+        if self.time {
+            let t = format_number("%.16g", fr.time).map_err(|e| self.fmt_err(e))?;
+            let _ = write!(out, "ITEM: TIME\n{t}\n");
+        }
+        let b = dom.boundary_string();
+        let _ = write!(
+            out,
+            "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS {} {} {}\n",
+            fr.step,
+            order.len(),
+            b[0],
+            b[1],
+            b[2]
+        );
+        for d in 0..3 {
+            let lo = format_number("%-1.16e", dom.lo[d]).map_err(|e| self.fmt_err(e))?;
+            let hi = format_number("%-1.16e", dom.hi[d]).map_err(|e| self.fmt_err(e))?;
+            let _ = writeln!(out, "{lo} {hi}");
+        }
+        let _ = writeln!(out, "ITEM: ATOMS {}", self.names.join(" "));
+
+        let fmts: Vec<String> = (0..self.columns.len())
+            .map(|c| self.formats.resolve(c, self.columns[c].is_int()))
+            .collect();
+        for &i in &order {
+            for (c, col) in self.columns.iter().enumerate() {
+                if c > 0 {
+                    out.push(' ');
+                }
+                let f = fmts[c].as_str();
+                match col {
+                    Column::Attr(a) if col.is_int() => {
+                        let v = Column::attr_int(*a, i, atoms);
+                        if f == "%d" {
+                            let _ = write!(out, "{v}");
+                        } else {
+                            out.push_str(&format_int(f, v).map_err(|e| self.fmt_err(e))?);
+                        }
+                    }
+                    Column::Attr(a) => {
+                        let v = Column::attr_value(*a, i, dom, atoms);
+                        out.push_str(&format_number(f, v).map_err(|e| self.fmt_err(e))?);
+                    }
+                    Column::Ref(_) => {
+                        let v = extra[c].as_ref().unwrap()[i];
+                        out.push_str(&format_number(f, v).map_err(|e| self.fmt_err(e))?);
+                    }
+                }
+            }
+            out.push('\n');
+        }
+        Ok(())
+    }
+
+    /// Values of the compute/fix/variable columns, checked for length.
+    fn extra_values(&self, fr: &Frame) -> Result<Vec<Option<Vec<f64>>>> {
+        self.columns
+            .iter()
+            .map(|c| match c {
+                Column::Ref(r) => fetch_ref(r, fr).map(Some),
+                Column::Attr(_) => Ok(None),
+            })
+            .collect()
+    }
+
+    fn order(&self, mut sel: Vec<usize>, fr: &Frame, extra: &[Option<Vec<f64>>]) -> Vec<usize> {
+        match self.sort {
+            Sort::Off => {}
+            Sort::Id => sel.sort_by_key(|&i| fr.atoms.tag[i]),
+            Sort::Column(c, asc) => {
+                let key = |i: usize| match &self.columns[c] {
+                    Column::Attr(a) => Column::attr_value(*a, i, fr.domain, fr.atoms),
+                    Column::Ref(_) => extra[c].as_ref().unwrap()[i],
+                };
+                sel.sort_by(|&i, &j| {
+                    let o = key(i).total_cmp(&key(j));
+                    if asc {
+                        o
+                    } else {
+                        o.reverse()
+                    }
+                });
+            }
+        }
+        sel
+    }
+}
+
+/// Ask the simulation for a reference column and check it has one value per atom.
+pub fn fetch_ref(r: &ColumnRef, fr: &Frame) -> Result<Vec<f64>> {
+    let v = (fr.extra)(r)?;
+    if v.len() != fr.atoms.len() {
+        return Err(r.word.err(format!(
+            "'{}' gave {} values for {} atoms",
+            r.word.text,
+            v.len(),
+            fr.atoms.len()
+        )));
+    }
+    Ok(v)
+}
+
+fn parse_sort(a: &mut Args, ncol: usize) -> Result<Sort> {
+    let w = a.word("sort off|id|N|-N")?;
+    match w.text.as_str() {
+        "off" => Ok(Sort::Off),
+        "id" => Ok(Sort::Id),
+        s => {
+            let n = s
+                .parse::<i64>()
+                .ok()
+                .filter(|&n| n != 0 && n.unsigned_abs() as usize <= ncol)
+                .ok_or_else(|| {
+                    w.err(format!(
+                        "expected off, id or a column number +-1..{ncol}, found '{s}'"
+                    ))
+                })?;
+            Ok(Sort::Column(n.unsigned_abs() as usize - 1, n > 0))
+        }
+    }
+}
+
+/// `write_dump group custom file cols... [modify keyword value ...]`: one frame now.
+pub fn write_dump(cmd: &Command, group: GroupLookup, fr: &Frame) -> Result<()> {
+    let mut a = cmd.args();
+    let g = a.word("group-ID")?;
+    let groupbit = group(g)?;
+    let style = a.word("dump style")?;
+    if style.text != "custom" {
+        return Err(unknown(style, "write_dump style", &["custom"]));
+    }
+    let mut d = DumpCustom::from_parts("write_dump".into(), groupbit, 1, &mut a)?;
+    if let Some(m) = a.next_word() {
+        debug_assert_eq!(m.text, "modify");
+        d.modify(&mut a)?;
+    }
+    d.write(fr)
+}
+
+/// A word list as a command, so `Args` can walk it (for callers holding bare words).
+pub fn as_command(name: &str, words: &[Word]) -> Command {
+    let span = words
+        .first()
+        .map(|w| w.span.clone())
+        .unwrap_or_else(|| crate::error::Span::synthetic(name));
+    Command {
+        name: Word::new(name, span),
+        args: words.to_vec(),
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::field_reassign_with_default)]
+mod tests {
+    use super::super::testutil::{cmd, lmp};
+    use super::super::{Dump, Frame};
+    use super::*;
+    use crate::atoms::Atoms;
+    use crate::domain::{Boundary, Domain};
+    use crate::math::Vec3;
+    use crate::output::columns::RefKind;
+    use crate::output::data::mass_from_density;
+
+    const DECK_HEAD: &str = "units nano\natom_style sphere\nboundary p f m\nregion b block 0 10 0 10 0 10\ncreate_box 2 b\n\
+create_atoms 1 single 1.123456789 2.5 3.5\ncreate_atoms 2 single 5.5 6.25 7.000000001\ncreate_atoms 1 single 3 3 3\n\
+set atom 1 diameter 5 density 2.604e-3\nset atom 2 diameter 4 density 1.0\nvelocity all set 1.5 -2.25 1e-7\n\
+set atom 1 omega 0.1 0.2 0.3\nset atom 2 image 1 0 0\ngroup two id 2 3\ncompute ke all ke/atom\nvariable vv atom x*2\n";
+
+    /// The state DECK_HEAD builds in lmp (3 atoms; atom 3 keeps lmp's default d = 1, rho = 1).
+    fn state() -> (Domain, Atoms) {
+        let mut d = Domain::default();
+        d.lo = Vec3::ZERO;
+        d.hi = Vec3::new(10.0, 10.0, 10.0);
+        d.boundary = [
+            [Boundary::Periodic; 2],
+            [Boundary::Fixed; 2],
+            [Boundary::ShrinkMin; 2],
+        ];
+        let mut a = Atoms::default();
+        a.ntypes = 2;
+        a.push(
+            1,
+            1,
+            Vec3::new(1.123456789, 2.5, 3.5),
+            2.5,
+            mass_from_density(5.0, 2.604e-3),
+        );
+        a.push(
+            2,
+            2,
+            Vec3::new(5.5, 6.25, 7.000000001),
+            2.0,
+            mass_from_density(4.0, 1.0),
+        );
+        a.push(
+            3,
+            1,
+            Vec3::new(3.0, 3.0, 3.0),
+            0.5,
+            mass_from_density(1.0, 1.0),
+        );
+        for i in 0..3 {
+            a.v[i] = Vec3::new(1.5, -2.25, 1e-7);
+        }
+        a.omega[0] = Vec3::new(0.1, 0.2, 0.3);
+        a.image[1] = [1, 0, 0];
+        a.mask[1] |= 2;
+        a.mask[2] |= 2;
+        (d, a)
+    }
+
+    fn groups(w: &Word) -> Result<u32> {
+        match w.text.as_str() {
+            "all" => Ok(1),
+            "two" => Ok(2),
+            _ => Err(w.err("no such group")),
+        }
+    }
+
+    /// Write frames with our dump for `dump_line` (+ `modify_line`) at the given steps.
+    fn ours(
+        dir: &std::path::Path,
+        dump_line: &str,
+        modify_line: Option<&str>,
+        steps: &[i64],
+        dt: f64,
+    ) {
+        let (d, a) = state();
+        let mut dump = Dump::parse(&cmd(&format!("dump {dump_line}")), &groups).unwrap();
+        if let Some(m) = modify_line {
+            let c = cmd(&format!("dump_modify {m}"));
+            let mut args = c.args();
+            args.word("ID").unwrap();
+            dump.modify(&mut args).unwrap();
+        }
+        let extra = |r: &ColumnRef| -> Result<Vec<f64>> {
+            Ok(match r.kind {
+                RefKind::Compute => (0..a.len())
+                    .map(|i| 0.5 * a.rmass[i] * a.v[i].norm2())
+                    .collect(),
+                _ => a.x.iter().map(|x| x.x * 2.0).collect(),
+            })
+        };
+        let _ = dir;
+        for &s in steps {
+            if dump.wants(s) {
+                let fr = Frame {
+                    step: s,
+                    time: s as f64 * dt,
+                    units: "nano",
+                    domain: &d,
+                    atoms: &a,
+                    extra: &extra,
+                };
+                dump.write(&fr).unwrap();
+            }
+        }
+    }
+
+    fn same_file(a: &std::path::Path, b: &std::path::Path) {
+        let x = std::fs::read_to_string(a).unwrap_or_else(|e| panic!("{}: {e}", a.display()));
+        let y = std::fs::read_to_string(b).unwrap_or_else(|e| panic!("{}: {e}", b.display()));
+        assert_eq!(x, y, "{} differs from lmp's {}", a.display(), b.display());
+    }
+
+    #[test]
+    fn dump_custom_default_formats_match_lmp_byte_for_byte() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path();
+        let cols = "id type x y z xu yu zu ix iy iz vx vy vz fx fy fz omegax omegay omegaz tqx tqy tqz radius diameter mass xs ys zs c_ke v_vv";
+        lmp(
+            p,
+            &format!(
+                "{DECK_HEAD}dump d all custom 1 lmp.txt {cols}\ndump_modify d sort id\n\
+dump g two custom 1 lmpg.*.txt id x\nrun 0\n"
+            ),
+        );
+        ours(
+            p,
+            &format!("d all custom 1 {}/ours.txt {cols}", p.display()),
+            Some("d sort id"),
+            &[0],
+            0.0,
+        );
+        ours(
+            p,
+            &format!("g two custom 1 {}/oursg.*.txt id x", p.display()),
+            None,
+            &[0],
+            0.0,
+        );
+        same_file(&p.join("ours.txt"), &p.join("lmp.txt"));
+        same_file(&p.join("oursg.0.txt"), &p.join("lmpg.0.txt"));
+    }
+
+    #[test]
+    fn dump_modify_formats_sort_time_units_pad_every_first_match_lmp() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path();
+        let pd = p.display();
+        lmp(p, &format!("{DECK_HEAD}timestep 0.000123456789\n\
+dump a all custom 5 la.txt id type x y z vx\ndump_modify a sort -3 format line \"%5d %3d %20.15g %g %g %e\" time yes units yes\n\
+dump b all custom 5 lb.*.txt id type x radius\ndump_modify b pad 6 format int %04d format float %.3f format 3 %10.4f sort id\n\
+dump c all custom 5 lc.txt id type x\ndump_modify c format float %.10g first yes every 2 sort 3\nrun 7\n"));
+        let steps: Vec<i64> = (0..=7).collect();
+        let dt = 0.000123456789;
+        ours(
+            p,
+            &format!("a all custom 5 {pd}/oa.txt id type x y z vx"),
+            Some("a sort -3 format line \"%5d %3d %20.15g %g %g %e\" time yes units yes"),
+            &steps,
+            dt,
+        );
+        ours(
+            p,
+            &format!("b all custom 5 {pd}/ob.*.txt id type x radius"),
+            Some("b pad 6 format int %04d format float %.3f format 3 %10.4f sort id"),
+            &steps,
+            dt,
+        );
+        ours(
+            p,
+            &format!("c all custom 5 {pd}/oc.txt id type x"),
+            Some("c format float %.10g first yes every 2 sort 3"),
+            &steps,
+            dt,
+        );
+        same_file(&p.join("oa.txt"), &p.join("la.txt"));
+        same_file(&p.join("ob.000000.txt"), &p.join("lb.000000.txt"));
+        same_file(&p.join("ob.000005.txt"), &p.join("lb.000005.txt"));
+        same_file(&p.join("oc.txt"), &p.join("lc.txt"));
+    }
+
+    #[test]
+    fn write_dump_matches_lmp() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path();
+        lmp(p, &format!("{DECK_HEAD}write_dump all custom lw.txt id type x mass modify sort id format float %.8g\n"));
+        let (d, a) = state();
+        let fr = Frame {
+            step: 0,
+            time: 0.0,
+            units: "nano",
+            domain: &d,
+            atoms: &a,
+            extra: &super::super::no_extra,
+        };
+        let c = cmd(&format!(
+            "write_dump all custom {}/ow.txt id type x mass modify sort id format float %.8g",
+            p.display()
+        ));
+        write_dump(&c, &groups, &fr).unwrap();
+        same_file(&p.join("ow.txt"), &p.join("lw.txt"));
+    }
+
+    #[test]
+    fn bad_dump_commands_are_clear_errors() {
+        let e = |l: &str| {
+            Dump::parse(&cmd(l), &groups)
+                .err()
+                .map(|e| e.msg)
+                .unwrap_or_default()
+        };
+        assert!(e("dump d all custom 1 x.gz id").contains("compressed"));
+        assert!(e("dump d all custom 0 x.txt id").contains("> 0"));
+        assert!(e("dump d all custom 1 x.txt").contains("column"));
+        assert!(e("dump d all custom 1 x.txt id bogus").contains("known:"));
+        assert!(e("dump d nogroup custom 1 x.txt id").contains("no such group"));
+        assert!(e("dump d all atom 1 x.txt").contains("known: custom, vtk"));
+        let mut d = Dump::parse(&cmd("dump d all custom 1 x.txt id x"), &groups).unwrap();
+        let m = |d: &mut Dump, l: &str| {
+            let c = cmd(l);
+            let mut a = c.args();
+            d.modify(&mut a).err().map(|e| e.msg).unwrap_or_default()
+        };
+        assert!(m(&mut d, "dump_modify sort 3").contains("+-1..2"));
+        assert!(m(&mut d, "dump_modify format line \"%d\"").contains("too short"));
+        assert!(m(&mut d, "dump_modify precision 100").contains("xtc"));
+        assert!(m(&mut d, "dump_modify thresh x > 1").contains("known:"));
+        assert!(m(&mut d, "dump_modify format 3 %g").contains("1..2"));
+        assert_eq!(m(&mut d, "dump_modify sort -2 every 10"), "");
+        assert_eq!(d.every(), 10);
+    }
+
+    #[test]
+    fn frames_are_appended_whole_and_sorted_descending() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("s.txt");
+        ours(
+            dir.path(),
+            &format!("s all custom 2 {} id x", f.display()),
+            Some("s sort -1"),
+            &[0, 1, 2, 3, 4],
+            0.0,
+        );
+        let t = std::fs::read_to_string(&f).unwrap();
+        assert_eq!(t.matches("ITEM: TIMESTEP").count(), 3);
+        let frame: Vec<&str> = t.lines().skip(9).take(3).collect();
+        assert_eq!(frame, ["3 3", "2 5.5", "1 1.12346"]);
+        assert!(t.ends_with("1 1.12346\n"));
+    }
+}
