@@ -325,7 +325,7 @@ impl Simulation {
         let _ = pre;
         self.setup_run()?;
         crate::thermo::header_and_first(self)?;
-        self.output_dumps(true)?;
+        self.output_dumps()?;
         let mut progress = crate::screen::Progress::new(&self.screen, last - self.step);
         while self.step < last {
             self.step += 1;
@@ -356,15 +356,15 @@ impl Simulation {
         if (every > 0 && self.step % every == 0) || self.step == self.run_last {
             crate::thermo::line(self)?;
         }
-        self.output_dumps(false)
+        self.output_dumps()
     }
 
-    fn output_dumps(&mut self, first: bool) -> Result<()> {
+    fn output_dumps(&mut self) -> Result<()> {
         let mut dumps = std::mem::take(&mut self.dumps);
         let r = (|| {
             for d in dumps.iter_mut() {
-                if d.due(self.step, first) {
-                    d.write(self)?;
+                if d.wants(self.step) {
+                    crate::commands::write_frame(self, d)?;
                 }
             }
             Ok(())

@@ -1,5 +1,5 @@
 //! Commands that make and modify the box and the particles: region, lattice, create_box,
-//! create_atoms, read_data, write_data, mass, set, group, velocity, displace_atoms, delete_atoms.
+//! create_atoms, mass, set, group, velocity, displace_atoms, delete_atoms.
 
 use crate::error::{Error, Result};
 use crate::fix::value::ValueArg;
@@ -224,14 +224,6 @@ fn inside_for_create(sim: &Simulation, x: Vec3) -> bool {
             x[k] >= d.lo[k] && x[k] <= d.hi[k]
         }
     })
-}
-
-pub fn read_data(sim: &mut Simulation, cmd: &Command) -> Result<()> {
-    crate::output::data::read_data_command(sim, cmd)
-}
-
-pub fn write_data(sim: &mut Simulation, cmd: &Command) -> Result<()> {
-    crate::output::data::write_data_command(sim, cmd)
 }
 
 pub fn mass(sim: &mut Simulation, cmd: &Command) -> Result<()> {

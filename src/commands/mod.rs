@@ -8,8 +8,11 @@ use crate::input::words::{unknown, Command};
 use crate::sim::Simulation;
 
 mod atoms;
+mod io;
 mod setup;
 mod styles;
+
+pub use io::write_frame;
 
 pub const COMMANDS: &[&str] = &[
     "atom_modify", "atom_style", "boundary", "comm_modify", "communicate", "compute",
@@ -40,8 +43,8 @@ pub fn execute(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         "lattice" => atoms::lattice(sim, cmd),
         "create_box" => atoms::create_box(sim, cmd),
         "create_atoms" => atoms::create_atoms(sim, cmd),
-        "read_data" => atoms::read_data(sim, cmd),
-        "write_data" => atoms::write_data(sim, cmd),
+        "read_data" => io::read_data(sim, cmd),
+        "write_data" => io::write_data(sim, cmd),
         "mass" => atoms::mass(sim, cmd),
         "set" => atoms::set(sim, cmd),
         "group" => atoms::group(sim, cmd),
@@ -55,10 +58,10 @@ pub fn execute(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         "fix_modify" => styles::fix_modify(sim, cmd),
         "compute" => styles::compute(sim, cmd),
         "uncompute" => styles::uncompute(sim, cmd),
-        "dump" => styles::dump(sim, cmd),
-        "undump" => styles::undump(sim, cmd),
-        "dump_modify" => styles::dump_modify(sim, cmd),
-        "write_dump" => styles::write_dump(sim, cmd),
+        "dump" => io::dump(sim, cmd),
+        "undump" => io::undump(sim, cmd),
+        "dump_modify" => io::dump_modify(sim, cmd),
+        "write_dump" => io::write_dump(sim, cmd),
         "thermo" => crate::thermo::cmd_thermo(sim, cmd),
         "thermo_style" => crate::thermo::cmd_thermo_style(sim, cmd),
         "thermo_modify" => crate::thermo::cmd_thermo_modify(sim, cmd),

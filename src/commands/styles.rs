@@ -1,5 +1,5 @@
 //! Commands that create styles: pair_style, pair_coeff, fix, unfix, fix_modify, compute,
-//! uncompute, dump, undump, dump_modify, write_dump.
+//! uncompute.
 
 use crate::error::Result;
 use crate::fix::FixHead;
@@ -103,15 +103,3 @@ pub fn uncompute(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     Ok(())
 }
 
-pub fn dump(sim: &mut Simulation, cmd: &Command) -> Result<()> {
-    crate::output::dump_command(sim, cmd)
-}
-pub fn undump(sim: &mut Simulation, cmd: &Command) -> Result<()> {
-    crate::output::undump_command(sim, cmd)
-}
-pub fn dump_modify(sim: &mut Simulation, cmd: &Command) -> Result<()> {
-    crate::output::dump_modify_command(sim, cmd)
-}
-pub fn write_dump(sim: &mut Simulation, cmd: &Command) -> Result<()> {
-    crate::output::write_dump_command(sim, cmd)
-}

@@ -1,0 +1,112 @@
+//! Commands that read and write files: read_data, write_data, dump, undump, dump_modify,
+//! write_dump. The formats themselves live in `crate::output`.
+
+use crate::error::Result;
+use crate::input::words::{Command, Word};
+use crate::output::{data, dump, ColumnRef, Dump, Frame};
+use crate::sim::Simulation;
+
+/// Per-atom values of a dump's c_/f_/v_ column.
+fn extra_column(sim: &Simulation, c: &ColumnRef) -> Result<Vec<f64>> {
+    sim.per_atom_reference(&c.word)
+}
+
+/// Write one frame of `d` for the current state.
+pub fn write_frame(sim: &Simulation, d: &mut Dump) -> Result<()> {
+    let extra = |c: &ColumnRef| extra_column(sim, c);
+    let fr = Frame {
+        step: sim.step,
+        time: sim.time(),
+        units: sim.units.name,
+        domain: &sim.domain,
+        atoms: &sim.atoms,
+        extra: &extra,
+    };
+    d.write(&fr)
+}
+
+pub fn read_data(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let (path, opts) = data::parse_read_data(cmd)?;
+    let file_word = &cmd.args[0];
+    if sim.domain.defined && matches!(opts.add, data::Add::None) {
+        return Err(cmd.name.err("read_data: the box is already defined (use 'add append' to add particles)"));
+    }
+    let d = data::read(&path).map_err(|e| e.or_at(&file_word.span))?;
+    let before = sim.atoms.len();
+    data::apply(&d, &opts, &mut sim.domain, &mut sim.atoms).map_err(|e| e.or_at(&file_word.span))?;
+    if sim.atoms.type_mass.len() < sim.atoms.ntypes + 1 {
+        sim.atoms.type_mass.resize(sim.atoms.ntypes + 1, None);
+    }
+    if !d.coeffs.is_empty() && !opts.nocoeff {
+        return Err(file_word.err(format!(
+            "read_data: '{}' has coefficient sections ({}); give pair_coeff commands in the deck, or read with nocoeff",
+            path,
+            d.coeffs.iter().map(|c| c.0.as_str()).collect::<Vec<_>>().join(", ")
+        )));
+    }
+    sim.list.valid = false;
+    sim.screen.line(&format!("  {} atoms read from {path}", sim.atoms.len() - before));
+    Ok(())
+}
+
+pub fn write_data(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    sim.require_box(&cmd.name)?;
+    let path = data::parse_write_data(cmd)?;
+    data::write(&path, sim.step, &sim.domain, &sim.atoms).map_err(|e| e.or_at(&cmd.args[0].span))
+}
+
+fn group_lookup(sim: &Simulation) -> impl Fn(&Word) -> Result<u32> + '_ {
+    move |w: &Word| sim.group_bit(w)
+}
+
+pub fn dump(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    sim.require_box(&cmd.name)?;
+    let d = {
+        let g = group_lookup(sim);
+        Dump::parse(cmd, &g)?
+    };
+    if sim.dumps.iter().any(|x| x.id() == d.id()) {
+        return Err(cmd.args[0].err(format!("dump '{}' already exists: undump it first", d.id())));
+    }
+    sim.dumps.push(d);
+    Ok(())
+}
+
+pub fn undump(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let id = a.word("dump ID")?;
+    a.done()?;
+    let k = sim
+        .dumps
+        .iter()
+        .position(|d| d.id() == id.text)
+        .ok_or_else(|| id.err(format!("unknown dump '{}'", id.text)))?;
+    sim.dumps.remove(k);
+    Ok(())
+}
+
+pub fn dump_modify(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    let mut a = cmd.args();
+    let id = a.word("dump ID")?;
+    let d = sim
+        .dumps
+        .iter_mut()
+        .find(|d| d.id() == id.text)
+        .ok_or_else(|| id.err(format!("unknown dump '{}'", id.text)))?;
+    d.modify(&mut a)
+}
+
+pub fn write_dump(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    sim.require_box(&cmd.name)?;
+    let g = group_lookup(sim);
+    let extra = |c: &ColumnRef| extra_column(sim, c);
+    let fr = Frame {
+        step: sim.step,
+        time: sim.time(),
+        units: sim.units.name,
+        domain: &sim.domain,
+        atoms: &sim.atoms,
+        extra: &extra,
+    };
+    dump::write_dump(cmd, &g, &fr)
+}

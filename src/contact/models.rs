@@ -1,0 +1,188 @@
+//! The sub-model categories of `pair_style granular`, one enum or struct per category, with the
+//! coefficients exactly as LAMMPS 2021 stores them after `pair_coeff` (e.g. the normal stiffness
+//! of `hertz/material` is kept as 4/3 E*, the Tsuji coefficient as its damping prefactor).
+//!
+//! To add a sub-model: add a variant here, parse it in `parse.rs`, evaluate it in `granular.rs`
+//! (every `match` there is exhaustive, so the compiler lists the places to touch).
+
+/// Normal contact law (`hooke`, `hertz`, `hertz/material`, `dmt`, `jkr`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NormalKind {
+    Hooke,
+    Hertz,
+    HertzMaterial,
+    Dmt,
+    Jkr,
+}
+
+impl NormalKind {
+    pub const NAMES: &'static [&'static str] = &["hooke", "hertz", "hertz/material", "dmt", "jkr"];
+    pub fn from_name(s: &str) -> Option<NormalKind> {
+        Some(match s {
+            "hooke" => NormalKind::Hooke,
+            "hertz" => NormalKind::Hertz,
+            "hertz/material" => NormalKind::HertzMaterial,
+            "dmt" => NormalKind::Dmt,
+            "jkr" => NormalKind::Jkr,
+            _ => return None,
+        })
+    }
+    /// Laws whose coefficients are Young's modulus and Poisson's ratio.
+    pub fn is_material(self) -> bool {
+        !matches!(self, NormalKind::Hooke | NormalKind::Hertz)
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Normal {
+    pub kind: NormalKind,
+    /// LAMMPS `normal_coeffs[0]`: kn for hooke/hertz, 4/3 E* for the material laws.
+    pub k: f64,
+    /// Young's modulus and Poisson's ratio (material laws only; 0 otherwise).
+    pub e: f64,
+    pub nu: f64,
+    /// Surface energy density for dmt/jkr.
+    pub coh: f64,
+}
+
+/// Normal damping (`damping velocity|mass_velocity|viscoelastic|tsuji`; default viscoelastic).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DampingKind {
+    Velocity,
+    MassVelocity,
+    Viscoelastic,
+    Tsuji,
+}
+
+impl DampingKind {
+    pub const NAMES: &'static [&'static str] =
+        &["velocity", "mass_velocity", "viscoelastic", "tsuji"];
+    pub fn from_name(s: &str) -> Option<DampingKind> {
+        Some(match s {
+            "velocity" => DampingKind::Velocity,
+            "mass_velocity" => DampingKind::MassVelocity,
+            "viscoelastic" => DampingKind::Viscoelastic,
+            "tsuji" => DampingKind::Tsuji,
+            _ => return None,
+        })
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Damping {
+    pub kind: DampingKind,
+    /// LAMMPS `normal_coeffs[1]`: eta_n, or for tsuji the prefactor alpha(e) from Tsuji's polynomial.
+    pub coeff: f64,
+}
+
+/// Tsuji's polynomial fit alpha(e) for the restitution coefficient e (LAMMPS pair_coeff, 2021).
+pub fn tsuji_alpha(e: f64) -> f64 {
+    1.2728 - 4.2783 * e + 11.087 * e.powi(2) - 22.348 * e.powi(3) + 27.467 * e.powi(4)
+        - 18.022 * e.powi(5)
+        + 4.8218 * e.powi(6)
+}
+
+/// Tangential law. The `/force` variants store the elastic force in the history, the others
+/// the tangential displacement.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TangentialKind {
+    LinearNoHistory,
+    LinearHistory,
+    Mindlin,
+    MindlinRescale,
+    MindlinForce,
+    MindlinRescaleForce,
+}
+
+impl TangentialKind {
+    pub const NAMES: &'static [&'static str] = &[
+        "linear_nohistory",
+        "linear_history",
+        "mindlin",
+        "mindlin_rescale",
+        "mindlin/force",
+        "mindlin_rescale/force",
+    ];
+    pub fn from_name(s: &str) -> Option<TangentialKind> {
+        Some(match s {
+            "linear_nohistory" => TangentialKind::LinearNoHistory,
+            "linear_history" => TangentialKind::LinearHistory,
+            "mindlin" => TangentialKind::Mindlin,
+            "mindlin_rescale" => TangentialKind::MindlinRescale,
+            "mindlin/force" => TangentialKind::MindlinForce,
+            "mindlin_rescale/force" => TangentialKind::MindlinRescaleForce,
+            _ => return None,
+        })
+    }
+    pub fn has_history(self) -> bool {
+        self != TangentialKind::LinearNoHistory
+    }
+    /// Stiffness scales with the contact radius a.
+    pub fn is_mindlin(self) -> bool {
+        !matches!(
+            self,
+            TangentialKind::LinearNoHistory | TangentialKind::LinearHistory
+        )
+    }
+    /// Keeps the previous contact radius in history slot 3 and rescales on unloading.
+    pub fn rescales(self) -> bool {
+        matches!(
+            self,
+            TangentialKind::MindlinRescale | TangentialKind::MindlinRescaleForce
+        )
+    }
+    /// History holds the elastic force rather than the displacement.
+    pub fn stores_force(self) -> bool {
+        matches!(
+            self,
+            TangentialKind::MindlinForce | TangentialKind::MindlinRescaleForce
+        )
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tangential {
+    pub kind: TangentialKind,
+    /// kt (force/length for linear, per unit contact radius for mindlin: kt a is the stiffness).
+    /// `NULL` in the deck means 8 G*, stored here already resolved.
+    pub kt: f64,
+    /// The deck said `NULL`: kt was derived from the material (matters for mixing).
+    pub kt_from_material: bool,
+    /// x_gamma,t: tangential damping as a fraction of the normal damping prefactor.
+    pub xgammat: f64,
+    /// Coulomb friction coefficient.
+    pub mu: f64,
+}
+
+/// Rolling resistance (`rolling sds k_roll gamma_roll mu_roll`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Rolling {
+    None,
+    Sds { k: f64, gamma: f64, mu: f64 },
+}
+
+/// Twisting resistance (`twisting marshall` or `twisting sds k gamma mu`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Twisting {
+    None,
+    Marshall,
+    Sds { k: f64, gamma: f64, mu: f64 },
+}
+
+/// Mixing of Young's moduli as LAMMPS `mix_stiffnessE`: E* = 1/((1-nu_i^2)/E_i + (1-nu_j^2)/E_j).
+#[inline]
+pub fn mix_stiffness_e(ei: f64, ej: f64, nui: f64, nuj: f64) -> f64 {
+    1.0 / ((1.0 - nui * nui) / ei + (1.0 - nuj * nuj) / ej)
+}
+
+/// Mixing of shear moduli as LAMMPS `mix_stiffnessG`: G* = 1/(2(2-nu_i)(1+nu_i)/E_i + same j).
+#[inline]
+pub fn mix_stiffness_g(ei: f64, ej: f64, nui: f64, nuj: f64) -> f64 {
+    1.0 / (2.0 * (2.0 - nui) * (1.0 + nui) / ei + 2.0 * (2.0 - nuj) * (1.0 + nuj) / ej)
+}
+
+/// Geometric mean, LAMMPS `mix_geom`.
+#[inline]
+pub fn mix_geom(a: f64, b: f64) -> f64 {
+    (a * b).sqrt()
+}
