@@ -281,7 +281,7 @@ impl Simulation {
         !s.check || self.list.needs_rebuild(&self.atoms, s.skin)
     }
 
-    fn compute_forces(&mut self) -> Result<()> {
+    fn compute_forces(&mut self, setup: bool) -> Result<()> {
         for f in self.atoms.f.iter_mut() {
             *f = Vec3::ZERO;
         }
@@ -291,7 +291,7 @@ impl Simulation {
         self.virial = [0.0; 6];
         if let Some(pair) = &self.pair {
             let freeze = self.freeze_bits();
-            self.virial = pair.compute(&mut self.atoms, &self.domain, &mut self.list, self.dt, freeze);
+            self.virial = pair.compute(&mut self.atoms, &self.domain, &mut self.list, self.dt, freeze, setup);
         }
         Ok(())
     }
@@ -305,7 +305,7 @@ impl Simulation {
         self.remap_and_check()?;
         self.list.valid = false;
         self.build_neighbors()?;
-        self.compute_forces()?;
+        self.compute_forces(true)?;
         self.each_fix(|f, s| f.setup(s))?;
         Ok(())
     }
@@ -344,7 +344,7 @@ impl Simulation {
             self.remap_and_check()?;
             self.build_neighbors()?;
         }
-        self.compute_forces()?;
+        self.compute_forces(false)?;
         self.each_fix(|f, s| f.post_force(s))?;
         self.each_fix(|f, s| f.final_integrate(s))?;
         self.each_fix(|f, s| f.end_of_step(s))?;

@@ -328,6 +328,7 @@ impl Pair {
         list: &mut NeighList,
         dt: f64,
         freeze: u32,
+        setup: bool,
     ) -> [f64; 6] {
         let _ = domain;
         let npairs = list.npairs();
@@ -369,6 +370,7 @@ impl Pair {
                     omegai: a.omega[i],
                     omegaj: a.omega[j],
                     dt,
+                    history_update: !setup,
                 };
                 *o = self.eval(a.type_[i], a.type_[j], &c, &mut h[..nh]);
             });
@@ -480,9 +482,9 @@ impl SubStyle {
         match self {
             SubStyle::Granular { models } => models
                 .get(ti, tj)
-                .map(|m| m.interaction_distance(ri, rj))
+                .map(|m| m.neighbor_cutoff(ri, rj))
                 .unwrap_or(0.0),
-            SubStyle::Gran { model, .. } => model.interaction_distance(ri, rj),
+            SubStyle::Gran { model, .. } => model.neighbor_cutoff(ri, rj),
             SubStyle::Zero { cutoff } => *cutoff,
         }
     }
