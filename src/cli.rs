@@ -120,15 +120,15 @@ fn print_help() {
         println!("{line}\n");
     };
     let mut commands: Vec<&str> = crate::commands::COMMANDS.to_vec();
-    commands.extend_from_slice(script::FLOW_COMMANDS);
+    commands.extend_from_slice(script::FLOW);
     commands.sort_unstable();
     list("Commands", &commands);
     list("Pair styles", crate::pair::STYLES);
     list("Fix styles", crate::fix::STYLES);
     list("Compute styles", crate::compute::STYLES);
     list("Dump styles", crate::output::DUMP_STYLES);
-    list("Region styles", crate::region::STYLES);
-    list("Lattice styles", crate::lattice::STYLES);
+    list("Region styles", &crate::region::STYLES);
+    list("Lattice styles", &crate::lattice::STYLES);
     if !SUBCOMMANDS.is_empty() {
         println!("Subcommands:");
         for (n, d) in SUBCOMMANDS {
@@ -171,9 +171,9 @@ fn run(args: &[String]) -> Result<()> {
     sim.screen.line(&format!("csh-dem {}", env!("CARGO_PKG_VERSION")));
     crate::driver::set_echo(&mut sim, &o.echo)?;
     for (name, vals) in &o.vars {
-        sim.vars.define_command_line(name, vals)?;
+        sim.vars.define_index(name, vals);
     }
-    let r = match &o.input {
+    let r: Result<script::Exit> = match &o.input {
         Some(p) => script::run_file(&mut sim, p),
         None => {
             let mut text = String::new();
@@ -182,7 +182,11 @@ fn run(args: &[String]) -> Result<()> {
         }
     };
     sim.screen.flush();
-    r?;
+    if let script::Exit::Quit(code) = r? {
+        if code != 0 {
+            return Err(Error::new(format!("quit with status {code}")));
+        }
+    }
     if o.check {
         sim.screen.to_screen("check: the deck parsed and validated without errors");
     }

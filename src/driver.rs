@@ -54,14 +54,20 @@ impl Executor for Simulation {
             _ => crate::commands::execute(self, cmd),
         }
     }
-    fn variables(&mut self) -> &mut Variables {
+    fn variables(&self) -> &Variables {
+        &self.vars
+    }
+    fn variables_mut(&mut self) -> &mut Variables {
         &mut self.vars
     }
     fn context(&self) -> &dyn ExprContext {
         self
     }
-    fn print(&mut self, text: &str) {
-        self.screen.line(text);
+    fn print(&mut self, text: &str, screen: bool) {
+        if screen {
+            self.screen.to_screen(text);
+        }
+        self.screen.to_log(text);
     }
     fn echo(&mut self, line: &str) {
         if self.echo.0 {

@@ -40,7 +40,11 @@ fn parse(fmt: &str) -> Result<Format, String> {
             i += 1;
             continue;
         }
-        let out = if spec.is_none() { &mut before } else { &mut after };
+        let out = if spec.is_none() {
+            &mut before
+        } else {
+            &mut after
+        };
         out.push_str(&fmt[lit_start..i]);
         if b.get(i + 1) == Some(&b'%') {
             out.push('%');
@@ -56,7 +60,11 @@ fn parse(fmt: &str) -> Result<Format, String> {
         i = end;
         lit_start = i;
     }
-    let out = if spec.is_none() { &mut before } else { &mut after };
+    let out = if spec.is_none() {
+        &mut before
+    } else {
+        &mut after
+    };
     out.push_str(&fmt[lit_start..]);
     match spec {
         Some(spec) => Ok(Format {
@@ -220,7 +228,11 @@ fn render_float(s: &Spec, v: f64) -> String {
     let sign = sign_of(s, v.is_sign_negative());
     if !v.is_finite() {
         let t = if v.is_nan() { "nan" } else { "inf" };
-        let t = if upper { t.to_ascii_uppercase() } else { t.to_string() };
+        let t = if upper {
+            t.to_ascii_uppercase()
+        } else {
+            t.to_string()
+        };
         return pad(s, sign, "", &t, false);
     }
     let a = v.abs();
@@ -325,7 +337,7 @@ mod tests {
     fn widths_flags_and_literals() {
         assert_eq!(f("%12.8g", std::f64::consts::PI), "   3.1415927");
         assert_eq!(f("%-8.3f|", 2.0), "2.000   |");
-        assert_eq!(f("%+08.2f", 3.14159), "+0003.14");
+        assert_eq!(f("%+08.2f", 3.25), "+0003.25");
         assert_eq!(f("% .3e", 12345.0), " 1.234e+04");
         assert_eq!(f("x=%d%%", 3.9), "x=3%");
         assert_eq!(f("%d", -3.9), "-3");

@@ -124,8 +124,8 @@ impl Simulation {
     }
 
     pub fn region_index(&self, w: &Word) -> Result<usize> {
-        self.regions.iter().position(|r| r.name() == w.text).ok_or_else(|| {
-            let names: Vec<&str> = self.regions.iter().map(|r| r.name()).collect();
+        self.regions.iter().position(|r| r.name == w.text).ok_or_else(|| {
+            let names: Vec<&str> = self.regions.iter().map(|r| r.name.as_str()).collect();
             w.err(format!("unknown region '{}' (defined: {})", w.text, names.join(", ")))
         })
     }
@@ -134,10 +134,12 @@ impl Simulation {
         self.vars.is_atom_style(name)
     }
     pub fn eval_atom_variable(&self, name: &str) -> Result<Vec<f64>> {
-        self.vars.evaluate_atom(name, self)
+        self.vars
+            .atom_values(name, self)
+            .unwrap_or_else(|| Err(Error::new(format!("v_{name} is not an atom-style variable"))))
     }
     pub fn eval_equal_variable(&self, name: &str) -> Result<f64> {
-        self.vars.evaluate_number(name, self)
+        self.vars.numeric(name, None, self)
     }
 }
 
@@ -207,9 +209,9 @@ impl ExprContext for Simulation {
     }
     fn variable_value(&self, name: &str, index: Option<usize>) -> Result<f64> {
         match index {
-            None => self.vars.evaluate_number(name, self),
+            None => self.vars.numeric(name, None, self),
             Some(i) => {
-                let v = self.vars.evaluate_atom(name, self)?;
+                let v = self.eval_atom_variable(name)?;
                 let k = self
                     .atoms
                     .index_of(i as i64)
@@ -224,20 +226,18 @@ impl ExprContext for Simulation {
     fn atom_vector(&self, name: &str) -> Option<Vec<f64>> {
         self.atom_attribute(name)
     }
-    fn compute_atom_vector(&self, id: &str, col: Option<usize>) -> Result<Vec<f64>> {
-        let c = self
-            .compute(id)
-            .ok_or_else(|| Error::new(format!("unknown compute '{id}'")))?;
-        c.per_atom(self, col)
+    fn compute_atom_vector(&self, id: &str, col: Option<usize>) -> Option<Result<Vec<f64>>> {
+        let c = self.compute(id)?;
+        Some(c.per_atom(self, col))
     }
-    fn fix_atom_vector(&self, id: &str, col: Option<usize>) -> Result<Vec<f64>> {
-        let f = self
-            .fix(id)
-            .ok_or_else(|| Error::new(format!("unknown fix '{id}'")))?;
-        f.per_atom(self, col)
-            .ok_or_else(|| Error::new(format!("fix '{id}' has no per-atom values")))
+    fn fix_atom_vector(&self, id: &str, col: Option<usize>) -> Option<Result<Vec<f64>>> {
+        let f = self.fix(id)?;
+        Some(
+            f.per_atom(self, col)
+                .ok_or_else(|| Error::new(format!("fix '{id}' has no per-atom values"))),
+        )
     }
-    fn variable_atom_vector(&self, name: &str) -> Result<Vec<f64>> {
-        self.vars.evaluate_atom(name, self)
+    fn variable_atom_vector(&self, name: &str) -> Option<Result<Vec<f64>>> {
+        self.vars.atom_values(name, self)
     }
 }

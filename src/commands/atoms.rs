@@ -12,7 +12,7 @@ use crate::sim::Simulation;
 use std::f64::consts::PI;
 
 /// The lattice in force (LAMMPS starts with `lattice none 1.0`).
-fn lattice(sim: &Simulation) -> Lattice {
+fn current_lattice(sim: &Simulation) -> Lattice {
     sim.lattice.clone().unwrap_or_else(|| Lattice::none(1.0))
 }
 
@@ -21,7 +21,7 @@ fn unit_scale(sim: &Simulation, box_units: bool) -> Vec3 {
     if box_units {
         Vec3::new(1.0, 1.0, 1.0)
     } else {
-        lattice(sim).spacings()
+        current_lattice(sim).spacings()
     }
 }
 
@@ -32,26 +32,24 @@ fn units_keyword(a: &mut Args) -> Result<bool> {
 
 pub fn region(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let mut a = cmd.args();
-    let lat = lattice(sim);
-    let region = Region::parse(&mut a, &lat, &sim.regions)?;
-    if let Some(k) = sim.regions.iter().position(|r| r.name() == region.name()) {
-        return Err(cmd.args[0].err(format!(
-            "region '{}' already exists (defined as region {})",
-            region.name(),
-            k + 1
-        )));
+    let lat = current_lattice(sim);
+    let region = {
+        let lookup = |n: &str| sim.regions.iter().find(|r| r.name == n).cloned();
+        Region::parse(&mut a, Some(&lat), Some(&sim.domain), &lookup)?
+    };
+    if sim.regions.iter().any(|r| r.name == region.name) {
+        return Err(cmd.args[0].err(format!("region '{}' already exists", region.name)));
     }
     sim.regions.push(region);
     Ok(())
 }
 
-pub fn lattice_cmd(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+pub fn lattice(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let mut a = cmd.args();
     let l = Lattice::parse(&mut a, &sim.units, sim.domain.dimension)?;
     sim.lattice = Some(l);
     Ok(())
 }
-pub use lattice_cmd as lattice;
 
 pub fn create_box(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     if sim.domain.defined {
@@ -145,23 +143,22 @@ pub fn create_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let mut box_units = false;
     let mut remap = false;
     let mut overlap = None;
-    let mut maxtry = 10;
+    let mut maxtry = None;
     while let Some(kw) = a.next_keyword() {
         match kw.text.as_str() {
             "units" => box_units = units_keyword(&mut a)?,
             "remap" => remap = a.yes_no("remap")?,
             "overlap" => overlap = Some(a.positive("overlap")?),
-            "maxtry" => maxtry = a.usize("maxtry")?,
+            "maxtry" => maxtry = Some(a.usize("maxtry")?),
             "basis" => {
                 return Err(kw.err("create_atoms basis is not supported yet (one atom type per command)"))
             }
             _ => return Err(unknown(kw, "create_atoms keyword", &["units", "remap", "overlap", "maxtry"])),
         }
     }
-    let _ = maxtry;
     let mut tag = sim.atoms.max_tag();
     let before = sim.atoms.len();
-    let lat = lattice(sim);
+    let lat = current_lattice(sim);
     match what {
         What::Single(x) => {
             let s = unit_scale(sim, box_units);
@@ -191,15 +188,18 @@ pub fn create_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         }
         What::Random(n, seed, r) => {
             let region = r.map(|k| sim.regions[k].clone());
+            let inside = |x: Vec3| region.as_ref().map_or(true, |r| r.contains(x));
+            let domain = sim.domain.clone();
+            let min_image = move |d: Vec3| domain.minimum_image(d);
             let ins = crate::random::RandomInsertion {
                 box_lo: sim.domain.lo,
                 box_hi: sim.domain.hi,
-                periodic: [sim.domain.periodic(0), sim.domain.periodic(1), sim.domain.periodic(2)],
                 dimension: sim.domain.dimension,
                 region_extent: region.as_ref().and_then(|r| r.bounding_box()),
-                inside: &|x| region.as_ref().map_or(true, |r| r.contains(x)),
+                region: if region.is_some() { Some(&inside) } else { None },
                 overlap,
                 maxtry,
+                minimum_image: &min_image,
             };
             let (pts, _) = crate::random::create_random_points(&ins, seed, n, &sim.atoms.x)
                 .map_err(|_| style.err("create_atoms random could not place all particles"))?;

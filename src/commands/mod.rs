@@ -67,7 +67,7 @@ pub fn execute(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         "thermo_modify" => crate::thermo::cmd_thermo_modify(sim, cmd),
         _ => {
             let mut known: Vec<&str> = COMMANDS.to_vec();
-            known.extend_from_slice(crate::input::script::FLOW_COMMANDS);
+            known.extend_from_slice(crate::input::script::FLOW);
             known.sort_unstable();
             return Err(unknown(&cmd.name, "command", &known));
         }

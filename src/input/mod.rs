@@ -1,3 +1,7 @@
 //! The LAMMPS input language: words with spans, variables, expressions, and the script driver.
 
+pub mod expr;
+pub mod lexer;
+pub mod script;
+pub mod variable;
 pub mod words;

@@ -333,7 +333,7 @@ impl Pair {
         let _ = domain;
         let npairs = list.npairs();
         let nh = list.nhist;
-        let mut out = vec![ContactForce::default(); npairs];
+        let mut out = vec![ContactForce::APART; npairs];
         let hist_stride = nh.max(1);
         if list.history.len() < npairs * hist_stride {
             list.history.resize(npairs * hist_stride, 0.0);
@@ -428,7 +428,7 @@ impl Pair {
         if !self.hybrid {
             return self.subs[0].eval(ti, tj, c, h);
         }
-        let mut total = ContactForce::default();
+        let mut total = ContactForce::APART;
         for &k in self.subs_for(ti, tj) {
             let sub = &self.subs[k];
             let off = self.hist_offset[k];
@@ -472,10 +472,10 @@ impl SubStyle {
         match self {
             SubStyle::Granular { models } => match models.get(ti, tj) {
                 Some(m) => m.compute(c, h),
-                None => ContactForce::default(),
+                None => ContactForce::APART,
             },
             SubStyle::Gran { model, .. } => model.compute(c, h),
-            SubStyle::Zero { .. } => ContactForce::default(),
+            SubStyle::Zero { .. } => ContactForce::APART,
         }
     }
     fn range(&self, ti: usize, tj: usize, ri: f64, rj: f64) -> f64 {
