@@ -14,6 +14,7 @@ pub mod addforce;
 pub mod aveforce;
 pub mod freeze;
 pub mod gravity;
+pub mod move_fix;
 pub mod nve_sphere;
 pub mod setforce;
 pub mod value;
@@ -99,6 +100,7 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
         "addforce" => Box::new(addforce::AddForce::parse(id, bit, sim, args)?),
         "aveforce" => Box::new(aveforce::AveForce::parse(id, bit, sim, args)?),
         "gravity" => Box::new(gravity::Gravity::parse(id, bit, sim, args)?),
+        "move" => Box::new(move_fix::Move::parse(id, bit, sim, args)?),
         _ => return Err(unknown(head.style, "fix style", STYLES)),
     })
 }
