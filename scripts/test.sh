@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# The test command of the project: `bash scripts/test.sh`.
+# Installs what the cross-validation tests need when it is missing (the reference codes lmp and
+# liggghts from Debian, and a Python venv with OVITO for the dump-opens-in-OVITO test), then runs
+# every test with `cargo test --release`. Exits non-zero on any failure. Installs are skipped
+# when already present, so a second run goes straight to the tests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+VENV="${CSH_DEM_TEST_VENV:-target/venv}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+
+apt_missing=()
+command -v lmp >/dev/null 2>&1 || apt_missing+=(lammps)
+command -v liggghts >/dev/null 2>&1 || apt_missing+=(liggghts)
+command -v mpirun >/dev/null 2>&1 || apt_missing+=(openmpi-bin)
+[ -x /usr/bin/time ] || apt_missing+=(time)
+command -v python3 >/dev/null 2>&1 || apt_missing+=(python3)
+if [ ! -x "$VENV/bin/python" ] && ! python3 -c 'import ensurepip, venv' >/dev/null 2>&1; then
+    apt_missing+=(python3-venv)
+fi
+if [ ${#apt_missing[@]} -gt 0 ]; then
+    echo "test.sh: installing ${apt_missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    $SUDO apt-get update
+    $SUDO apt-get install -y --no-install-recommends "${apt_missing[@]}"
+fi
+
+if ! "$VENV/bin/python" -c 'import ovito' >/dev/null 2>&1; then
+    echo "test.sh: creating $VENV with ovito"
+    rm -rf "$VENV"
+    python3 -m venv "$VENV"
+    "$VENV/bin/pip" install --quiet --disable-pip-version-check ovito
+fi
+export CSH_DEM_OVITO_PYTHON="$PWD/$VENV/bin/python"
+
+# Open MPI refuses root unless told; CI runs as root. Tests run lmp on 1 and 2 ranks.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_rmaps_base_oversubscribe=1
+
+echo "test.sh: lmp $(command -v lmp), liggghts $(command -v liggghts), ovito via $CSH_DEM_OVITO_PYTHON"
+cargo test --release --no-fail-fast "$@"
