@@ -19,7 +19,8 @@ struct Options {
     check: bool,
 }
 
-const USAGE: &str = "usage: csh-dem [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-echo none|screen|log|both]
+const USAGE: &str =
+    "usage: csh-dem [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-echo none|screen|log|both]
                [-screen none|FILE] [-nocite] [-check] [-h]
        csh-dem SUBCOMMAND --help";
 
@@ -59,7 +60,9 @@ fn parse(args: &[String]) -> Result<Option<Options>> {
                     k += 1;
                 }
                 if vals.is_empty() {
-                    return Err(Error::new(format!("command line: -var {name} needs at least one value")));
+                    return Err(Error::new(format!(
+                        "command line: -var {name} needs at least one value"
+                    )));
                 }
                 o.vars.push((name, vals));
             }
@@ -71,7 +74,9 @@ fn parse(args: &[String]) -> Result<Option<Options>> {
             "-echo" | "-e" => {
                 let v = need(k, a)?;
                 if !["none", "screen", "log", "both"].contains(&v.as_str()) {
-                    return Err(Error::new(format!("command line: -echo takes none, screen, log or both, not '{v}'")));
+                    return Err(Error::new(format!(
+                        "command line: -echo takes none, screen, log or both, not '{v}'"
+                    )));
                 }
                 o.echo = v;
                 k += 2;
@@ -89,14 +94,21 @@ fn parse(args: &[String]) -> Result<Option<Options>> {
                 print_help();
                 return Ok(None);
             }
-            _ => return Err(Error::new(format!("command line: unknown flag '{a}'\n{USAGE}"))),
+            _ => {
+                return Err(Error::new(format!(
+                    "command line: unknown flag '{a}'\n{USAGE}"
+                )))
+            }
         }
     }
     Ok(Some(o))
 }
 
 fn print_help() {
-    println!("csh-dem {}: discrete element engine for C-S-H nanoindentation", env!("CARGO_PKG_VERSION"));
+    println!(
+        "csh-dem {}: discrete element engine for C-S-H nanoindentation",
+        env!("CARGO_PKG_VERSION")
+    );
     println!("{USAGE}\n");
     println!("Flags (as LAMMPS's lmp):");
     println!("  -in FILE          read the deck from FILE (standard input when absent)");
@@ -168,7 +180,8 @@ fn run(args: &[String]) -> Result<()> {
     }
     let mut sim = Simulation::new(screen);
     sim.check_only = o.check;
-    sim.screen.line(&format!("csh-dem {}", env!("CARGO_PKG_VERSION")));
+    sim.screen
+        .line(&format!("csh-dem {}", env!("CARGO_PKG_VERSION")));
     crate::driver::set_echo(&mut sim, &o.echo)?;
     for (name, vals) in &o.vars {
         sim.vars.define_index(name, vals);
@@ -188,7 +201,8 @@ fn run(args: &[String]) -> Result<()> {
         }
     }
     if o.check {
-        sim.screen.to_screen("check: the deck parsed and validated without errors");
+        sim.screen
+            .to_screen("check: the deck parsed and validated without errors");
     }
     Ok(())
 }

@@ -14,7 +14,11 @@ pub fn set_echo(sim: &mut Simulation, style: &str) -> Result<()> {
         "screen" => (true, false),
         "log" => (false, true),
         "both" => (true, true),
-        _ => return Err(Error::new(format!("echo style must be none, screen, log or both, not '{style}'"))),
+        _ => {
+            return Err(Error::new(format!(
+                "echo style must be none, screen, log or both, not '{style}'"
+            )))
+        }
     };
     Ok(())
 }

@@ -16,7 +16,10 @@ pub fn evaluate(sim: &Simulation, func: &str, group: &str, args: &[&str]) -> Res
             Some("x") => Ok(0),
             Some("y") => Ok(1),
             Some("z") => Ok(2),
-            other => Err(Error::new(format!("{func}(): expected x, y or z, found {:?}", other))),
+            other => Err(Error::new(format!(
+                "{func}(): expected x, y or z, found {:?}",
+                other
+            ))),
         }
     };
     let mass: f64 = members().map(|i| a.rmass[i]).sum();
@@ -53,7 +56,11 @@ pub fn evaluate(sim: &Simulation, func: &str, group: &str, args: &[&str]) -> Res
                 "ymax" => (1, false),
                 "zmin" => (2, true),
                 "zmax" => (2, false),
-                _ => return Err(Error::new(format!("bound(): expected xmin..zmax, found '{which}'"))),
+                _ => {
+                    return Err(Error::new(format!(
+                        "bound(): expected xmin..zmax, found '{which}'"
+                    )))
+                }
             };
             let it = members().map(|i| a.x[i][d]);
             if lo {

@@ -5,6 +5,9 @@
 //! whose run loop calls fixes (`fix`), the pair style (`pair`, built on `contact`) over the
 //! neighbor list (`neighbor`), and writes output (`thermo`, `output`).
 
+// Index loops over parallel per-atom arrays read more plainly than zipped iterators here.
+#![allow(clippy::needless_range_loop)]
+
 pub mod atoms;
 pub mod cli;
 pub mod commands;

@@ -119,7 +119,7 @@ impl NeighList {
         }
         let max_radius = atoms.radius.iter().cloned().fold(0.0, f64::max);
         let cut = range.max_range(max_radius) + skin;
-        if !(cut > 0.0) || !cut.is_finite() {
+        if cut.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) || !cut.is_finite() {
             return Err(Error::new(format!(
                 "neighbor cutoff {cut} is not positive: particles need a diameter and the pair style a range"
             )));
@@ -209,14 +209,24 @@ impl NeighList {
         // Key each saved history by the ordered tag pair; `flip` marks a stored (higher, lower).
         let mut keyed: Vec<((i64, i64), bool, usize)> = saved
             .into_iter()
-            .map(|(a, b, p)| if a < b { ((a, b), false, p) } else { ((b, a), true, p) })
+            .map(|(a, b, p)| {
+                if a < b {
+                    ((a, b), false, p)
+                } else {
+                    ((b, a), true, p)
+                }
+            })
             .collect();
         keyed.sort_unstable_by_key(|k| k.0);
         for i in 0..self.offsets.len() - 1 {
             for p in self.offsets[i]..self.offsets[i + 1] {
                 let ti = atoms.tag[i];
                 let tj = atoms.tag[self.partner[p] as usize];
-                let (key, flip) = if ti < tj { ((ti, tj), false) } else { ((tj, ti), true) };
+                let (key, flip) = if ti < tj {
+                    ((ti, tj), false)
+                } else {
+                    ((tj, ti), true)
+                };
                 if let Ok(k) = keyed.binary_search_by_key(&key, |e| e.0) {
                     let (_, old_flip, q) = keyed[k];
                     let sign = if old_flip == flip { 1.0 } else { -1.0 };

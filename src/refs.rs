@@ -124,19 +124,28 @@ impl Simulation {
     }
 
     pub fn region_index(&self, w: &Word) -> Result<usize> {
-        self.regions.iter().position(|r| r.name == w.text).ok_or_else(|| {
-            let names: Vec<&str> = self.regions.iter().map(|r| r.name.as_str()).collect();
-            w.err(format!("unknown region '{}' (defined: {})", w.text, names.join(", ")))
-        })
+        self.regions
+            .iter()
+            .position(|r| r.name == w.text)
+            .ok_or_else(|| {
+                let names: Vec<&str> = self.regions.iter().map(|r| r.name.as_str()).collect();
+                w.err(format!(
+                    "unknown region '{}' (defined: {})",
+                    w.text,
+                    names.join(", ")
+                ))
+            })
     }
 
     pub fn is_atom_variable(&self, name: &str) -> bool {
         self.vars.is_atom_style(name)
     }
     pub fn eval_atom_variable(&self, name: &str) -> Result<Vec<f64>> {
-        self.vars
-            .atom_values(name, self)
-            .unwrap_or_else(|| Err(Error::new(format!("v_{name} is not an atom-style variable"))))
+        self.vars.atom_values(name, self).unwrap_or_else(|| {
+            Err(Error::new(format!(
+                "v_{name} is not an atom-style variable"
+            )))
+        })
     }
     pub fn eval_equal_variable(&self, name: &str) -> Result<f64> {
         self.vars.numeric(name, None, self)
@@ -189,11 +198,13 @@ impl ExprContext for Simulation {
             [i] => c.vector(self, *i)?,
             _ => return Err(Error::new(format!("compute '{id}' has no global array"))),
         };
-        Ok(if c.extensive() && self.thermo.norm && !self.atoms.is_empty() {
-            v / self.atoms.len() as f64
-        } else {
-            v
-        })
+        Ok(
+            if c.extensive() && self.thermo.norm && !self.atoms.is_empty() {
+                v / self.atoms.len() as f64
+            } else {
+                v
+            },
+        )
     }
     fn fix_value(&self, id: &str, index: &[usize]) -> Result<f64> {
         let f = self.fix(id).ok_or_else(|| {
@@ -203,9 +214,8 @@ impl ExprContext for Simulation {
                 Error::new(format!("fix '{id}' cannot be read while it is running"))
             }
         })?;
-        f.value(index).ok_or_else(|| {
-            Error::new(format!("fix '{id}' has no value {:?}", index))
-        })
+        f.value(index)
+            .ok_or_else(|| Error::new(format!("fix '{id}' has no value {:?}", index)))
     }
     fn variable_value(&self, name: &str, index: Option<usize>) -> Result<f64> {
         match index {

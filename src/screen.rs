@@ -81,7 +81,11 @@ impl Progress {
         self.last_draw = Instant::now();
         let frac = self.done as f64 / self.total as f64;
         let el = self.start.elapsed().as_secs_f64();
-        let eta = if frac > 0.0 { el * (1.0 - frac) / frac } else { 0.0 };
+        let eta = if frac > 0.0 {
+            el * (1.0 - frac) / frac
+        } else {
+            0.0
+        };
         let width = 30;
         let filled = (frac * width as f64) as usize;
         eprint!(

@@ -11,8 +11,8 @@ use crate::input::variable::Variables;
 use crate::input::words::Word;
 use crate::math::Vec3;
 use crate::neighbor::{NeighList, NeighborSettings};
-use crate::screen::Screen;
 use crate::pair::Pair;
+use crate::screen::Screen;
 use crate::thermo::Thermo;
 use crate::units::Units;
 use std::time::Instant;
@@ -114,7 +114,10 @@ impl Simulation {
 
     pub fn require_box(&self, w: &Word) -> Result<()> {
         if !self.domain.defined {
-            return Err(w.err(format!("'{}' needs a simulation box: use create_box or read_data first", w.text)));
+            return Err(w.err(format!(
+                "'{}' needs a simulation box: use create_box or read_data first",
+                w.text
+            )));
         }
         Ok(())
     }
@@ -191,7 +194,9 @@ impl Simulation {
             for dim in 0..3 {
                 let fixed_lo = self.domain.boundary[dim][0] == crate::domain::Boundary::Fixed;
                 let fixed_hi = self.domain.boundary[dim][1] == crate::domain::Boundary::Fixed;
-                if (fixed_lo && x[dim] < self.domain.lo[dim]) || (fixed_hi && x[dim] > self.domain.hi[dim]) {
+                if (fixed_lo && x[dim] < self.domain.lo[dim])
+                    || (fixed_hi && x[dim] > self.domain.hi[dim])
+                {
                     lost.push(i);
                     break;
                 }
@@ -235,9 +240,17 @@ impl Simulation {
                     continue;
                 }
                 let ext = if side == 0 {
-                    self.atoms.x.iter().map(|x| x[d]).fold(f64::INFINITY, f64::min)
+                    self.atoms
+                        .x
+                        .iter()
+                        .map(|x| x[d])
+                        .fold(f64::INFINITY, f64::min)
                 } else {
-                    self.atoms.x.iter().map(|x| x[d]).fold(f64::NEG_INFINITY, f64::max)
+                    self.atoms
+                        .x
+                        .iter()
+                        .map(|x| x[d])
+                        .fold(f64::NEG_INFINITY, f64::max)
                 };
                 // LAMMPS pads shrink-wrapped bounds by a small fraction of the box.
                 let small = 1.0e-4 * (self.domain.hi[d] - self.domain.lo[d]).abs().max(1e-300);
@@ -263,7 +276,8 @@ impl Simulation {
             return Ok(());
         };
         let nhist = pair.history_size();
-        self.list.build(&self.atoms, &self.domain, pair, self.neighbor.skin, nhist)?;
+        self.list
+            .build(&self.atoms, &self.domain, pair, self.neighbor.skin, nhist)?;
         self.list.last_build_step = self.step;
         Ok(())
     }
@@ -291,7 +305,14 @@ impl Simulation {
         self.virial = [0.0; 6];
         if let Some(pair) = &self.pair {
             let freeze = self.freeze_bits();
-            self.virial = pair.compute(&mut self.atoms, &self.domain, &mut self.list, self.dt, freeze, setup);
+            self.virial = pair.compute(
+                &mut self.atoms,
+                &self.domain,
+                &mut self.list,
+                self.dt,
+                freeze,
+                setup,
+            );
         }
         Ok(())
     }

@@ -43,11 +43,57 @@ impl Default for Thermo {
 const INT_KEYWORDS: &[&str] = &["step", "elapsed", "elaplong", "atoms", "nbuild", "ndanger"];
 
 pub const KEYWORDS: &[&str] = &[
-    "step", "elapsed", "elaplong", "dt", "time", "cpu", "tpcpu", "spcpu", "cpuremain", "part",
-    "atoms", "temp", "press", "pe", "ke", "etotal", "enthalpy", "evdwl", "ecoul", "epair", "ebond",
-    "eangle", "edihed", "eimp", "emol", "elong", "etail", "vol", "density", "lx", "ly", "lz", "xlo",
-    "xhi", "ylo", "yhi", "zlo", "zhi", "xy", "xz", "yz", "pxx", "pyy", "pzz", "pxy", "pxz", "pyz",
-    "fmax", "fnorm", "nbuild", "ndanger",
+    "step",
+    "elapsed",
+    "elaplong",
+    "dt",
+    "time",
+    "cpu",
+    "tpcpu",
+    "spcpu",
+    "cpuremain",
+    "part",
+    "atoms",
+    "temp",
+    "press",
+    "pe",
+    "ke",
+    "etotal",
+    "enthalpy",
+    "evdwl",
+    "ecoul",
+    "epair",
+    "ebond",
+    "eangle",
+    "edihed",
+    "eimp",
+    "emol",
+    "elong",
+    "etail",
+    "vol",
+    "density",
+    "lx",
+    "ly",
+    "lz",
+    "xlo",
+    "xhi",
+    "ylo",
+    "yhi",
+    "zlo",
+    "zhi",
+    "xy",
+    "xz",
+    "yz",
+    "pxx",
+    "pyy",
+    "pzz",
+    "pxy",
+    "pxz",
+    "pyz",
+    "fmax",
+    "fnorm",
+    "nbuild",
+    "ndanger",
 ];
 
 /// The header LAMMPS prints for a keyword.
@@ -173,7 +219,13 @@ fn scalar_pressure(sim: &Simulation) -> f64 {
 /// The value of a thermo keyword, or None if the name is not one.
 pub fn keyword(sim: &Simulation, name: &str) -> Option<Result<f64>> {
     let natoms = sim.atoms.len() as f64;
-    let norm = |v: f64| if sim.thermo.norm && natoms > 0.0 { v / natoms } else { v };
+    let norm = |v: f64| {
+        if sim.thermo.norm && natoms > 0.0 {
+            v / natoms
+        } else {
+            v
+        }
+    };
     let elapsed = sim.run_start.elapsed().as_secs_f64();
     let d = &sim.domain;
     let v = match name {
@@ -220,7 +272,14 @@ pub fn keyword(sim: &Simulation, name: &str) -> Option<Result<f64>> {
         "etotal" => norm(kinetic_energy_thermo(sim)),
         "enthalpy" => {
             let e = kinetic_energy_thermo(sim);
-            norm(e) + scalar_pressure(sim) * d.volume() / sim.units.nktv2p / if sim.thermo.norm && natoms > 0.0 { natoms } else { 1.0 }
+            norm(e)
+                + scalar_pressure(sim) * d.volume()
+                    / sim.units.nktv2p
+                    / if sim.thermo.norm && natoms > 0.0 {
+                        natoms
+                    } else {
+                        1.0
+                    }
         }
         "vol" => d.volume(),
         "density" => sim.atoms.rmass.iter().sum::<f64>() / d.volume(),
@@ -264,9 +323,16 @@ pub fn cmd_thermo(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let mut a = cmd.args();
     let w = a.word("N")?;
     let n = if let Some(name) = w.text.strip_prefix("v_") {
-        return Err(w.err(format!("thermo with a variable (v_{name}) is not supported; give a number")));
+        return Err(w.err(format!(
+            "thermo with a variable (v_{name}) is not supported; give a number"
+        )));
     } else {
-        w.text.parse::<i64>().map_err(|_| w.err(format!("expected a non-negative integer for 'N', found '{}'", w.text)))?
+        w.text.parse::<i64>().map_err(|_| {
+            w.err(format!(
+                "expected a non-negative integer for 'N', found '{}'",
+                w.text
+            ))
+        })?
     };
     if n < 0 {
         return Err(w.err("thermo interval must not be negative"));
@@ -313,14 +379,18 @@ fn validate_keyword(sim: &Simulation, w: &Word) -> Result<()> {
     if let Some(rest) = t.strip_prefix("c_") {
         let id = rest.split('[').next().unwrap_or("");
         if sim.compute(id).is_none() {
-            return Err(w.err(format!("thermo keyword '{t}' refers to an unknown compute '{id}'")));
+            return Err(w.err(format!(
+                "thermo keyword '{t}' refers to an unknown compute '{id}'"
+            )));
         }
         return Ok(());
     }
     if let Some(rest) = t.strip_prefix("f_") {
         let id = rest.split('[').next().unwrap_or("");
         if sim.fix(id).is_none() {
-            return Err(w.err(format!("thermo keyword '{t}' refers to an unknown fix '{id}'")));
+            return Err(w.err(format!(
+                "thermo keyword '{t}' refers to an unknown fix '{id}'"
+            )));
         }
         return Ok(());
     }
@@ -361,7 +431,8 @@ pub fn cmd_thermo_modify(sim: &mut Simulation, cmd: &Command) -> Result<()> {
                 match what.text.as_str() {
                     "line" => {
                         let f = a.word("format string")?;
-                        let parts: Vec<String> = f.text.split_whitespace().map(String::from).collect();
+                        let parts: Vec<String> =
+                            f.text.split_whitespace().map(String::from).collect();
                         if parts.len() != sim.thermo.keywords.len() {
                             return Err(f.err(format!(
                                 "format line has {} formats for {} thermo keywords",
@@ -455,7 +526,11 @@ pub fn line(sim: &mut Simulation) -> Result<()> {
         s.push_str(&format_value(sim, col, w, v)?);
         s.push(' ');
     }
-    if sim.thermo.keywords.iter().any(|w| w.text == "temp" || w.text == "press")
+    if sim
+        .thermo
+        .keywords
+        .iter()
+        .any(|w| w.text == "temp" || w.text == "press")
         && s.contains("nan")
     {
         return Err(Error::new(format!(
@@ -474,7 +549,11 @@ pub fn line(sim: &mut Simulation) -> Result<()> {
 pub fn finish_run(sim: &mut Simulation) -> Result<()> {
     let t = sim.run_start.elapsed().as_secs_f64();
     let steps = sim.run_last - sim.run_first;
-    let rate = if t > 0.0 { steps as f64 * sim.atoms.len() as f64 / t } else { 0.0 };
+    let rate = if t > 0.0 {
+        steps as f64 * sim.atoms.len() as f64 / t
+    } else {
+        0.0
+    };
     sim.screen.line(&format!(
         "Loop time of {} on {} threads for {} steps with {} atoms",
         format_number("%g", t).unwrap_or_default(),

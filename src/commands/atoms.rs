@@ -64,11 +64,18 @@ pub fn create_box(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let rw = a.word("region ID")?;
     let k = sim.region_index(rw)?;
     // Keywords for bonds/angles/extra per-atom data have no meaning for spheres.
-    while let Some(kw) = a.next_keyword() {
-        return Err(unknown(kw, "create_box keyword (csh-dem has no bonds)", &[]));
+    if let Some(kw) = a.next_keyword() {
+        return Err(unknown(
+            kw,
+            "create_box keyword (csh-dem has no bonds)",
+            &[],
+        ));
     }
     let (lo, hi) = sim.regions[k].bounding_box().ok_or_else(|| {
-        rw.err(format!("region '{}' has no finite extent and cannot define a box", rw.text))
+        rw.err(format!(
+            "region '{}' has no finite extent and cannot define a box",
+            rw.text
+        ))
     })?;
     set_box(sim, lo, hi, ntypes);
     Ok(())
@@ -135,7 +142,11 @@ pub fn create_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
                 .filter(|&s: &i32| s > 0)
                 .ok_or_else(|| sw.err("seed must be a positive integer"))?;
             let rw = a.word("region ID")?;
-            let r = if rw.text == "NULL" { None } else { Some(sim.region_index(rw)?) };
+            let r = if rw.text == "NULL" {
+                None
+            } else {
+                Some(sim.region_index(rw)?)
+            };
             What::Random(n, seed, r)
         }
         _ => unreachable!(),
@@ -151,9 +162,17 @@ pub fn create_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             "overlap" => overlap = Some(a.positive("overlap")?),
             "maxtry" => maxtry = Some(a.usize("maxtry")?),
             "basis" => {
-                return Err(kw.err("create_atoms basis is not supported yet (one atom type per command)"))
+                return Err(
+                    kw.err("create_atoms basis is not supported yet (one atom type per command)")
+                )
             }
-            _ => return Err(unknown(kw, "create_atoms keyword", &["units", "remap", "overlap", "maxtry"])),
+            _ => {
+                return Err(unknown(
+                    kw,
+                    "create_atoms keyword",
+                    &["units", "remap", "overlap", "maxtry"],
+                ))
+            }
         }
     }
     let mut tag = sim.atoms.max_tag();
@@ -180,7 +199,8 @@ pub fn create_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         }
         What::Region(k) => {
             let region = sim.regions[k].clone();
-            let pts = lat.create_atoms_region(&sim.domain, region.bounding_box(), |x| region.contains(x));
+            let pts =
+                lat.create_atoms_region(&sim.domain, region.bounding_box(), |x| region.contains(x));
             for (x, _) in pts {
                 tag += 1;
                 add_particle(sim, tag, t, x);
@@ -188,7 +208,7 @@ pub fn create_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         }
         What::Random(n, seed, r) => {
             let region = r.map(|k| sim.regions[k].clone());
-            let inside = |x: Vec3| region.as_ref().map_or(true, |r| r.contains(x));
+            let inside = |x: Vec3| region.as_ref().is_none_or(|r| r.contains(x));
             let domain = sim.domain.clone();
             let min_image = move |d: Vec3| domain.minimum_image(d);
             let ins = crate::random::RandomInsertion {
@@ -196,7 +216,11 @@ pub fn create_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
                 box_hi: sim.domain.hi,
                 dimension: sim.domain.dimension,
                 region_extent: region.as_ref().and_then(|r| r.bounding_box()),
-                region: if region.is_some() { Some(&inside) } else { None },
+                region: if region.is_some() {
+                    Some(&inside)
+                } else {
+                    None
+                },
                 overlap,
                 maxtry,
                 minimum_image: &min_image,
@@ -210,7 +234,8 @@ pub fn create_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         }
     }
     sim.list.valid = false;
-    sim.screen.line(&format!("Created {} atoms", sim.atoms.len() - before));
+    sim.screen
+        .line(&format!("Created {} atoms", sim.atoms.len() - before));
     Ok(())
 }
 
@@ -246,11 +271,15 @@ fn select(sim: &Simulation, style: &Word, a: &mut Args) -> Result<Vec<usize>> {
         "atom" => {
             let w = a.word("atom ID range")?;
             let (lo, hi) = id_bounds(w, sim.atoms.max_tag())?;
-            (0..n).filter(|&i| sim.atoms.tag[i] >= lo && sim.atoms.tag[i] <= hi).collect()
+            (0..n)
+                .filter(|&i| sim.atoms.tag[i] >= lo && sim.atoms.tag[i] <= hi)
+                .collect()
         }
         "type" => {
             let (lo, hi) = type_bounds(a.word("type range")?, sim.atoms.ntypes)?;
-            (0..n).filter(|&i| sim.atoms.type_[i] >= lo && sim.atoms.type_[i] <= hi).collect()
+            (0..n)
+                .filter(|&i| sim.atoms.type_[i] >= lo && sim.atoms.type_[i] <= hi)
+                .collect()
         }
         "group" => {
             let b = sim.group_bit(a.word("group ID")?)?;
@@ -258,16 +287,27 @@ fn select(sim: &Simulation, style: &Word, a: &mut Args) -> Result<Vec<usize>> {
         }
         "region" => {
             let k = sim.region_index(a.word("region ID")?)?;
-            (0..n).filter(|&i| sim.regions[k].contains(sim.atoms.x[i])).collect()
+            (0..n)
+                .filter(|&i| sim.regions[k].contains(sim.atoms.x[i]))
+                .collect()
         }
-        _ => return Err(unknown(style, "set style", &["atom", "type", "group", "region"])),
+        _ => {
+            return Err(unknown(
+                style,
+                "set style",
+                &["atom", "type", "group", "region"],
+            ))
+        }
     })
 }
 
 /// Atom ID ranges as LAMMPS bounds: `*`, `n`, `n*`, `*n`, `m*n`.
 fn id_bounds(w: &Word, max: i64) -> Result<(i64, i64)> {
     let t = w.text.as_str();
-    let p = |s: &str| s.parse::<i64>().map_err(|_| w.err(format!("expected an atom ID or range, found '{t}'")));
+    let p = |s: &str| {
+        s.parse::<i64>()
+            .map_err(|_| w.err(format!("expected an atom ID or range, found '{t}'")))
+    };
     Ok(if t == "*" {
         (1, max)
     } else if let Some(r) = t.strip_prefix('*') {
@@ -323,7 +363,9 @@ pub fn set(sim: &mut Simulation, cmd: &Command) -> Result<()> {
                         }
                         "diameter" => {
                             if val < 0.0 {
-                                return Err(kw.err(format!("diameter must not be negative, got {val}")));
+                                return Err(
+                                    kw.err(format!("diameter must not be negative, got {val}"))
+                                );
                             }
                             at.radius[i] = 0.5 * val
                         }
@@ -355,7 +397,11 @@ pub fn set(sim: &mut Simulation, cmd: &Command) -> Result<()> {
                     ValueArg::parse(a.word("wz")?, "wz", false)?.eval(sim)?,
                 ];
                 for &i in &sel {
-                    sim.atoms.omega[i] = Vec3::new(vals[0].get(i).unwrap(), vals[1].get(i).unwrap(), vals[2].get(i).unwrap());
+                    sim.atoms.omega[i] = Vec3::new(
+                        vals[0].get(i).unwrap(),
+                        vals[1].get(i).unwrap(),
+                        vals[2].get(i).unwrap(),
+                    );
                 }
                 count = sel.len();
             }
@@ -364,7 +410,11 @@ pub fn set(sim: &mut Simulation, cmd: &Command) -> Result<()> {
                 for (d, slot) in img.iter_mut().enumerate() {
                     let w = a.word(["nx", "ny", "nz"][d])?;
                     if w.text != "NULL" {
-                        *slot = Some(w.text.parse::<i32>().map_err(|_| w.err("expected an integer or NULL"))?);
+                        *slot = Some(
+                            w.text
+                                .parse::<i32>()
+                                .map_err(|_| w.err("expected an integer or NULL"))?,
+                        );
                     }
                 }
                 for &i in &sel {
@@ -378,7 +428,8 @@ pub fn set(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             }
             _ => return Err(unknown(kw, "set keyword", KEYS)),
         }
-        sim.screen.line(&format!("  {count} settings made for {}", kw.text));
+        sim.screen
+            .line(&format!("  {count} settings made for {}", kw.text));
     }
     sim.list.valid = false;
     Ok(())
@@ -416,12 +467,22 @@ pub fn group(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         }
         "type" | "id" => {
             let is_type = style.text == "type";
-            let value = |i: usize| if is_type { sim.atoms.type_[i] as i64 } else { sim.atoms.tag[i] };
+            let value = |i: usize| {
+                if is_type {
+                    sim.atoms.type_[i] as i64
+                } else {
+                    sim.atoms.tag[i]
+                }
+            };
             let first = a.word("values")?;
             let ops = ["<", "<=", ">", ">=", "==", "!=", "<>"];
             if ops.contains(&first.text.as_str()) {
                 let v1 = a.i64("value")?;
-                let v2 = if first.text == "<>" { a.i64("value 2")? } else { 0 };
+                let v2 = if first.text == "<>" {
+                    a.i64("value 2")?
+                } else {
+                    0
+                };
                 for i in 0..n {
                     let x = value(i);
                     members[i] = match first.text.as_str() {
@@ -440,7 +501,14 @@ pub fn group(sim: &mut Simulation, cmd: &Command) -> Result<()> {
                 for w in words {
                     // `a:b` or `a:b:stride`
                     let parts: Vec<&str> = w.text.split(':').collect();
-                    let p = |s: &str| s.parse::<i64>().map_err(|_| w.err(format!("expected an integer or a:b[:c] range, found '{}'", w.text)));
+                    let p = |s: &str| {
+                        s.parse::<i64>().map_err(|_| {
+                            w.err(format!(
+                                "expected an integer or a:b[:c] range, found '{}'",
+                                w.text
+                            ))
+                        })
+                    };
                     let (lo, hi, stride) = match parts.as_slice() {
                         [x] => (p(x)?, p(x)?, 1),
                         [x, y] => (p(x)?, p(y)?, 1),
@@ -461,7 +529,10 @@ pub fn group(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             if names.is_empty() {
                 return Err(a.missing("group ID"));
             }
-            let bits: Vec<u32> = names.iter().map(|w| sim.group_bit(w)).collect::<Result<_>>()?;
+            let bits: Vec<u32> = names
+                .iter()
+                .map(|w| sim.group_bit(w))
+                .collect::<Result<_>>()?;
             for i in 0..n {
                 let m = sim.atoms.mask[i];
                 members[i] = match style.text.as_str() {
@@ -482,12 +553,26 @@ pub fn group(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             return Err(unknown(
                 style,
                 "group style",
-                &["region", "type", "id", "subtract", "union", "intersect", "variable", "delete", "clear", "empty"],
+                &[
+                    "region",
+                    "type",
+                    "id",
+                    "subtract",
+                    "union",
+                    "intersect",
+                    "variable",
+                    "delete",
+                    "clear",
+                    "empty",
+                ],
             ))
         }
     }
     a.done()?;
-    let bit = sim.groups.find_or_create(&idw.text).map_err(|e| e.or_at(&idw.span))?;
+    let bit = sim
+        .groups
+        .find_or_create(&idw.text)
+        .map_err(|e| e.or_at(&idw.span))?;
     let mut count = 0;
     for i in 0..n {
         if style.text == "clear" {
@@ -499,7 +584,8 @@ pub fn group(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             count += 1;
         }
     }
-    sim.screen.line(&format!("{count} atoms in group {}", idw.text));
+    sim.screen
+        .line(&format!("{count} atoms in group {}", idw.text));
     Ok(())
 }
 
@@ -508,6 +594,7 @@ pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let mut a = cmd.args();
     let bit = sim.group_bit(a.word("group ID")?)?;
     let style = a.choice("style", &["create", "set", "scale", "ramp", "zero"])?;
+    #[allow(clippy::large_enum_variant)]
     enum Op {
         Create(f64, i32),
         Set([ValueArg; 3]),
@@ -518,7 +605,12 @@ pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         "create" => {
             let t = a.non_negative("temp")?;
             let sw = a.word("seed")?;
-            let seed = sw.text.parse::<i32>().ok().filter(|&s| s > 0).ok_or_else(|| sw.err("seed must be a positive integer"))?;
+            let seed = sw
+                .text
+                .parse::<i32>()
+                .ok()
+                .filter(|&s| s > 0)
+                .ok_or_else(|| sw.err("seed must be a positive integer"))?;
             Op::Create(t, seed)
         }
         "set" => Op::Set(crate::fix::value::parse_xyz(&mut a, true)?),
@@ -543,11 +635,21 @@ pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             }
             "dist" => dist_gauss = a.choice("dist", &["uniform", "gaussian"])?.text == "gaussian",
             "loop" => loop_mode = a.choice("loop", &["all", "local", "geom"])?.text.clone(),
-            "temp" | "bias" => return Err(kw.err(format!("velocity {} is not supported yet", kw.text))),
-            _ => return Err(unknown(kw, "velocity keyword", &["units", "sum", "mom", "rot", "dist", "loop"])),
+            "temp" | "bias" => {
+                return Err(kw.err(format!("velocity {} is not supported yet", kw.text)))
+            }
+            _ => {
+                return Err(unknown(
+                    kw,
+                    "velocity keyword",
+                    &["units", "sum", "mom", "rot", "dist", "loop"],
+                ))
+            }
         }
     }
-    let sel: Vec<usize> = (0..sim.atoms.len()).filter(|&i| sim.atoms.mask[i] & bit != 0).collect();
+    let sel: Vec<usize> = (0..sim.atoms.len())
+        .filter(|&i| sim.atoms.mask[i] & bit != 0)
+        .collect();
     match op {
         Op::Set(vals) => {
             let s = unit_scale(sim, box_units);
@@ -586,7 +688,9 @@ pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         Op::Scale(t) => scale_to(sim, &sel, t)?,
         Op::Create(t, seed) => {
             if loop_mode != "all" {
-                return Err(style.err("velocity create supports loop all only (the LAMMPS default)"));
+                return Err(
+                    style.err("velocity create supports loop all only (the LAMMPS default)")
+                );
             }
             // LAMMPS loop all: one generator, a triple per atom ID 1..max, kept for group members.
             let mut rng = crate::random::RanPark::new(seed);
@@ -629,9 +733,14 @@ pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
 fn scale_to(sim: &mut Simulation, sel: &[usize], t: f64) -> Result<()> {
     let dim = sim.domain.dimension as f64;
     let dof = dim * sel.len() as f64 - dim;
-    let ke2: f64 = sel.iter().map(|&i| sim.atoms.rmass[i] * sim.atoms.v[i].norm2()).sum();
+    let ke2: f64 = sel
+        .iter()
+        .map(|&i| sim.atoms.rmass[i] * sim.atoms.v[i].norm2())
+        .sum();
     if dof <= 0.0 || ke2 <= 0.0 {
-        return Err(Error::new("cannot scale velocities of a group with no temperature"));
+        return Err(Error::new(
+            "cannot scale velocities of a group with no temperature",
+        ));
     }
     let t_now = ke2 * sim.units.mvv2e / (dof * sim.units.boltz);
     let f = (t / t_now).sqrt();
@@ -647,7 +756,10 @@ pub fn displace_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let bit = sim.group_bit(a.word("group ID")?)?;
     let style = a.choice("style", &["move", "ramp", "random", "rotate"])?;
     if style.text != "move" {
-        return Err(style.err(format!("displace_atoms {} is not supported yet", style.text)));
+        return Err(style.err(format!(
+            "displace_atoms {} is not supported yet",
+            style.text
+        )));
     }
     let d = crate::fix::value::parse_xyz(&mut a, false)?;
     let mut box_units = false;
@@ -737,7 +849,10 @@ pub fn delete_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         }
         sim.atoms.rebuild_map();
     }
-    sim.screen.line(&format!("Deleted {deleted} atoms, new total = {}", sim.atoms.len()));
+    sim.screen.line(&format!(
+        "Deleted {deleted} atoms, new total = {}",
+        sim.atoms.len()
+    ));
     let _ = parse_f64;
     Ok(())
 }

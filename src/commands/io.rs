@@ -29,11 +29,14 @@ pub fn read_data(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let (path, opts) = data::parse_read_data(cmd)?;
     let file_word = &cmd.args[0];
     if sim.domain.defined && matches!(opts.add, data::Add::None) {
-        return Err(cmd.name.err("read_data: the box is already defined (use 'add append' to add particles)"));
+        return Err(cmd
+            .name
+            .err("read_data: the box is already defined (use 'add append' to add particles)"));
     }
     let d = data::read(&path).map_err(|e| e.or_at(&file_word.span))?;
     let before = sim.atoms.len();
-    data::apply(&d, &opts, &mut sim.domain, &mut sim.atoms).map_err(|e| e.or_at(&file_word.span))?;
+    data::apply(&d, &opts, &mut sim.domain, &mut sim.atoms)
+        .map_err(|e| e.or_at(&file_word.span))?;
     if sim.atoms.type_mass.len() < sim.atoms.ntypes + 1 {
         sim.atoms.type_mass.resize(sim.atoms.ntypes + 1, None);
     }
@@ -45,7 +48,10 @@ pub fn read_data(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         )));
     }
     sim.list.valid = false;
-    sim.screen.line(&format!("  {} atoms read from {path}", sim.atoms.len() - before));
+    sim.screen.line(&format!(
+        "  {} atoms read from {path}",
+        sim.atoms.len() - before
+    ));
     Ok(())
 }
 

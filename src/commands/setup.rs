@@ -9,7 +9,10 @@ use crate::units::Units;
 
 fn before_box(sim: &Simulation, cmd: &Command) -> Result<()> {
     if sim.domain.defined {
-        return Err(cmd.name.err(format!("'{}' must come before the simulation box is defined", cmd.name.text)));
+        return Err(cmd.name.err(format!(
+            "'{}' must come before the simulation box is defined",
+            cmd.name.text
+        )));
     }
     Ok(())
 }
@@ -49,7 +52,12 @@ pub fn boundary(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         let pair = match chars.as_slice() {
             [c] => [*c, *c],
             [c1, c2] => [*c1, *c2],
-            _ => return Err(w.err(format!("boundary '{}' must be one or two of p f s m", w.text))),
+            _ => {
+                return Err(w.err(format!(
+                    "boundary '{}' must be one or two of p f s m",
+                    w.text
+                )))
+            }
         };
         match (Boundary::from_char(pair[0]), Boundary::from_char(pair[1])) {
             (Some(lo), Some(hi)) => {
@@ -58,7 +66,12 @@ pub fn boundary(sim: &mut Simulation, cmd: &Command) -> Result<()> {
                 }
                 sim.domain.boundary[d] = [lo, hi];
             }
-            _ => return Err(w.err(format!("boundary '{}' must be one or two of p f s m", w.text))),
+            _ => {
+                return Err(w.err(format!(
+                    "boundary '{}' must be one or two of p f s m",
+                    w.text
+                )))
+            }
         }
     }
     a.done()
@@ -71,7 +84,13 @@ pub fn atom_style(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     match w.text.as_str() {
         // LIGGGHTS calls the same per-atom data `granular`.
         "sphere" | "granular" => {}
-        _ => return Err(unknown(w, "atom style (csh-dem models spheres)", &["sphere", "granular"])),
+        _ => {
+            return Err(unknown(
+                w,
+                "atom style (csh-dem models spheres)",
+                &["sphere", "granular"],
+            ))
+        }
     }
     if let Some(extra) = a.peek() {
         // atom_style sphere takes an optional dynamic-radius flag (0/1).
@@ -154,7 +173,10 @@ pub fn processors(_sim: &mut Simulation, cmd: &Command) -> Result<()> {
     for d in ["Px", "Py", "Pz"] {
         let w = a.word(d)?;
         if w.text != "*" && w.text.parse::<u32>().is_err() {
-            return Err(w.err(format!("expected * or a count for '{d}', found '{}'", w.text)));
+            return Err(w.err(format!(
+                "expected * or a count for '{d}', found '{}'",
+                w.text
+            )));
         }
     }
     // Remaining keywords tune the MPI grid LAMMPS would use; one domain here.
@@ -208,7 +230,9 @@ pub fn neigh_modify(sim: &mut Simulation, cmd: &Command) -> Result<()> {
                 return Err(unknown(
                     kw,
                     "neigh_modify keyword",
-                    &["every", "delay", "check", "once", "page", "one", "binsize", "cluster"],
+                    &[
+                        "every", "delay", "check", "once", "page", "one", "binsize", "cluster",
+                    ],
                 ))
             }
         }
@@ -249,7 +273,13 @@ pub fn run(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             "start" | "stop" => {
                 a.i64(&kw.text)?;
             }
-            _ => return Err(unknown(kw, "run keyword", &["upto", "pre", "post", "start", "stop"])),
+            _ => {
+                return Err(unknown(
+                    kw,
+                    "run keyword",
+                    &["upto", "pre", "post", "start", "stop"],
+                ))
+            }
         }
     }
     sim.require_box(&cmd.name)?;

@@ -39,7 +39,10 @@ pub fn fix(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     match sim.fix_index(&id.text) {
         Some(k) => {
             if sim.fixes[k].as_ref().map(|f| f.style()) != Some(style.text.as_str()) {
-                return Err(id.err(format!("fix '{}' exists with another style: unfix it first", id.text)));
+                return Err(id.err(format!(
+                    "fix '{}' exists with another style: unfix it first",
+                    id.text
+                )));
             }
             sim.fixes[k] = Some(f);
         }
@@ -102,4 +105,3 @@ pub fn uncompute(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     sim.computes.remove(k);
     Ok(())
 }
-

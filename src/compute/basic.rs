@@ -57,14 +57,22 @@ impl Compute for Basic {
             "temp/sphere" => {
                 // Translational plus rotational degrees of freedom, less the centre of mass.
                 let n = self.count(sim);
-                let dof = if sim.domain.dimension == 3 { 6.0 * n } else { 3.0 * n } - dim;
+                let dof = if sim.domain.dimension == 3 {
+                    6.0 * n
+                } else {
+                    3.0 * n
+                } - dim;
                 if dof <= 0.0 {
                     return Ok(0.0);
                 }
-                let e2 = 2.0 * crate::thermo::kinetic_energy(sim, self.group) + mvv2e * self.rot_energy2(sim);
+                let e2 = 2.0 * crate::thermo::kinetic_energy(sim, self.group)
+                    + mvv2e * self.rot_energy2(sim);
                 Ok(e2 / (dof * sim.units.boltz))
             }
-            _ => Err(Error::new(format!("compute {} ({}) has no global scalar", self.id, self.style))),
+            _ => Err(Error::new(format!(
+                "compute {} ({}) has no global scalar",
+                self.id, self.style
+            ))),
         }
     }
     fn vector(&self, sim: &Simulation, i: usize) -> Result<f64> {
@@ -102,8 +110,15 @@ impl PropertyAtom {
             return Err(args.missing("attribute"));
         }
         for a in &attrs {
-            if crate::refs::atom_attribute_names().iter().all(|n| *n != a.text) {
-                return Err(crate::input::words::unknown(a, "property/atom attribute", crate::refs::atom_attribute_names()));
+            if crate::refs::atom_attribute_names()
+                .iter()
+                .all(|n| *n != a.text)
+            {
+                return Err(crate::input::words::unknown(
+                    a,
+                    "property/atom attribute",
+                    crate::refs::atom_attribute_names(),
+                ));
             }
         }
         Ok(PropertyAtom { id, group, attrs })

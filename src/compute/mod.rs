@@ -13,15 +13,27 @@ pub trait Compute: Send + Sync {
     fn id(&self) -> &str;
     fn style(&self) -> &str;
     fn scalar(&self, _sim: &Simulation) -> Result<f64> {
-        Err(Error::new(format!("compute {} ({}) has no global scalar", self.id(), self.style())))
+        Err(Error::new(format!(
+            "compute {} ({}) has no global scalar",
+            self.id(),
+            self.style()
+        )))
     }
     /// Element i (1-based) of the global vector.
     fn vector(&self, _sim: &Simulation, _i: usize) -> Result<f64> {
-        Err(Error::new(format!("compute {} ({}) has no global vector", self.id(), self.style())))
+        Err(Error::new(format!(
+            "compute {} ({}) has no global vector",
+            self.id(),
+            self.style()
+        )))
     }
     /// Per-atom values: the vector (col None) or column col (1-based) of the array.
     fn per_atom(&self, _sim: &Simulation, _col: Option<usize>) -> Result<Vec<f64>> {
-        Err(Error::new(format!("compute {} ({}) has no per-atom values", self.id(), self.style())))
+        Err(Error::new(format!(
+            "compute {} ({}) has no per-atom values",
+            self.id(),
+            self.style()
+        )))
     }
     /// True if the scalar is extensive (divided by atoms under thermo_modify norm yes).
     fn extensive(&self) -> bool {
@@ -40,7 +52,13 @@ pub const STYLES: &[&str] = &[
 ];
 
 /// `compute ID group style args...`.
-pub fn create(sim: &Simulation, id: &Word, group: u32, style: &Word, args: &mut Args) -> Result<Box<dyn Compute>> {
+pub fn create(
+    sim: &Simulation,
+    id: &Word,
+    group: u32,
+    style: &Word,
+    args: &mut Args,
+) -> Result<Box<dyn Compute>> {
     let id = id.text.clone();
     Ok(match style.text.as_str() {
         "ke" | "erotate/sphere" | "temp" | "temp/sphere" | "com" => {

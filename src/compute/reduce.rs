@@ -6,7 +6,9 @@ use crate::error::{Error, Result};
 use crate::input::words::{unknown, Args, Word};
 use crate::sim::Simulation;
 
-const MODES: &[&str] = &["sum", "min", "max", "ave", "sumsq", "avesq", "sumabs", "aveabs"];
+const MODES: &[&str] = &[
+    "sum", "min", "max", "ave", "sumsq", "avesq", "sumabs", "aveabs",
+];
 
 pub struct Reduce {
     id: String,
@@ -27,10 +29,16 @@ impl Reduce {
                 return Err(w.err("wildcards in compute reduce inputs are not supported yet"));
             }
             let t = w.text.as_str();
-            let ok = t.starts_with("c_") || t.starts_with("f_") || t.starts_with("v_")
+            let ok = t.starts_with("c_")
+                || t.starts_with("f_")
+                || t.starts_with("v_")
                 || crate::refs::atom_attribute_names().contains(&t);
             if !ok {
-                return Err(unknown(w, "compute reduce input", crate::refs::atom_attribute_names()));
+                return Err(unknown(
+                    w,
+                    "compute reduce input",
+                    crate::refs::atom_attribute_names(),
+                ));
             }
             inputs.push(w.clone());
         }
@@ -38,7 +46,12 @@ impl Reduce {
             return Err(args.missing("input"));
         }
         let _ = sim;
-        Ok(Reduce { id, group, mode, inputs })
+        Ok(Reduce {
+            id,
+            group,
+            mode,
+            inputs,
+        })
     }
 
     fn reduce(&self, sim: &Simulation, w: &Word) -> Result<f64> {
@@ -51,9 +64,27 @@ impl Reduce {
             "sum" => sum(&|x| x),
             "sumsq" => sum(&|x| x * x),
             "sumabs" => sum(&|x: f64| x.abs()),
-            "ave" => if n > 0.0 { sum(&|x| x) / n } else { 0.0 },
-            "avesq" => if n > 0.0 { sum(&|x| x * x) / n } else { 0.0 },
-            "aveabs" => if n > 0.0 { sum(&|x: f64| x.abs()) / n } else { 0.0 },
+            "ave" => {
+                if n > 0.0 {
+                    sum(&|x| x) / n
+                } else {
+                    0.0
+                }
+            }
+            "avesq" => {
+                if n > 0.0 {
+                    sum(&|x| x * x) / n
+                } else {
+                    0.0
+                }
+            }
+            "aveabs" => {
+                if n > 0.0 {
+                    sum(&|x: f64| x.abs()) / n
+                } else {
+                    0.0
+                }
+            }
             "min" => vals.iter().cloned().fold(f64::INFINITY, f64::min),
             "max" => vals.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
             _ => unreachable!(),

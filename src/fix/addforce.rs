@@ -54,7 +54,11 @@ impl Fix for AddForce {
         if sim.step % self.every != 0 {
             return Ok(());
         }
-        let vals = [self.value[0].eval(sim)?, self.value[1].eval(sim)?, self.value[2].eval(sim)?];
+        let vals = [
+            self.value[0].eval(sim)?,
+            self.value[1].eval(sim)?,
+            self.value[2].eval(sim)?,
+        ];
         let mut before = Vec3::ZERO;
         for i in 0..sim.atoms.len() {
             if sim.atoms.mask[i] & self.group == 0 {

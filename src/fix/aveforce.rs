@@ -44,10 +44,17 @@ impl Fix for AveForce {
         "aveforce"
     }
     fn post_force(&mut self, sim: &mut Simulation) -> Result<()> {
-        let add = [self.value[0].scalar(sim)?, self.value[1].scalar(sim)?, self.value[2].scalar(sim)?];
+        let add = [
+            self.value[0].scalar(sim)?,
+            self.value[1].scalar(sim)?,
+            self.value[2].scalar(sim)?,
+        ];
         let selected: Vec<usize> = (0..sim.atoms.len())
             .filter(|&i| sim.atoms.mask[i] & self.group != 0)
-            .filter(|&i| self.region.map_or(true, |r| sim.regions[r].contains(sim.atoms.x[i])))
+            .filter(|&i| {
+                self.region
+                    .is_none_or(|r| sim.regions[r].contains(sim.atoms.x[i]))
+            })
             .collect();
         let mut sum = Vec3::ZERO;
         for &i in &selected {

@@ -24,7 +24,11 @@ impl Gravity {
                 let phi = args.f64("phi")?.to_radians();
                 let theta = args.f64("theta")?.to_radians();
                 if sim.domain.dimension == 3 {
-                    Vec3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos())
+                    Vec3::new(
+                        theta.sin() * phi.cos(),
+                        theta.sin() * phi.sin(),
+                        theta.cos(),
+                    )
                 } else {
                     Vec3::new(theta.sin(), theta.cos(), 0.0)
                 }
@@ -39,7 +43,7 @@ impl Gravity {
             }
             _ => unreachable!(),
         };
-        while let Some(kw) = args.next_keyword() {
+        if let Some(kw) = args.next_keyword() {
             return Err(unknown(kw, "fix gravity keyword", &[]));
         }
         let len = dir.norm();

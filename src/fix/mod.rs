@@ -60,7 +60,11 @@ pub trait Fix: Send + Any {
     /// `fix_modify` keywords.
     fn modify(&mut self, args: &mut Args) -> Result<()> {
         let w = args.word("fix_modify keyword")?;
-        Err(w.err(format!("fix {} takes no fix_modify keyword '{}'", self.style(), w.text)))
+        Err(w.err(format!(
+            "fix {} takes no fix_modify keyword '{}'",
+            self.style(),
+            w.text
+        )))
     }
     fn as_any(&self) -> &dyn Any;
 }

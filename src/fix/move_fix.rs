@@ -12,11 +12,19 @@ use crate::math::Vec3;
 use crate::sim::Simulation;
 use std::f64::consts::PI;
 
+#[allow(clippy::large_enum_variant)] // one per fix; boxing buys nothing
 enum Style {
     Linear([Option<f64>; 3]),
     Wiggle([Option<f64>; 3], f64),
-    Rotate { point: Vec3, unit: Vec3, rate: f64 },
-    Variable { disp: [ValueArg; 3], vel: [ValueArg; 3] },
+    Rotate {
+        point: Vec3,
+        unit: Vec3,
+        rate: f64,
+    },
+    Variable {
+        disp: [ValueArg; 3],
+        vel: [ValueArg; 3],
+    },
 }
 
 pub struct Move {
@@ -34,7 +42,12 @@ fn opt(w: &Word, what: &str) -> Result<Option<f64>> {
     }
     crate::input::words::parse_f64(&w.text)
         .map(Some)
-        .ok_or_else(|| w.err(format!("expected a number or NULL for '{what}', found '{}'", w.text)))
+        .ok_or_else(|| {
+            w.err(format!(
+                "expected a number or NULL for '{what}', found '{}'",
+                w.text
+            ))
+        })
 }
 
 impl Move {
@@ -48,7 +61,10 @@ impl Move {
             _ => 6,
         };
         for k in 0..n {
-            words.push(args.word(&format!("{} argument {}", sw.text, k + 1))?.clone());
+            words.push(
+                args.word(&format!("{} argument {}", sw.text, k + 1))?
+                    .clone(),
+            );
         }
         let mut box_units = false;
         while let Some(kw) = args.next_keyword() {
@@ -60,9 +76,14 @@ impl Move {
         let s = if box_units {
             Vec3::new(1.0, 1.0, 1.0)
         } else {
-            sim.lattice.as_ref().map(|l| l.spacings()).unwrap_or(Vec3::new(1.0, 1.0, 1.0))
+            sim.lattice
+                .as_ref()
+                .map(|l| l.spacings())
+                .unwrap_or(Vec3::new(1.0, 1.0, 1.0))
         };
-        let scaled = |k: usize, d: usize| -> Result<Option<f64>> { Ok(opt(&words[k], "value")?.map(|v| v * s[d])) };
+        let scaled = |k: usize, d: usize| -> Result<Option<f64>> {
+            Ok(opt(&words[k], "value")?.map(|v| v * s[d]))
+        };
         let style = match sw.text.as_str() {
             "linear" => Style::Linear([scaled(0, 0)?, scaled(1, 1)?, scaled(2, 2)?]),
             "wiggle" => {
@@ -73,8 +94,9 @@ impl Move {
             }
             "rotate" => {
                 let num = |k: usize| {
-                    crate::input::words::parse_f64(&words[k].text)
-                        .ok_or_else(|| words[k].err(format!("expected a number, found '{}'", words[k].text)))
+                    crate::input::words::parse_f64(&words[k].text).ok_or_else(|| {
+                        words[k].err(format!("expected a number, found '{}'", words[k].text))
+                    })
                 };
                 let point = Vec3::new(num(0)? * s.x, num(1)? * s.y, num(2)? * s.z);
                 let axis = Vec3::new(num(3)?, num(4)?, num(5)?);
@@ -105,7 +127,9 @@ impl Move {
             }
         };
         let a = &sim.atoms;
-        let x0 = (0..a.len()).map(|i| sim.domain.unwrap(a.x[i], a.image[i])).collect();
+        let x0 = (0..a.len())
+            .map(|i| sim.domain.unwrap(a.x[i], a.image[i]))
+            .collect();
         Ok(Move {
             id,
             group,
@@ -243,12 +267,15 @@ impl Fix for Move {
             let m = sim.atoms.rmass[i];
             let f = sim.atoms.f[i];
             let free: [bool; 3] = match &self.style {
-                Style::Linear(v) | Style::Wiggle(v, _) => [v[0].is_none(), v[1].is_none(), v[2].is_none()],
+                Style::Linear(v) | Style::Wiggle(v, _) => {
+                    [v[0].is_none(), v[1].is_none(), v[2].is_none()]
+                }
                 Style::Rotate { .. } => [false; 3],
                 Style::Variable { disp, vel } => {
                     let mut fr = [false; 3];
                     for d in 0..3 {
-                        fr[d] = matches!(disp[d], ValueArg::Null) && matches!(vel[d], ValueArg::Null);
+                        fr[d] =
+                            matches!(disp[d], ValueArg::Null) && matches!(vel[d], ValueArg::Null);
                     }
                     fr
                 }

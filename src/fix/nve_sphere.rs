@@ -13,7 +13,7 @@ pub struct NveSphere {
 
 impl NveSphere {
     pub fn parse(id: String, group: u32, _sim: &Simulation, args: &mut Args) -> Result<Self> {
-        while let Some(kw) = args.next_keyword() {
+        if let Some(kw) = args.next_keyword() {
             match kw.text.as_str() {
                 // `update dipole` and `disc` need dipoles or 2d discs, which we do not have.
                 "update" | "disc" => {
@@ -22,7 +22,13 @@ impl NveSphere {
                         kw.text
                     )))
                 }
-                _ => return Err(crate::input::words::unknown(kw, "fix nve/sphere keyword", &[])),
+                _ => {
+                    return Err(crate::input::words::unknown(
+                        kw,
+                        "fix nve/sphere keyword",
+                        &[],
+                    ))
+                }
             }
         }
         Ok(NveSphere { id, group })

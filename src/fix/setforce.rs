@@ -44,7 +44,11 @@ impl Fix for SetForce {
         "setforce"
     }
     fn post_force(&mut self, sim: &mut Simulation) -> Result<()> {
-        let vals = [self.value[0].eval(sim)?, self.value[1].eval(sim)?, self.value[2].eval(sim)?];
+        let vals = [
+            self.value[0].eval(sim)?,
+            self.value[1].eval(sim)?,
+            self.value[2].eval(sim)?,
+        ];
         let mut before = Vec3::ZERO;
         for i in 0..sim.atoms.len() {
             if sim.atoms.mask[i] & self.group == 0 {

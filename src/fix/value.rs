@@ -59,7 +59,10 @@ impl ValueArg {
                 if sim.is_atom_variable(name) {
                     Evaluated::Each(sim.eval_atom_variable(name).map_err(|e| e.or_at(&w.span))?)
                 } else {
-                    Evaluated::All(sim.eval_equal_variable(name).map_err(|e| e.or_at(&w.span))?)
+                    Evaluated::All(
+                        sim.eval_equal_variable(name)
+                            .map_err(|e| e.or_at(&w.span))?,
+                    )
                 }
             }
         })
@@ -70,7 +73,9 @@ impl ValueArg {
             Evaluated::Null => Ok(None),
             Evaluated::All(v) => Ok(Some(v)),
             Evaluated::Each(_) => {
-                let ValueArg::Var(w) = self else { unreachable!() };
+                let ValueArg::Var(w) = self else {
+                    unreachable!()
+                };
                 Err(w.err("an atom-style variable is not allowed here"))
             }
         }

@@ -20,9 +20,18 @@ impl Viscous {
             match kw.text.as_str() {
                 "scale" => {
                     let tw = args.word("type")?;
-                    let t = tw.text.parse::<usize>().ok().filter(|&t| t >= 1 && t < gamma.len()).ok_or_else(|| {
-                        tw.err(format!("expected an atom type 1..{}, found '{}'", gamma.len() - 1, tw.text))
-                    })?;
+                    let t = tw
+                        .text
+                        .parse::<usize>()
+                        .ok()
+                        .filter(|&t| t >= 1 && t < gamma.len())
+                        .ok_or_else(|| {
+                            tw.err(format!(
+                                "expected an atom type 1..{}, found '{}'",
+                                gamma.len() - 1,
+                                tw.text
+                            ))
+                        })?;
                     gamma[t] = g * args.f64("ratio")?;
                 }
                 _ => return Err(unknown(kw, "fix viscous keyword", &["scale"])),

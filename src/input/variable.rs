@@ -92,6 +92,11 @@ impl Variables {
         Variables::default()
     }
 
+    /// True if `name` is an atom-style variable.
+    pub fn is_atom_style(&self, name: &str) -> bool {
+        matches!(self.vars.get(name).map(|v| &v.style), Some(Style::Atom(_)))
+    }
+
     pub fn is_defined(&self, name: &str) -> bool {
         self.vars.contains_key(name)
     }
@@ -636,12 +641,5 @@ mod tests {
             .msg
             .contains("alphanumeric"));
         assert!(v.command(&cmd("variable w world 1 2")).is_err());
-    }
-}
-
-impl Variables {
-    /// True if `name` is an atom-style variable.
-    pub fn is_atom_style(&self, name: &str) -> bool {
-        matches!(self.vars.get(name).map(|v| &v.style), Some(Style::Atom(_)))
     }
 }

@@ -158,7 +158,9 @@ impl<'a> Args<'a> {
         let w = self.peek().cloned();
         let v = self.f64(what)?;
         if v <= 0.0 {
-            return Err(w.unwrap().err(format!("'{what}' must be positive, got {v}")));
+            return Err(w
+                .unwrap()
+                .err(format!("'{what}' must be positive, got {v}")));
         }
         Ok(v)
     }
@@ -167,7 +169,9 @@ impl<'a> Args<'a> {
         let w = self.peek().cloned();
         let v = self.f64(what)?;
         if v < 0.0 {
-            return Err(w.unwrap().err(format!("'{what}' must not be negative, got {v}")));
+            return Err(w
+                .unwrap()
+                .err(format!("'{what}' must not be negative, got {v}")));
         }
         Ok(v)
     }
@@ -177,7 +181,10 @@ impl<'a> Args<'a> {
         match w.text.as_str() {
             "yes" | "on" | "true" => Ok(true),
             "no" | "off" | "false" => Ok(false),
-            _ => Err(w.err(format!("expected yes or no for '{what}', found '{}'", w.text))),
+            _ => Err(w.err(format!(
+                "expected yes or no for '{what}', found '{}'",
+                w.text
+            ))),
         }
     }
     /// One of a fixed set of words.

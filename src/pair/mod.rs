@@ -105,9 +105,7 @@ pub fn type_bounds(w: &Word, ntypes: usize) -> Result<(usize, usize)> {
         (v, v)
     };
     if lo < 1 || hi > ntypes || lo > hi {
-        return Err(w.err(format!(
-            "atom type range '{t}' is outside 1..{ntypes}"
-        )));
+        return Err(w.err(format!("atom type range '{t}' is outside 1..{ntypes}")));
     }
     Ok((lo, hi))
 }
@@ -172,9 +170,7 @@ impl Pair {
                 }
                 SubStyle::Zero { cutoff }
             }
-            "hybrid" | "hybrid/overlay" => {
-                return Err(w.err("hybrid styles cannot be nested"))
-            }
+            "hybrid" | "hybrid/overlay" => return Err(w.err("hybrid styles cannot be nested")),
             _ => return Err(unknown(w, "pair style", STYLES)),
         })
     }
@@ -202,11 +198,9 @@ impl Pair {
                     let names: Vec<&str> = self.subs.iter().map(|s| s.name()).collect();
                     return Err(unknown(sw, "sub-style of this hybrid pair style", &names));
                 }
-                _ => {
-                    return Err(sw.err(
-                        "sub-style used more than once: give its instance number (not supported yet)",
-                    ))
-                }
+                _ => return Err(sw.err(
+                    "sub-style used more than once: give its instance number (not supported yet)",
+                )),
             }
         } else {
             Some(0)
@@ -224,7 +218,9 @@ impl Pair {
                         }
                     }
                     if !any {
-                        return Err(wi.err("pair_coeff type ranges select no type pair with I <= J"));
+                        return Err(
+                            wi.err("pair_coeff type ranges select no type pair with I <= J")
+                        );
                     }
                 }
                 SubStyle::Gran { .. } => {
@@ -268,7 +264,9 @@ impl Pair {
     /// Fill unlike type pairs by mixing and check every pair is covered (LAMMPS init_one).
     pub fn init(&mut self, ntypes: usize) -> Result<()> {
         if ntypes != self.ntypes {
-            return Err(Error::new("the number of atom types changed after pair_style"));
+            return Err(Error::new(
+                "the number of atom types changed after pair_style",
+            ));
         }
         let mut offset = 0;
         self.hist_offset.clear();
