@@ -252,6 +252,10 @@ impl Fix for Move {
                     }
                 }
             }
+            // LAMMPS zeroes the spin of linearly moved or wiggled particles; rotate sets it.
+            if !matches!(self.style, Style::Rotate { .. }) {
+                sim.atoms.omega[i] = Vec3::ZERO;
+            }
             sim.atoms.v[i] = v;
             Self::place(sim, i, xu);
         }
