@@ -19,6 +19,7 @@ pub mod nve_sphere;
 pub mod setforce;
 pub mod value;
 pub mod viscous;
+pub mod wall_gran;
 
 pub trait Fix: Send + Any {
     fn id(&self) -> &str;
@@ -105,6 +106,7 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
         "aveforce" => Box::new(aveforce::AveForce::parse(id, bit, sim, args)?),
         "gravity" => Box::new(gravity::Gravity::parse(id, bit, sim, args)?),
         "move" => Box::new(move_fix::Move::parse(id, bit, sim, args)?),
+        "wall/gran" => Box::new(wall_gran::WallGran::parse(id, bit, sim, args)?),
         _ => return Err(unknown(head.style, "fix style", STYLES)),
     })
 }

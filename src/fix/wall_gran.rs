@@ -1,0 +1,324 @@
+//! `fix ID group wall/gran <law> <wallstyle> args [wiggle d A T | shear d v] [contacts]`:
+//! frictional granular walls, as LAMMPS 29 Sep 2021 fix wall/gran.
+//!
+//! `<law>` is either the classic `hooke|hooke/history|hertz/history kn kt gamman gammat xmu
+//! dampflag [limit_damping]` or `granular <pair_coeff granular words>`; both are parsed by the
+//! contact module and evaluated with [`ContactModel::compute_wall`] (a partner with rj = 0 moving
+//! with the wall). Wall styles: `xplane|yplane|zplane lo hi` (NULL = no wall on that side) and
+//! `zcylinder R` (a cylinder about the z axis, particles inside). The contact history is per
+//! particle (one wall contact at a time: the nearer plane), zeroed when the particle leaves.
+//!
+//! Known difference from lmp: for `zcylinder` LAMMPS uses the effective radius of a sphere in a
+//! concave wall, R 2Rc/(2Rc - R); `compute_wall` has no curvature, so we use a flat wall (R).
+//! To add a wall style: add a `Wall` variant, its parsing in `parse_wall` and its nearest point
+//! in `Wall::offset`.
+
+use super::Fix;
+use crate::contact::{Contact, ContactModel};
+use crate::error::Result;
+use crate::input::words::{unknown, Args, Word};
+use crate::math::Vec3;
+use crate::sim::Simulation;
+
+/// LAMMPS' stand-in for a NULL plane position.
+const BIG: f64 = 1.0e20;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Wall {
+    /// Planes normal to `dim` at lo and hi.
+    Plane { dim: usize, lo: f64, hi: f64 },
+    ZCylinder { radius: f64 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Motion {
+    Fixed,
+    Wiggle { axis: usize, amplitude: f64, omega: f64 },
+    Shear { axis: usize, v: f64 },
+}
+
+pub struct WallGran {
+    id: String,
+    group: u32,
+    model: ContactModel,
+    wall: Wall,
+    motion: Motion,
+    /// Step at fix creation: the wiggle phase counts from here.
+    time_origin: i64,
+    nhist: usize,
+    /// Per-atom contact history, `nhist` doubles per local particle.
+    history: Vec<f64>,
+    /// `contacts` keyword: per-atom [touching, fx, fy, fz, px, py, pz, radius].
+    contacts: Option<Vec<[f64; 8]>>,
+    setup: bool,
+}
+
+fn axis(w: &Word) -> Result<usize> {
+    match w.as_str() {
+        "x" => Ok(0),
+        "y" => Ok(1),
+        "z" => Ok(2),
+        _ => Err(unknown(w, "wall/gran motion direction", &["x", "y", "z"])),
+    }
+}
+
+fn plane_pos(args: &mut Args, what: &str, null: f64) -> Result<f64> {
+    if args.peek().map(|w| w.as_str()) == Some("NULL") {
+        args.next_word();
+        return Ok(null);
+    }
+    args.f64(what)
+}
+
+fn parse_wall<'a>(args: &mut Args<'a>) -> Result<(Wall, &'a Word)> {
+    let w = args.word("wall style (xplane, yplane, zplane, zcylinder)")?;
+    let wall = match w.as_str() {
+        s @ ("xplane" | "yplane" | "zplane") => {
+            let dim = (s.as_bytes()[0] - b'x') as usize;
+            let lo = plane_pos(args, "wall lo", -BIG)?;
+            let hi = plane_pos(args, "wall hi", BIG)?;
+            Wall::Plane { dim, lo, hi }
+        }
+        "zcylinder" => Wall::ZCylinder {
+            radius: args.positive("cylinder radius")?,
+        },
+        "region" => {
+            return Err(w.err("fix wall/gran with a region wall is fix wall/gran/region, not supported"))
+        }
+        _ => {
+            return Err(unknown(
+                w,
+                "wall/gran wall style",
+                &["xplane", "yplane", "zplane", "zcylinder"],
+            ))
+        }
+    };
+    Ok((wall, w))
+}
+
+impl WallGran {
+    pub fn parse(id: String, group: u32, sim: &Simulation, args: &mut Args) -> Result<Self> {
+        let law = args.word("wall/gran interaction style")?;
+        let model = match law.as_str() {
+            "granular" => ContactModel::parse_granular(args)?,
+            "hooke" | "hooke/history" | "hertz/history" => {
+                ContactModel::parse_gran(law.as_str(), args)?
+            }
+            _ => {
+                return Err(unknown(
+                    law,
+                    "wall/gran interaction style",
+                    &["hooke", "hooke/history", "hertz/history", "granular"],
+                ))
+            }
+        };
+        let (wall, wall_word) = parse_wall(args)?;
+        let mut motion = Motion::Fixed;
+        let mut contacts = false;
+        let mut motion_word = None;
+        while let Some(kw) = args.next_keyword() {
+            match kw.as_str() {
+                "wiggle" => {
+                    let ax = axis(args.word("wiggle direction")?)?;
+                    let amplitude = args.f64("wiggle amplitude")?;
+                    let period = args.positive("wiggle period")?;
+                    if motion_word.is_some() {
+                        return Err(kw.err("cannot wiggle and shear fix wall/gran"));
+                    }
+                    motion = Motion::Wiggle {
+                        axis: ax,
+                        amplitude,
+                        omega: 2.0 * std::f64::consts::PI / period,
+                    };
+                    motion_word = Some(kw);
+                }
+                "shear" => {
+                    let ax = axis(args.word("shear direction")?)?;
+                    let v = args.f64("shear velocity")?;
+                    if motion_word.is_some() {
+                        return Err(kw.err("cannot wiggle and shear fix wall/gran"));
+                    }
+                    motion = Motion::Shear { axis: ax, v };
+                    motion_word = Some(kw);
+                }
+                "contacts" => contacts = true,
+                _ => {
+                    return Err(unknown(
+                        kw,
+                        "fix wall/gran keyword",
+                        &["wiggle", "shear", "contacts"],
+                    ))
+                }
+            }
+        }
+        match wall {
+            Wall::Plane { dim, .. } if sim.domain.periodic(dim) => {
+                return Err(wall_word.err("cannot use a wall in a periodic dimension"))
+            }
+            Wall::ZCylinder { .. } if sim.domain.periodic(0) || sim.domain.periodic(1) => {
+                return Err(wall_word.err("cannot use a zcylinder wall with periodic x or y"))
+            }
+            _ => {}
+        }
+        if let Some(mw) = motion_word {
+            match (wall, motion) {
+                (Wall::ZCylinder { .. }, Motion::Wiggle { axis, .. }) if axis != 2 => {
+                    return Err(mw.err("a zcylinder wall can wiggle only along z"))
+                }
+                (Wall::Plane { dim, .. }, Motion::Shear { axis, .. }) if axis == dim => {
+                    return Err(mw.err("a wall cannot shear along its own normal"))
+                }
+                _ => {}
+            }
+        }
+        let nhist = model.history_size();
+        Ok(WallGran {
+            id,
+            group,
+            model,
+            wall,
+            motion,
+            time_origin: sim.step,
+            nhist,
+            history: vec![0.0; nhist * sim.atoms.len()],
+            contacts: contacts.then(Vec::new),
+            setup: false,
+        })
+    }
+
+    /// Wall position offset and velocity at the current step (LAMMPS: wiggle moves the wall
+    /// only when it wiggles along its own normal; otherwise it is a sliding velocity).
+    fn kinematics(&self, sim: &Simulation) -> (f64, Vec3) {
+        let mut v = Vec3::ZERO;
+        let mut shift = 0.0;
+        match self.motion {
+            Motion::Fixed => {}
+            Motion::Wiggle {
+                axis,
+                amplitude,
+                omega,
+            } => {
+                let arg = omega * (sim.step - self.time_origin) as f64 * sim.dt;
+                if matches!(self.wall, Wall::Plane { dim, .. } if dim == axis) {
+                    shift = amplitude - amplitude * arg.cos();
+                }
+                v[axis] = amplitude * omega * arg.sin();
+            }
+            Motion::Shear { axis, v: vs } => v[axis] = vs,
+        }
+        (shift, v)
+    }
+}
+
+impl Fix for WallGran {
+    fn id(&self) -> &str {
+        &self.id
+    }
+    fn style(&self) -> &str {
+        "wall/gran"
+    }
+    fn setup(&mut self, sim: &mut Simulation) -> Result<()> {
+        // LAMMPS: update->setupflag, the springs are not advanced in the setup force call
+        self.setup = true;
+        let r = self.post_force(sim);
+        self.setup = false;
+        r
+    }
+    fn post_force(&mut self, sim: &mut Simulation) -> Result<()> {
+        let n = sim.atoms.len();
+        // particles created after the fix start untouched
+        self.history.resize(self.nhist * n, 0.0);
+        if let Some(c) = &mut self.contacts {
+            c.clear();
+            c.resize(n, [0.0; 8]);
+        }
+        let (shift, vwall) = self.kinematics(sim);
+        let a = &mut sim.atoms;
+        for i in 0..n {
+            if a.mask[i] & self.group == 0 {
+                continue;
+            }
+            let x = a.x[i];
+            let ri = a.radius[i];
+            let mut vj = vwall;
+            let dx = match self.wall {
+                Wall::Plane { dim, lo, hi } => {
+                    let (wlo, whi) = (lo + shift, hi + shift);
+                    let below = x[dim] - wlo;
+                    let above = whi - x[dim];
+                    let mut d = Vec3::ZERO;
+                    d[dim] = if below < above { below } else { -above };
+                    d
+                }
+                Wall::ZCylinder { radius } => {
+                    let rxy = (x.x * x.x + x.y * x.y).sqrt();
+                    let gap = radius - rxy;
+                    if gap > ri {
+                        Vec3::new(0.0, 0.0, radius)
+                    } else {
+                        if let Motion::Shear { axis, v } = self.motion {
+                            if axis != 2 {
+                                // a cylinder rotating about z at surface speed v
+                                vj = Vec3::new(v * x.y / rxy, -v * x.x / rxy, 0.0);
+                            }
+                        }
+                        Vec3::new(-gap / rxy * x.x, -gap / rxy * x.y, 0.0)
+                    }
+                }
+            };
+            let h = &mut self.history[i * self.nhist..(i + 1) * self.nhist];
+            let reach = self.model.interaction_distance(ri, 0.0);
+            if dx.norm2() > reach * reach {
+                h.iter_mut().for_each(|s| *s = 0.0);
+                continue;
+            }
+            let c = Contact {
+                dx,
+                ri,
+                rj: 0.0,
+                meff: a.rmass[i],
+                vi: a.v[i],
+                vj,
+                omegai: a.omega[i],
+                omegaj: Vec3::ZERO,
+                dt: sim.dt,
+                history_update: !self.setup,
+            };
+            let cf = self.model.compute_wall(&c, h);
+            a.f[i] += cf.f;
+            a.torque[i] += cf.torque_i;
+            if let Some(store) = &mut self.contacts {
+                let p = x - dx;
+                store[i] = [1.0, cf.f.x, cf.f.y, cf.f.z, p.x, p.y, p.z, ri];
+            }
+        }
+        Ok(())
+    }
+    fn per_atom(&self, sim: &Simulation, col: Option<usize>) -> Option<Vec<f64>> {
+        let store = self.contacts.as_ref()?;
+        let k = col?.checked_sub(1).filter(|&k| k < 8)?;
+        let n = sim.atoms.len();
+        Some((0..n).map(|i| store.get(i).map_or(0.0, |r| r[k])).collect())
+    }
+    fn permute(&mut self, order: &[usize]) {
+        let nh = self.nhist;
+        let old = std::mem::take(&mut self.history);
+        self.history = Vec::with_capacity(order.len() * nh);
+        for &o in order {
+            match old.get(o * nh..(o + 1) * nh) {
+                Some(s) => self.history.extend_from_slice(s),
+                None => self.history.extend(std::iter::repeat_n(0.0, nh)),
+            }
+        }
+        if let Some(c) = &mut self.contacts {
+            let old = std::mem::take(c);
+            *c = order
+                .iter()
+                .map(|&o| old.get(o).copied().unwrap_or([0.0; 8]))
+                .collect();
+        }
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
