@@ -40,14 +40,22 @@ fn read_dump(path: &Path) -> Frames {
 }
 
 fn run(bin: &str, deck: &Path, dir: &Path, vars: &[(&str, String)]) -> Frames {
-    let dump = dir.join(format!("{}.dump", Path::new(bin).file_name().unwrap().to_string_lossy()));
+    let dump = dir.join(format!(
+        "{}.dump",
+        Path::new(bin).file_name().unwrap().to_string_lossy()
+    ));
     let mut cmd = Command::new(bin);
-    cmd.current_dir(dir).arg("-in").arg(deck).args(["-log", "none", "-screen", "none"]);
+    cmd.current_dir(dir)
+        .arg("-in")
+        .arg(deck)
+        .args(["-log", "none", "-screen", "none"]);
     cmd.arg("-var").arg("dump").arg(&dump);
     for (k, v) in vars {
         cmd.arg("-var").arg(k).arg(v);
     }
-    let out = cmd.output().unwrap_or_else(|e| panic!("cannot run {bin} (is it installed?): {e}"));
+    let out = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {bin} (is it installed?): {e}"));
     assert!(
         out.status.success(),
         "{bin} failed: {}\n{}",
@@ -63,13 +71,23 @@ fn compare(ours: &Frames, lmp: &Frames) -> (f64, f64, f64) {
     assert_eq!(ours.len(), lmp.len(), "frame/atom count differs");
     let (mut fmax, mut tmax, mut df, mut dt) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for (key, l) in lmp {
-        let o = ours.get(key).unwrap_or_else(|| panic!("{key:?} missing in csh-dem dump"));
+        let o = ours
+            .get(key)
+            .unwrap_or_else(|| panic!("{key:?} missing in csh-dem dump"));
         for k in 0..3 {
             fmax = fmax.max(l[k].abs());
             tmax = tmax.max(l[k + 3].abs());
             df = df.max((o[k] - l[k]).abs());
             dt = dt.max((o[k + 3] - l[k + 3]).abs());
         }
+    }
+    // every particle must have touched its wall, or the comparison proves nothing
+    let ids: std::collections::BTreeSet<i64> = lmp.keys().map(|k| k.1).collect();
+    for id in ids {
+        let touched = lmp
+            .iter()
+            .any(|(k, v)| k.1 == id && v[..3].iter().any(|f| *f != 0.0));
+        assert!(touched, "particle {id} never felt a force");
     }
     (df / fmax, dt / tmax.max(1e-300), fmax)
 }
@@ -117,7 +135,10 @@ fn check(name: &str, walls: &str) -> (f64, f64, f64) {
     let ours = run(env!("CARGO_BIN_EXE_csh-dem"), &p, &dir, &ov);
     let lmp = run("lmp", &p, &dir, &lv);
     let r = compare(&ours, &lmp);
-    eprintln!("{name}: force diff/max {:e}, torque diff/max {:e}, max force {:e}", r.0, r.1, r.2);
+    eprintln!(
+        "{name}: force diff/max {:e}, torque diff/max {:e}, max force {:e}",
+        r.0, r.1, r.2
+    );
     r
 }
 
@@ -130,5 +151,26 @@ fix w2 b wall/gran hertz/history 4e10 NULL 1e3 NULL 0.5 1 xplane -2e-8 2e-8 shea
 fix w3 c wall/gran hooke/history 40 NULL 1e9 NULL 0.5 1 yplane NULL 1.8e-8 wiggle x 1e-10 1e-9";
     let (f, t, fmax) = check("planes", walls);
     assert!(fmax > 1e-9, "the walls exerted no force ({fmax:e})");
+    assert!(f < 1e-9 && t < 1e-9, "force {f:e}, torque {t:e}");
+}
+
+/// LAMMPS treats the cylinder as concave (Reff = R 2Rc/(2Rc - R)).
+#[test]
+fn zcylinder_hertz_history_matches_lmp() {
+    let walls = "fix w1 a wall/gran granular hertz/material ${Ew} 0.5 0.25 damping tsuji \
+tangential mindlin ${ktw} 0.9 0.5 rolling sds 2 1e-10 0.1 zplane 0 2e-8 wiggle z 2e-11 7e-10\n\
+fix w2 b wall/gran hertz/history 4e10 NULL 1e3 NULL 0.5 1 zcylinder 2.025e-8\n\
+fix w3 c wall/gran hertz/history 4e10 NULL 1e3 NULL 0.5 1 zcylinder 1.832e-8 shear x 2";
+    let (f, t, _) = check("zcylinder", walls);
+    assert!(f < 1e-9 && t < 1e-9, "force {f:e}, torque {t:e}");
+}
+
+#[test]
+#[ignore = "zcylinder curvature (Reff) for granular laws is not in ContactModel::compute_wall yet"]
+fn zcylinder_granular_matches_lmp() {
+    let walls = "fix w1 all wall/gran granular hertz/material ${Ew} 0.5 0.25 tangential mindlin \
+${ktw} 0.9 0.5 zcylinder 1.832e-8 shear x 2\nfix w2 all wall/gran hertz/history 4e10 NULL 1e3 \
+NULL 0.5 1 zplane 0 2e-8";
+    let (f, t, _) = check("zcylinder_granular", walls);
     assert!(f < 1e-9 && t < 1e-9, "force {f:e}, torque {t:e}");
 }

@@ -8,13 +8,15 @@
 //! `zcylinder R` (a cylinder about the z axis, particles inside). The contact history is per
 //! particle (one wall contact at a time: the nearer plane), zeroed when the particle leaves.
 //!
-//! Known difference from lmp: for `zcylinder` LAMMPS uses the effective radius of a sphere in a
-//! concave wall, R 2Rc/(2Rc - R); `compute_wall` has no curvature, so we use a flat wall (R).
+//! `zcylinder`: LAMMPS uses the effective radius of a sphere in a concave wall, R 2Rc/(2Rc - R).
+//! For `hertz/history` we get it exactly by scaling the coefficients by sqrt(Reff/R);
+//! `compute_wall` has no curvature input, so `granular` laws in a cylinder use a flat wall (R):
+//! a known difference from lmp (about sqrt(Reff/R) - 1 in the force).
 //! To add a wall style: add a `Wall` variant, its parsing in `parse_wall` and its nearest point
 //! in `Wall::offset`.
 
 use super::Fix;
-use crate::contact::{Contact, ContactModel};
+use crate::contact::{ClassicLaw, ClassicStyle, Contact, ContactModel, Law};
 use crate::error::Result;
 use crate::input::words::{unknown, Args, Word};
 use crate::math::Vec3;
@@ -26,15 +28,28 @@ const BIG: f64 = 1.0e20;
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Wall {
     /// Planes normal to `dim` at lo and hi.
-    Plane { dim: usize, lo: f64, hi: f64 },
-    ZCylinder { radius: f64 },
+    Plane {
+        dim: usize,
+        lo: f64,
+        hi: f64,
+    },
+    ZCylinder {
+        radius: f64,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Motion {
     Fixed,
-    Wiggle { axis: usize, amplitude: f64, omega: f64 },
-    Shear { axis: usize, v: f64 },
+    Wiggle {
+        axis: usize,
+        amplitude: f64,
+        omega: f64,
+    },
+    Shear {
+        axis: usize,
+        v: f64,
+    },
 }
 
 pub struct WallGran {
@@ -83,7 +98,9 @@ fn parse_wall<'a>(args: &mut Args<'a>) -> Result<(Wall, &'a Word)> {
             radius: args.positive("cylinder radius")?,
         },
         "region" => {
-            return Err(w.err("fix wall/gran with a region wall is fix wall/gran/region, not supported"))
+            return Err(
+                w.err("fix wall/gran with a region wall is fix wall/gran/region, not supported")
+            )
         }
         _ => {
             return Err(unknown(
@@ -258,8 +275,11 @@ impl Fix for WallGran {
                     } else {
                         if let Motion::Shear { axis, v } = self.motion {
                             if axis != 2 {
-                                // a cylinder rotating about z at surface speed v
-                                vj = Vec3::new(v * x.y / rxy, -v * x.x / rxy, 0.0);
+                                // rotating cylinder: LAMMPS adds the surface velocity to
+                                // the plane-shear velocity (vwall[axis] = v) and zeroes z
+                                vj.x += v * x.y / rxy;
+                                vj.y -= v * x.x / rxy;
+                                vj.z = 0.0;
                             }
                         }
                         Vec3::new(-gap / rxy * x.x, -gap / rxy * x.y, 0.0)
@@ -284,7 +304,27 @@ impl Fix for WallGran {
                 dt: sim.dt,
                 history_update: !self.setup,
             };
-            let cf = self.model.compute_wall(&c, h);
+            let cf = match (self.wall, &self.model.law) {
+                (Wall::ZCylinder { radius }, Law::Classic(k))
+                    if k.style == ClassicStyle::HertzHistory =>
+                {
+                    // concave wall, Reff = R 2Rc/(2Rc - R) as LAMMPS: every Hertz coefficient
+                    // scales with sqrt(Reff/R), which is exact for this law
+                    let s = (2.0 * radius / (2.0 * radius - ri)).sqrt();
+                    let curved = ContactModel {
+                        law: Law::Classic(ClassicLaw {
+                            kn: k.kn * s,
+                            kt: k.kt * s,
+                            gamman: k.gamman * s,
+                            gammat: k.gammat * s,
+                            ..k.clone()
+                        }),
+                        cutoff: None,
+                    };
+                    curved.compute_wall(&c, h)
+                }
+                _ => self.model.compute_wall(&c, h),
+            };
             a.f[i] += cf.f;
             a.torque[i] += cf.torque_i;
             if let Some(store) = &mut self.contacts {
