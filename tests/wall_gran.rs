@@ -1,3 +1,4 @@
+#![allow(clippy::type_complexity)]
 //! fix wall/gran against the reference `lmp` (29 Sep 2021): per-atom forces and torques of
 //! spheres pressed onto moving plane walls and into a cylinder, dumped every 20 steps.
 //! lmp gets the wall material as E/(1+nu) with an explicit Mindlin kt = 8 G* (REFERENCE-NOTES
