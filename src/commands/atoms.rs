@@ -669,18 +669,7 @@ pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         }
         Op::Zero(linear) => {
             if linear {
-                let mut p = Vec3::ZERO;
-                let mut m = 0.0;
-                for &i in &sel {
-                    p += sim.atoms.v[i] * sim.atoms.rmass[i];
-                    m += sim.atoms.rmass[i];
-                }
-                if m > 0.0 {
-                    let vcm = p / m;
-                    for &i in &sel {
-                        sim.atoms.v[i] -= vcm;
-                    }
-                }
+                zero_momentum(sim, &sel);
             } else {
                 return Err(style.err("velocity zero angular is not supported yet"));
             }
@@ -711,22 +700,28 @@ pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
                 }
             }
             if mom {
-                let mut p = Vec3::ZERO;
-                let mut m = 0.0;
-                for &i in &sel {
-                    p += sim.atoms.v[i] * sim.atoms.rmass[i];
-                    m += sim.atoms.rmass[i];
-                }
-                if m > 0.0 {
-                    for &i in &sel {
-                        sim.atoms.v[i] -= p / m;
-                    }
-                }
+                zero_momentum(sim, &sel);
             }
             scale_to(sim, &sel, t)?;
         }
     }
     Ok(())
+}
+
+/// Subtract the centre-of-mass velocity of `sel` from each of its particles.
+fn zero_momentum(sim: &mut Simulation, sel: &[usize]) {
+    let mut p = Vec3::ZERO;
+    let mut m = 0.0;
+    for &i in sel {
+        p += sim.atoms.v[i] * sim.atoms.rmass[i];
+        m += sim.atoms.rmass[i];
+    }
+    if m > 0.0 {
+        let vcm = p / m;
+        for &i in sel {
+            sim.atoms.v[i] -= vcm;
+        }
+    }
 }
 
 /// Rescale velocities of `sel` to temperature t (compute temp on the group).

@@ -11,18 +11,22 @@ fn extra_column(sim: &Simulation, c: &ColumnRef) -> Result<Vec<f64>> {
     sim.per_atom_reference(&c.word)
 }
 
-/// Write one frame of `d` for the current state.
-pub fn write_frame(sim: &Simulation, d: &mut Dump) -> Result<()> {
-    let extra = |c: &ColumnRef| extra_column(sim, c);
-    let fr = Frame {
+/// The current state as a dump writer sees it.
+fn frame<'a>(sim: &'a Simulation, extra: &'a dyn Fn(&ColumnRef) -> Result<Vec<f64>>) -> Frame<'a> {
+    Frame {
         step: sim.step,
         time: sim.time(),
         units: sim.units.name,
         domain: &sim.domain,
         atoms: &sim.atoms,
-        extra: &extra,
-    };
-    d.write(&fr)
+        extra,
+    }
+}
+
+/// Write one frame of `d` for the current state.
+pub fn write_frame(sim: &Simulation, d: &mut Dump) -> Result<()> {
+    let extra = |c: &ColumnRef| extra_column(sim, c);
+    d.write(&frame(sim, &extra))
 }
 
 pub fn read_data(sim: &mut Simulation, cmd: &Command) -> Result<()> {
@@ -106,13 +110,5 @@ pub fn write_dump(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     sim.require_box(&cmd.name)?;
     let g = group_lookup(sim);
     let extra = |c: &ColumnRef| extra_column(sim, c);
-    let fr = Frame {
-        step: sim.step,
-        time: sim.time(),
-        units: sim.units.name,
-        domain: &sim.domain,
-        atoms: &sim.atoms,
-        extra: &extra,
-    };
-    dump::write_dump(cmd, &g, &fr)
+    dump::write_dump(cmd, &g, &frame(sim, &extra))
 }
