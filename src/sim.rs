@@ -332,7 +332,7 @@ impl Simulation {
     }
 
     /// `run N`: advance N steps with output at the requested intervals.
-    pub fn run(&mut self, nsteps: i64, upto: bool, pre: bool) -> Result<()> {
+    pub fn run(&mut self, nsteps: i64, upto: bool) -> Result<()> {
         let last = if upto { nsteps } else { self.step + nsteps };
         if last < self.step {
             return Err(Error::new(format!(
@@ -343,7 +343,6 @@ impl Simulation {
         self.run_first = self.step;
         self.run_last = last;
         self.run_start = Instant::now();
-        let _ = pre;
         self.setup_run()?;
         crate::thermo::header_and_first(self)?;
         self.output_dumps()?;

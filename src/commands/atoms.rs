@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::fix::value::ValueArg;
-use crate::input::words::{parse_f64, unknown, Args, Command, Word};
+use crate::input::words::{unknown, Args, Command, Word};
 use crate::lattice::Lattice;
 use crate::math::Vec3;
 use crate::pair::type_bounds;
@@ -848,6 +848,5 @@ pub fn delete_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         "Deleted {deleted} atoms, new total = {}",
         sim.atoms.len()
     ));
-    let _ = parse_f64;
     Ok(())
 }

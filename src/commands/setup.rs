@@ -286,5 +286,5 @@ pub fn run(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     if sim.check_only {
         return Ok(());
     }
-    sim.run(n, upto, true)
+    sim.run(n, upto)
 }

@@ -18,7 +18,7 @@ pub struct Reduce {
 }
 
 impl Reduce {
-    pub fn parse(id: String, group: u32, sim: &Simulation, args: &mut Args) -> Result<Self> {
+    pub fn parse(id: String, group: u32, _sim: &Simulation, args: &mut Args) -> Result<Self> {
         let mode = args.choice("mode", MODES)?.text.clone();
         let mut inputs = Vec::new();
         while let Some(w) = args.next_word() {
@@ -45,7 +45,6 @@ impl Reduce {
         if inputs.is_empty() {
             return Err(args.missing("input"));
         }
-        let _ = sim;
         Ok(Reduce {
             id,
             group,
