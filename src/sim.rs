@@ -53,6 +53,8 @@ pub struct Simulation {
     pub check_only: bool,
     /// Whether particles may be lost through fixed boundaries (`thermo_modify lost`).
     pub lost_ok: bool,
+    /// Per-pair contact results of the last force computation (reused every step).
+    pub pair_forces: Vec<crate::contact::ContactForce>,
     /// Echo commands to (screen, log).
     pub echo: (bool, bool),
 }
@@ -94,6 +96,7 @@ impl Simulation {
             check_only: false,
             lost_ok: false,
             echo: (false, true),
+            pair_forces: Vec::new(),
         }
     }
 
@@ -307,11 +310,11 @@ impl Simulation {
             let freeze = self.freeze_bits();
             self.virial = pair.compute(
                 &mut self.atoms,
-                &self.domain,
                 &mut self.list,
                 self.dt,
                 freeze,
                 setup,
+                &mut self.pair_forces,
             );
         }
         Ok(())

@@ -653,7 +653,7 @@ pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     match op {
         Op::Set(vals) => {
             let s = unit_scale(sim, box_units);
-            let ev = [vals[0].eval(sim)?, vals[1].eval(sim)?, vals[2].eval(sim)?];
+            let ev = crate::fix::value::eval_xyz(&vals, sim)?;
             for &i in &sel {
                 for d in 0..3 {
                     if let Some(v) = ev[d].get(i) {
@@ -765,7 +765,7 @@ pub fn displace_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         }
     }
     let s = unit_scale(sim, box_units);
-    let ev = [d[0].eval(sim)?, d[1].eval(sim)?, d[2].eval(sim)?];
+    let ev = crate::fix::value::eval_xyz(&d, sim)?;
     for i in 0..sim.atoms.len() {
         if sim.atoms.mask[i] & bit != 0 {
             for k in 0..3 {

@@ -1,7 +1,7 @@
 //! `fix aveforce ID group fx fy fz [region R]`: replace each force component by the group
 //! average plus the given value (NULL leaves a component alone). Values are equal-style only.
 
-use super::value::{parse_xyz, ValueArg};
+use super::value::{parse_xyz, vector3, Selection, ValueArg};
 use super::Fix;
 use crate::error::Result;
 use crate::input::words::{unknown, Args};
@@ -10,9 +10,8 @@ use crate::sim::Simulation;
 
 pub struct AveForce {
     id: String,
-    group: u32,
     value: [ValueArg; 3],
-    region: Option<usize>,
+    select: Selection,
     before: Vec3,
 }
 
@@ -28,9 +27,8 @@ impl AveForce {
         }
         Ok(AveForce {
             id,
-            group,
             value,
-            region,
+            select: Selection { group, region },
             before: Vec3::ZERO,
         })
     }
@@ -50,11 +48,7 @@ impl Fix for AveForce {
             self.value[2].scalar(sim)?,
         ];
         let selected: Vec<usize> = (0..sim.atoms.len())
-            .filter(|&i| sim.atoms.mask[i] & self.group != 0)
-            .filter(|&i| {
-                self.region
-                    .is_none_or(|r| sim.regions[r].contains(sim.atoms.x[i]))
-            })
+            .filter(|&i| self.select.contains(sim, i))
             .collect();
         let mut sum = Vec3::ZERO;
         for &i in &selected {
@@ -75,10 +69,7 @@ impl Fix for AveForce {
         Ok(())
     }
     fn value(&self, index: &[usize]) -> Option<f64> {
-        match index {
-            [k @ 1..=3] => Some(self.before[k - 1]),
-            _ => None,
-        }
+        vector3(self.before, index)
     }
     fn as_any(&self) -> &dyn std::any::Any {
         self

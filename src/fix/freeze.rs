@@ -45,10 +45,7 @@ impl Fix for Freeze {
         Ok(())
     }
     fn value(&self, index: &[usize]) -> Option<f64> {
-        match index {
-            [k @ 1..=3] => Some(self.force[k - 1]),
-            _ => None,
-        }
+        super::value::vector3(self.force, index)
     }
     fn freeze_bit(&self) -> Option<u32> {
         Some(self.group)

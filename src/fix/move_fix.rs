@@ -4,7 +4,7 @@
 //! positions the particles had when the fix was defined and the time elapsed since; NULL
 //! components are integrated from the forces instead, like fix nve.
 
-use super::value::{Evaluated, ValueArg};
+use super::value::{eval_xyz, Evaluated, ValueArg};
 use super::Fix;
 use crate::error::Result;
 use crate::input::words::{unknown, Args, Word};
@@ -166,10 +166,7 @@ impl Fix for Move {
         let dtf = 0.5 * dt;
         let delta = (sim.step - self.time_origin) as f64 * dt;
         let (disp, vel): ([Evaluated; 3], [Evaluated; 3]) = match &self.style {
-            Style::Variable { disp, vel } => (
-                [disp[0].eval(sim)?, disp[1].eval(sim)?, disp[2].eval(sim)?],
-                [vel[0].eval(sim)?, vel[1].eval(sim)?, vel[2].eval(sim)?],
-            ),
+            Style::Variable { disp, vel } => (eval_xyz(disp, sim)?, eval_xyz(vel, sim)?),
             _ => (
                 [Evaluated::Null, Evaluated::Null, Evaluated::Null],
                 [Evaluated::Null, Evaluated::Null, Evaluated::Null],

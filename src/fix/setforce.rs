@@ -1,7 +1,7 @@
 //! `fix setforce ID group fx fy fz [region R]`: set force components (NULL leaves one alone).
 //! Its vector f_ID[1..3] is the total force on the group before it was set.
 
-use super::value::{parse_xyz, ValueArg};
+use super::value::{eval_xyz, parse_xyz, vector3, Selection, ValueArg};
 use super::Fix;
 use crate::error::Result;
 use crate::input::words::{unknown, Args};
@@ -10,9 +10,8 @@ use crate::sim::Simulation;
 
 pub struct SetForce {
     id: String,
-    group: u32,
     value: [ValueArg; 3],
-    region: Option<usize>,
+    select: Selection,
     before: Vec3,
 }
 
@@ -28,9 +27,8 @@ impl SetForce {
         }
         Ok(SetForce {
             id,
-            group,
             value,
-            region,
+            select: Selection { group, region },
             before: Vec3::ZERO,
         })
     }
@@ -44,20 +42,11 @@ impl Fix for SetForce {
         "setforce"
     }
     fn post_force(&mut self, sim: &mut Simulation) -> Result<()> {
-        let vals = [
-            self.value[0].eval(sim)?,
-            self.value[1].eval(sim)?,
-            self.value[2].eval(sim)?,
-        ];
+        let vals = eval_xyz(&self.value, sim)?;
         let mut before = Vec3::ZERO;
         for i in 0..sim.atoms.len() {
-            if sim.atoms.mask[i] & self.group == 0 {
+            if !self.select.contains(sim, i) {
                 continue;
-            }
-            if let Some(r) = self.region {
-                if !sim.regions[r].contains(sim.atoms.x[i]) {
-                    continue;
-                }
             }
             before += sim.atoms.f[i];
             for (d, v) in vals.iter().enumerate() {
@@ -70,10 +59,7 @@ impl Fix for SetForce {
         Ok(())
     }
     fn value(&self, index: &[usize]) -> Option<f64> {
-        match index {
-            [k @ 1..=3] => Some(self.before[k - 1]),
-            _ => None,
-        }
+        vector3(self.before, index)
     }
     fn as_any(&self) -> &dyn std::any::Any {
         self

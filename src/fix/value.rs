@@ -89,3 +89,33 @@ pub fn parse_xyz(args: &mut crate::input::words::Args, null_ok: bool) -> Result<
     let z = ValueArg::parse(args.word("z value")?, "z", null_ok)?;
     Ok([x, y, z])
 }
+
+/// Evaluate three components for this step.
+pub fn eval_xyz(v: &[ValueArg; 3], sim: &Simulation) -> Result<[Evaluated; 3]> {
+    Ok([v[0].eval(sim)?, v[1].eval(sim)?, v[2].eval(sim)?])
+}
+
+/// The particles a force fix acts on: its group, optionally inside a region (`region R`).
+#[derive(Clone, Copy, Debug)]
+pub struct Selection {
+    pub group: u32,
+    pub region: Option<usize>,
+}
+
+impl Selection {
+    #[inline]
+    pub fn contains(&self, sim: &Simulation, i: usize) -> bool {
+        sim.atoms.mask[i] & self.group != 0
+            && self
+                .region
+                .is_none_or(|r| sim.regions[r].contains(sim.atoms.x[i]))
+    }
+}
+
+/// Element `index` (1-based) of a fix's 3-vector output such as the force before it acted.
+pub fn vector3(v: crate::math::Vec3, index: &[usize]) -> Option<f64> {
+    match index {
+        [k @ 1..=3] => Some(v[k - 1]),
+        _ => None,
+    }
+}

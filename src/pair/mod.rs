@@ -8,7 +8,6 @@
 
 use crate::atoms::Atoms;
 use crate::contact::{Contact, ContactForce, ContactModel};
-use crate::domain::Domain;
 use crate::error::{Error, Result};
 use crate::input::words::{unknown, Args, Command, Word};
 use crate::math::Vec3;
@@ -322,16 +321,17 @@ impl Pair {
     pub fn compute(
         &self,
         atoms: &mut Atoms,
-        domain: &Domain,
         list: &mut NeighList,
         dt: f64,
         freeze: u32,
         setup: bool,
+        out: &mut Vec<ContactForce>,
     ) -> [f64; 6] {
-        let _ = domain;
         let npairs = list.npairs();
         let nh = list.nhist;
-        let mut out = vec![ContactForce::APART; npairs];
+        // The per-pair buffer is kept across steps: no allocation in the step loop.
+        out.clear();
+        out.resize(npairs, ContactForce::APART);
         let hist_stride = nh.max(1);
         if list.history.len() < npairs * hist_stride {
             list.history.resize(npairs * hist_stride, 0.0);
@@ -376,12 +376,14 @@ impl Pair {
         let offsets = &list.offsets;
         let second_offsets = &list.second_offsets;
         let second_pairs = &list.second_pairs;
-        let out_ref = &out;
-        let n = atoms.len();
-        let (f, t): (Vec<Vec3>, Vec<Vec3>) = (0..n)
-            .into_par_iter()
+        let out_ref: &[ContactForce] = out;
+        atoms
+            .f
+            .par_iter_mut()
+            .zip(atoms.torque.par_iter_mut())
+            .enumerate()
             .with_min_len(512)
-            .map(|i| {
+            .for_each(|(i, (fi, ti))| {
                 let mut f = Vec3::ZERO;
                 let mut t = Vec3::ZERO;
                 for o in &out_ref[offsets[i]..offsets[i + 1]] {
@@ -393,13 +395,9 @@ impl Pair {
                     f -= o.f;
                     t += o.torque_j;
                 }
-                (f, t)
-            })
-            .unzip();
-        for i in 0..n {
-            atoms.f[i] += f[i];
-            atoms.torque[i] += t[i];
-        }
+                *fi += f;
+                *ti += t;
+            });
         // Virial: sum over pairs of dx_ij * F_ij, in pair order.
         let mut w = [0.0; 6];
         for p in 0..npairs {
