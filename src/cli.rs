@@ -7,9 +7,6 @@ use crate::screen::Screen;
 use crate::sim::Simulation;
 use std::path::PathBuf;
 
-/// Tool subcommands beside the deck runner. Each is its own module with a `--help`.
-const SUBCOMMANDS: &[(&str, &str)] = &[];
-
 struct Options {
     input: Option<PathBuf>,
     vars: Vec<(String, Vec<String>)>,
@@ -94,6 +91,13 @@ fn parse(args: &[String]) -> Result<Option<Options>> {
                 print_help();
                 return Ok(None);
             }
+            _ if k == 0 && !a.starts_with('-') => {
+                let names: Vec<&str> = crate::tools::SUBCOMMANDS.iter().map(|s| s.name).collect();
+                return Err(Error::new(format!(
+                    "command line: unknown subcommand '{a}' (known: {})\n{USAGE}",
+                    names.join(", ")
+                )));
+            }
             _ => {
                 return Err(Error::new(format!(
                     "command line: unknown flag '{a}'\n{USAGE}"
@@ -141,10 +145,10 @@ fn print_help() {
     list("Dump styles", crate::output::DUMP_STYLES);
     list("Region styles", &crate::region::STYLES);
     list("Lattice styles", &crate::lattice::STYLES);
-    if !SUBCOMMANDS.is_empty() {
-        println!("Subcommands:");
-        for (n, d) in SUBCOMMANDS {
-            println!("  {n:16} {d}");
+    if !crate::tools::SUBCOMMANDS.is_empty() {
+        println!("Subcommands (csh-dem NAME --help for each):");
+        for s in crate::tools::SUBCOMMANDS {
+            println!("  {:16} {}", s.name, s.about);
         }
     }
 }
@@ -161,6 +165,9 @@ pub fn main(args: &[String]) -> i32 {
 }
 
 fn run(args: &[String]) -> Result<()> {
+    if let Some(tool) = args.first().and_then(|a| crate::tools::find(a)) {
+        return (tool.main)(&args[1..]);
+    }
     let Some(o) = parse(args)? else {
         return Ok(());
     };

@@ -32,6 +32,7 @@ pub mod region;
 pub mod screen;
 pub mod sim;
 pub mod thermo;
+pub mod tools;
 pub mod units;
 
 pub use error::{Error, Result};

@@ -1,0 +1,44 @@
+//! Tool subcommands beside the deck runner (`csh-dem NAME ...`), each in its own module with a
+//! clap parser, so `csh-dem NAME --help` documents it.
+//!
+//! To add one: write `src/tools/NAME.rs` with a `#[derive(clap::Parser)] struct Args` and
+//! `pub fn main(args: &[String]) -> Result<()>` that calls [`parse_args`], then add a row to
+//! [`SUBCOMMANDS`].
+
+use crate::error::{Error, Result};
+
+/// A subcommand: its name, a one-line description, and its entry point (arguments after the name).
+pub struct Subcommand {
+    pub name: &'static str,
+    pub about: &'static str,
+    pub main: fn(&[String]) -> Result<()>,
+}
+
+/// Every subcommand, in the order `csh-dem -h` lists them.
+pub const SUBCOMMANDS: &[Subcommand] = &[];
+
+/// Look a subcommand up by name.
+pub fn find(name: &str) -> Option<&'static Subcommand> {
+    SUBCOMMANDS.iter().find(|s| s.name == name)
+}
+
+/// Parse a subcommand's arguments with clap. `Ok(None)` means `--help` or `--version` was
+/// printed and the tool should exit successfully; a usage error becomes an [`Error`] that names
+/// the subcommand.
+pub fn parse_args<T: clap::Parser>(name: &str, args: &[String]) -> Result<Option<T>> {
+    let argv = std::iter::once(format!("csh-dem {name}")).chain(args.iter().cloned());
+    match T::try_parse_from(argv) {
+        Ok(t) => Ok(Some(t)),
+        Err(e) => match e.kind() {
+            clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion => {
+                print!("{e}");
+                Ok(None)
+            }
+            _ => Err(Error::new(
+                format!("csh-dem {name}: {}", e.render())
+                    .trim_end()
+                    .to_string(),
+            )),
+        },
+    }
+}
