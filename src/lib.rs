@@ -10,6 +10,7 @@
 
 pub mod atoms;
 pub mod cli;
+pub mod cohesion;
 pub mod commands;
 pub mod compute;
 pub mod contact;
@@ -25,6 +26,7 @@ pub mod math;
 pub mod neighbor;
 pub mod output;
 pub mod pair;
+pub mod plot;
 pub mod printf;
 pub mod random;
 pub mod refs;

@@ -316,6 +316,9 @@ impl Simulation {
                 setup,
                 &mut self.pair_forces,
             );
+            if let Some(e) = pair.take_error() {
+                return Err(e);
+            }
         }
         Ok(())
     }

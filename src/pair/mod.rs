@@ -14,6 +14,9 @@ use crate::math::Vec3;
 use crate::neighbor::{NeighList, PairRange};
 use rayon::prelude::*;
 
+pub mod hamaker;
+pub mod table;
+
 pub const STYLES: &[&str] = &[
     "granular",
     "gran/hooke",
@@ -21,6 +24,8 @@ pub const STYLES: &[&str] = &[
     "gran/hertz/history",
     "hybrid",
     "hybrid/overlay",
+    "table",
+    "vdw/hamaker",
     "zero",
 ];
 
@@ -33,6 +38,10 @@ pub enum SubStyle {
     Gran { name: String, model: ContactModel },
     /// `zero cutoff`: a neighbor range and no force.
     Zero { cutoff: f64 },
+    /// `table style N`: tabulated central force (src/pair/table.rs).
+    Table(table::TableSet),
+    /// `vdw/hamaker cutoff` (extension): Hamaker van der Waals (src/pair/hamaker.rs).
+    VdwHamaker(hamaker::Hamaker),
 }
 
 /// A symmetric table over type pairs, 1-based.
@@ -169,6 +178,8 @@ impl Pair {
                 }
                 SubStyle::Zero { cutoff }
             }
+            "table" => SubStyle::Table(table::TableSet::from_style(args, ntypes)?),
+            "vdw/hamaker" => SubStyle::VdwHamaker(hamaker::Hamaker::from_style(args, ntypes)?),
             "hybrid" | "hybrid/overlay" => return Err(w.err("hybrid styles cannot be nested")),
             _ => return Err(unknown(w, "pair style", STYLES)),
         })
@@ -232,6 +243,8 @@ impl Pair {
                     }
                     args.done()?;
                 }
+                SubStyle::Table(t) => t.coeff(&mut args, (ilo, ihi), (jlo, jhi), wi)?,
+                SubStyle::VdwHamaker(h) => h.coeff(&mut args, (ilo, ihi), (jlo, jhi), wi)?,
             }
         } else {
             args.done()?;
@@ -302,6 +315,9 @@ impl Pair {
                     }
                 }
             }
+            if !self.hybrid {
+                sub.check_all_set(ntypes)?;
+            }
             offset += sub.history_size();
         }
         self.nhist = offset;
@@ -310,6 +326,15 @@ impl Pair {
 
     pub fn history_size(&self) -> usize {
         self.nhist
+    }
+
+    /// An error a sub-style found during the last [`Pair::compute`] (a pair outside its
+    /// table), which LAMMPS would have stopped on.
+    pub fn take_error(&self) -> Option<Error> {
+        self.subs.iter().find_map(|s| match s {
+            SubStyle::Table(t) => t.take_error(),
+            _ => None,
+        })
     }
 
     #[inline]
@@ -444,7 +469,28 @@ impl SubStyle {
             SubStyle::Granular { .. } => "granular",
             SubStyle::Gran { name, .. } => name,
             SubStyle::Zero { .. } => "zero",
+            SubStyle::Table(_) => "table",
+            SubStyle::VdwHamaker(_) => "vdw/hamaker",
         }
+    }
+    /// Non-hybrid styles without mixing need every type pair set (LAMMPS init_one).
+    fn check_all_set(&self, ntypes: usize) -> Result<()> {
+        for i in 1..=ntypes {
+            for j in i..=ntypes {
+                let set = match self {
+                    SubStyle::Table(t) => t.get(i, j).is_some(),
+                    SubStyle::VdwHamaker(h) => h.get(i, j).is_some(),
+                    _ => true,
+                };
+                if !set {
+                    return Err(Error::new(format!(
+                        "pair {}: all pair coeffs are not set (types {i} {j} missing)",
+                        self.name()
+                    )));
+                }
+            }
+        }
+        Ok(())
     }
     fn history_size(&self) -> usize {
         match self {
@@ -460,7 +506,7 @@ impl SubStyle {
                 n
             }
             SubStyle::Gran { model, .. } => model.history_size(),
-            SubStyle::Zero { .. } => 0,
+            SubStyle::Zero { .. } | SubStyle::Table(_) | SubStyle::VdwHamaker(_) => 0,
         }
     }
     #[inline]
@@ -472,6 +518,27 @@ impl SubStyle {
             },
             SubStyle::Gran { model, .. } => model.compute(c, h),
             SubStyle::Zero { .. } => ContactForce::APART,
+            SubStyle::Table(set) => match set.get(ti, tj) {
+                Some(t) => {
+                    let d = c.dx;
+                    let rsq = d.x * d.x + d.y * d.y + d.z * d.z;
+                    if rsq >= t.cutsq {
+                        return ContactForce::APART;
+                    }
+                    let (fpair, inside) = t.fpair(rsq);
+                    if !inside {
+                        set.record_out_of_range(rsq.sqrt());
+                    }
+                    ContactForce {
+                        f: d * fpair,
+                        fn_: fpair * rsq.sqrt(),
+                        touching: true,
+                        ..ContactForce::APART
+                    }
+                }
+                None => ContactForce::APART,
+            },
+            SubStyle::VdwHamaker(h) => h.eval(ti, tj, c),
         }
     }
     fn range(&self, ti: usize, tj: usize, ri: f64, rj: f64) -> f64 {
@@ -482,6 +549,8 @@ impl SubStyle {
                 .unwrap_or(0.0),
             SubStyle::Gran { model, .. } => model.neighbor_cutoff(ri, rj),
             SubStyle::Zero { cutoff } => *cutoff,
+            SubStyle::Table(set) => set.get(ti, tj).map(|t| t.cut).unwrap_or(0.0),
+            SubStyle::VdwHamaker(h) => h.range(ti, tj, ri, rj),
         }
     }
 }

@@ -7,6 +7,8 @@
 
 use crate::error::{Error, Result};
 
+pub mod cohesion_table;
+
 /// A subcommand: its name, a one-line description, and its entry point (arguments after the name).
 pub struct Subcommand {
     pub name: &'static str,
@@ -15,7 +17,11 @@ pub struct Subcommand {
 }
 
 /// Every subcommand, in the order `csh-dem -h` lists them.
-pub const SUBCOMMANDS: &[Subcommand] = &[];
+pub const SUBCOMMANDS: &[Subcommand] = &[Subcommand {
+    name: "cohesion-table",
+    about: "write the report's net cohesion (vdW + ionic) as a LAMMPS table file; --figure10",
+    main: cohesion_table::main,
+}];
 
 /// Look a subcommand up by name.
 pub fn find(name: &str) -> Option<&'static Subcommand> {

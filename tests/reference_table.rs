@@ -1,0 +1,88 @@
+//! `pair_style hybrid/overlay granular table STYLE N` against lmp: two 5 nm spheres pulled
+//! together by the report's net cohesion, written by `csh-dem cohesion-table`, bouncing and
+//! rolling on Hertz + Mindlin + SDS contact (reference/table_two_sphere.in). Every dumped column
+//! at every step must agree to 1e-9 of its largest magnitude over the series, for the lookup,
+//! linear and spline interpolations, and for a table scaled to a 0.38 nN peak.
+
+mod common;
+use common::*;
+use std::process::Command;
+
+const TOL: f64 = 1e-9;
+
+/// Writes the cohesion table with `csh-dem cohesion-table` into `dir`.
+fn make_table(dir: &std::path::Path, extra: &[&str]) -> String {
+    let path = dir.join("cohesion.table");
+    let out = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
+        .arg("cohesion-table")
+        .arg("-o")
+        .arg(&path)
+        .args(["--points", "1200"])
+        .args(extra)
+        .output()
+        .expect("run csh-dem cohesion-table");
+    assert!(
+        out.status.success(),
+        "cohesion-table failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    path.to_str().unwrap().to_string()
+}
+
+fn cross_validate(name: &str, style: &str, ntab: &str, extra: &[&str]) {
+    let tag = format!("table_two_sphere_{name}");
+    let lmp_dir = out_dir(&format!("{tag}/lmp"));
+    let dem_dir = out_dir(&format!("{tag}/csh-dem"));
+    let table = make_table(&lmp_dir, extra);
+    let vars = [
+        ("dump", "out.dump"),
+        ("table", table.as_str()),
+        ("style", style),
+        ("ntab", ntab),
+    ];
+    let file = deck("table_two_sphere.in");
+    let l = lmp(&file, &vars, &lmp_dir, 1, "lmp");
+    let c = csh_dem(&file, &vars, &dem_dir, "csh-dem");
+    let a = read_dump(&l.file("out.dump"));
+    let b = read_dump(&c.file("out.dump"));
+    assert_eq!(a.steps(), b.steps(), "{tag}: dumped steps differ");
+    // The spheres must actually have met: sphere 2 comes within contact distance.
+    let x1 = a.series(1, "x");
+    let x2 = a.series(2, "x");
+    let closest = x1
+        .iter()
+        .zip(&x2)
+        .map(|(p, q)| q - p)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        closest < 5.0,
+        "{tag}: spheres never touched (closest {closest})"
+    );
+    let w = compare(&a, &b, ALL, Scale::Series, 1e-300);
+    assert_within(&format!("{tag} csh-dem vs lmp"), &w, TOL);
+}
+
+#[test]
+fn linear_table_with_granular_overlay() {
+    cross_validate("linear", "linear", "1500", &[]);
+}
+
+#[test]
+fn spline_table_with_granular_overlay() {
+    cross_validate("spline", "spline", "1500", &[]);
+}
+
+#[test]
+fn lookup_table_with_granular_overlay() {
+    cross_validate("lookup", "lookup", "3000", &[]);
+}
+
+#[test]
+fn linear_table_scaled_to_a_0_38_nn_peak() {
+    cross_validate(
+        "linear_peak038",
+        "linear",
+        "1500",
+        &["--peak-force", "0.38"],
+    );
+}
