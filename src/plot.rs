@@ -137,7 +137,7 @@ pub fn write_svg(fig: &Figure, path: &std::path::Path) -> Result<()> {
         (T + H - B) / 2.0,
         esc(&fig.ylabel)
     );
-    for (v, label) in &fig.vlines {
+    for (k, (v, label)) in fig.vlines.iter().enumerate() {
         if *v >= x0 && *v <= x1 {
             let x = sx(*v);
             let _ = writeln!(
@@ -145,7 +145,7 @@ pub fn write_svg(fig: &Figure, path: &std::path::Path) -> Result<()> {
                 r##"<line x1="{x:.2}" y1="{T}" x2="{x:.2}" y2="{}" stroke="#555" stroke-dasharray="2,3"/><text x="{:.2}" y="{}" font-size="11">{}</text>"##,
                 H - B,
                 x + 3.0,
-                T + 14.0,
+                T + 14.0 + 14.0 * k as f64,
                 esc(label)
             );
         }
@@ -154,9 +154,9 @@ pub fn write_svg(fig: &Figure, path: &std::path::Path) -> Result<()> {
         let y = sy(*v);
         let _ = writeln!(
             s,
-            r##"<line x1="{L}" y1="{y:.2}" x2="{}" y2="{y:.2}" stroke="#555" stroke-dasharray="2,3"/><text x="{}" y="{:.2}" font-size="11">{}</text>"##,
+            r##"<line x1="{L}" y1="{y:.2}" x2="{}" y2="{y:.2}" stroke="#555" stroke-dasharray="2,3"/><text x="{}" y="{:.2}" font-size="11" text-anchor="end">{}</text>"##,
             W - R,
-            L + 4.0,
+            W - R - 4.0,
             y - 4.0,
             esc(label)
         );

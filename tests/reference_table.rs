@@ -78,6 +78,12 @@ fn lookup_table_with_granular_overlay() {
 }
 
 #[test]
+fn matched_rsq_linear_table_used_as_read() {
+    // N equal to the file's and RSQ spacing: LAMMPS's "match" path, no spline resampling.
+    cross_validate("linear_rsq_matched", "linear", "1200", &["--rsq"]);
+}
+
+#[test]
 fn linear_table_scaled_to_a_0_38_nn_peak() {
     cross_validate(
         "linear_peak038",

@@ -32,7 +32,8 @@ impl TableUnits {
     }
 }
 
-/// What to tabulate: `n` points evenly spaced in r from `rlo` to `rhi` [nm].
+/// What to tabulate: `n` points from `rlo` to `rhi` [nm], evenly spaced in r, or in r^2 when
+/// `rsq` (LAMMPS then uses a `linear` table of the same N as read, without resampling).
 #[derive(Clone, Debug)]
 pub struct TableSpec {
     pub keyword: String,
@@ -40,12 +41,19 @@ pub struct TableSpec {
     pub rlo: f64,
     pub rhi: f64,
     pub units: TableUnits,
+    pub rsq: bool,
 }
 
 /// The centre distance of table point `i`, exactly as LAMMPS computes it for `R rlo rhi`.
 #[inline]
 pub fn r_of(rlo: f64, rhi: f64, n: usize, i: usize) -> f64 {
     rlo + (rhi - rlo) * i as f64 / (n - 1) as f64
+}
+
+/// The same for `RSQ rlo rhi`.
+#[inline]
+pub fn r_of_rsq(rlo: f64, rhi: f64, n: usize, i: usize) -> f64 {
+    (rlo * rlo + (rhi * rhi - rlo * rlo) * i as f64 / (n - 1) as f64).sqrt()
 }
 
 /// The table text; `header` lines are written as comments first.
@@ -57,25 +65,34 @@ pub fn write_table(net: &NetCohesion, spec: &TableSpec, header: &[String]) -> St
         let _ = writeln!(s, "# {h}");
     }
     let _ = writeln!(s, "\n{}", spec.keyword);
-    let _ = writeln!(s, "N {} R {:.17e} {:.17e}\n", spec.n, rlo, rhi);
+    let spacing = if spec.rsq { "RSQ" } else { "R" };
+    let _ = writeln!(s, "N {} {spacing} {:.17e} {:.17e}\n", spec.n, rlo, rhi);
+    let at = |i: usize| {
+        if spec.rsq {
+            r_of_rsq(rlo, rhi, spec.n, i)
+        } else {
+            r_of(rlo, rhi, spec.n, i)
+        }
+    };
     // Energy by integrating inward from the outermost point: one pass, each interval once.
     let contact = net.r1 + net.r2;
     let mut e_out = net.energy(spec.rhi - contact);
     let mut rows = Vec::with_capacity(spec.n);
     for i in (0..spec.n).rev() {
-        let r = r_of(rlo, rhi, spec.n, i) / lf;
+        let r = at(i) / lf;
         if i + 1 < spec.n {
-            let r_next = r_of(rlo, rhi, spec.n, i + 1) / lf;
+            let r_next = at(i + 1) / lf;
             e_out += segment_energy(net, r - contact, r_next - contact);
         }
-        rows.push((i, r, e_out, net.force(r - contact)));
+        rows.push((i, e_out, net.force(r - contact)));
     }
-    for (i, r, e, f) in rows.into_iter().rev() {
+    for (i, e, f) in rows.into_iter().rev() {
+        // r as LAMMPS recomputes it, so the file column and the reader agree exactly.
         let _ = writeln!(
             s,
             "{} {:.17e} {:.17e} {:.17e}",
             i + 1,
-            r * lf,
+            at(i),
             e * ef,
             f * ff
         );
@@ -129,6 +146,7 @@ mod tests {
             rlo: 4.5,
             rhi: 8.0,
             units: TableUnits::Nano,
+            rsq: false,
         };
         let n = net();
         let t = write_table(&n, &spec, &["test".into()]);
@@ -155,6 +173,7 @@ mod tests {
             rlo: 4.5,
             rhi: 8.0,
             units: TableUnits::Nano,
+            rsq: false,
         };
         let a = parse_rows(&write_table(&net(), &spec, &[]));
         spec.units = TableUnits::Si;
@@ -163,5 +182,11 @@ mod tests {
             assert!((x[1] * 1e-9 - y[1]).abs() < 1e-15 * y[1].abs());
             assert!((x[3] * 1e-12 - y[3]).abs() <= 1e-12 * y[3].abs());
         }
+        spec.rsq = true;
+        let t = write_table(&net(), &spec, &[]);
+        assert!(t.contains("N 11 RSQ "));
+        let c = parse_rows(&t);
+        assert_eq!(c[10][1], 8.0e-9);
+        assert!((c[5][1] * c[5][1] - 0.5 * (4.5e-9f64.powi(2) + 8.0e-9f64.powi(2))).abs() < 1e-30);
     }
 }

@@ -135,12 +135,14 @@ impl FileTable {
                     let hi = num(words.next(), w)?;
                     fprime = Some((lo, hi));
                 }
-                _ => return Err(err(
-                    pline,
-                    format!(
+                _ => {
+                    return Err(err(
+                        pline,
+                        format!(
                         "invalid keyword '{w}' in pair table parameters (known: N, R, RSQ, FPRIME)"
                     ),
-                )),
+                    ))
+                }
             }
         }
         if n == 0 {

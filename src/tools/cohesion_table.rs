@@ -46,6 +46,10 @@ pub struct Args {
     /// Number of table points (evenly spaced in r).
     #[arg(short = 'n', long = "points", default_value_t = 2000)]
     pub n: usize,
+    /// Space the points evenly in r^2 (`RSQ`) instead of r: with `pair_style table linear N`
+    /// of the same N, LAMMPS and csh-dem then use the values as written, without resampling.
+    #[arg(long)]
+    pub rsq: bool,
     /// Smallest centre distance of the table [nm] (default: contact distance - 0.5 nm).
     #[arg(long)]
     pub rmin: Option<f64>,
@@ -158,6 +162,7 @@ pub fn main(argv: &[String]) -> Result<()> {
             rlo,
             rhi,
             units,
+            rsq: args.rsq,
         };
         let header = vec![
             "csh-dem cohesion-table: net cohesion between two spheres (report section 2.5.3)".to_string(),
@@ -198,8 +203,8 @@ fn write_figure10(fig: &Figure10, dir: &Path, cmdline: &str) -> Result<()> {
     std::fs::create_dir_all(dir)
         .map_err(|e| Error::new(format!("cannot create {}: {e}", dir.display())))?;
     let lo = (fig.cohesion.threshold - 0.05).max(0.0);
-    let hi = fig.cohesion.threshold + 1.55;
-    let rows = fig.rows(lo, hi, 1601);
+    let hi = fig.cohesion.threshold + 1.05;
+    let rows = fig.rows(lo, hi, 1101);
     let eq = fig.equilibrium_gap();
     let (gpeak, peak) = fig.cohesion.peak_attraction();
     let mut csv = String::new();
@@ -236,7 +241,13 @@ fn write_figure10(fig: &Figure10, dir: &Path, cmdline: &str) -> Result<()> {
         dashed,
         markers: false,
     };
-    let mut vlines = vec![(fig.cohesion.threshold, "contact / hold 0.45".to_string())];
+    let mut vlines = vec![(
+        fig.cohesion.threshold,
+        format!(
+            "contact starts, forces held ({} nm)",
+            fig.cohesion.threshold
+        ),
+    )];
     if let Some(g) = eq {
         vlines.push((g, format!("equilibrium {g:.3} nm")));
     }
