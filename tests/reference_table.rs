@@ -92,3 +92,36 @@ fn linear_table_scaled_to_a_0_38_nn_peak() {
         &["--peak-force", "0.38"],
     );
 }
+
+/// A pair closer than the table's inner r stops both codes with an error (no silent clamp).
+#[test]
+fn pair_inside_the_table_inner_cutoff_is_an_error_in_both_codes() {
+    let dir = out_dir("table_two_sphere_inner_error");
+    let table = make_table(&dir, &["--rmin", "4.9"]);
+    let file = deck("table_two_sphere.in");
+    let run = |program: &str| {
+        Command::new(program)
+            .arg("-in")
+            .arg(&file)
+            .args([
+                "-var", "table", &table, "-var", "x2", "4.85", "-var", "steps", "1",
+            ])
+            .args(["-var", "dump", "e.dump", "-log", "none"])
+            .current_dir(&dir)
+            .output()
+            .unwrap_or_else(|e| panic!("cannot run {program}: {e}"))
+    };
+    let c = run(env!("CARGO_BIN_EXE_csh-dem"));
+    let text = String::from_utf8_lossy(&c.stderr).to_string() + &String::from_utf8_lossy(&c.stdout);
+    assert!(
+        !c.status.success(),
+        "csh-dem accepted a pair inside the table: {text}"
+    );
+    assert!(text.contains("outside the table"), "{text}");
+    let l = run("lmp");
+    let text = String::from_utf8_lossy(&l.stdout).to_string() + &String::from_utf8_lossy(&l.stderr);
+    assert!(
+        text.contains("Pair distance < table inner cutoff"),
+        "lmp: {text}"
+    );
+}
