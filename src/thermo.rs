@@ -266,12 +266,12 @@ pub fn keyword(sim: &Simulation, name: &str) -> Option<Result<f64>> {
         "atoms" => natoms,
         "temp" => temperature(sim),
         "press" => scalar_pressure(sim),
-        "pe" | "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp" | "emol"
-        | "elong" | "etail" => norm(0.0),
+        "pe" | "evdwl" | "epair" => norm(pair_energy(sim)),
+        "ecoul" | "ebond" | "eangle" | "edihed" | "eimp" | "emol" | "elong" | "etail" => norm(0.0),
         "ke" => norm(kinetic_energy_thermo(sim)),
-        "etotal" => norm(kinetic_energy_thermo(sim)),
+        "etotal" => norm(kinetic_energy_thermo(sim) + pair_energy(sim)),
         "enthalpy" => {
-            let e = kinetic_energy_thermo(sim);
+            let e = kinetic_energy_thermo(sim) + pair_energy(sim);
             norm(e)
                 + scalar_pressure(sim) * d.volume()
                     / sim.units.nktv2p
@@ -568,4 +568,12 @@ pub fn finish_run(sim: &mut Simulation) -> Result<()> {
     ));
     sim.screen.line("");
     Ok(())
+}
+
+/// The pair style's potential energy (table and vdw/hamaker; granular has none).
+fn pair_energy(sim: &Simulation) -> f64 {
+    sim.pair
+        .as_ref()
+        .map(|p| p.energy(&sim.atoms, &sim.list))
+        .unwrap_or(0.0)
 }

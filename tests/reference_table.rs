@@ -60,6 +60,23 @@ fn cross_validate(name: &str, style: &str, ntab: &str, extra: &[&str]) {
     );
     let w = compare(&a, &b, ALL, Scale::Series, 1e-300);
     assert_within(&format!("{tag} csh-dem vs lmp"), &w, TOL);
+    // Thermo pe is the table energy (granular tallies none): same interpolation of e.
+    let tl = read_thermo(&l.log);
+    let tc = read_thermo(&c.log);
+    let (pl, pc) = (tl[0].column("PotEng"), tc[0].column("PotEng"));
+    assert_eq!(pl.len(), pc.len(), "{tag}: thermo rows differ");
+    let scale = pl.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(
+        scale > 1.0,
+        "{tag}: lmp pe {scale} should be the cohesion well (~100 zJ)"
+    );
+    let worst = pl
+        .iter()
+        .zip(&pc)
+        .map(|(x, y)| (x - y).abs() / scale)
+        .fold(0.0, f64::max);
+    println!("{tag}: thermo pe worst {worst:.3e} of {scale:.3} zJ");
+    assert!(worst <= TOL, "{tag}: pe differs by {worst:e}");
 }
 
 #[test]

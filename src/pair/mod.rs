@@ -443,6 +443,28 @@ impl Pair {
         w
     }
 
+    /// Pair potential energy, LAMMPS's evdwl: the tabulated and Hamaker energies of every pair
+    /// within range (granular contact tallies none, as in LAMMPS). Serial, in pair order; only
+    /// called on thermo steps.
+    pub fn energy(&self, atoms: &Atoms, list: &NeighList) -> f64 {
+        let mut e = 0.0;
+        for p in 0..list.npairs() {
+            let i = list.first[p] as usize;
+            let j = list.partner[p] as usize;
+            let d = atoms.x[i] - (atoms.x[j] + list.shifts[list.image[p] as usize]);
+            let (ti, tj) = (atoms.type_[i], atoms.type_[j]);
+            let subs: &[usize] = if self.hybrid {
+                self.subs_for(ti, tj)
+            } else {
+                &[0]
+            };
+            for &k in subs {
+                e += self.subs[k].energy(ti, tj, d, atoms.radius[i], atoms.radius[j]);
+            }
+        }
+        e
+    }
+
     /// One pair's force from every sub-style assigned to its types.
     #[inline]
     fn eval(&self, ti: usize, tj: usize, c: &Contact, h: &mut [f64]) -> ContactForce {
@@ -471,6 +493,27 @@ impl SubStyle {
             SubStyle::Zero { .. } => "zero",
             SubStyle::Table(_) => "table",
             SubStyle::VdwHamaker(_) => "vdw/hamaker",
+        }
+    }
+    /// The pair energy of one pair (zero for styles without a potential).
+    fn energy(&self, ti: usize, tj: usize, d: Vec3, ri: f64, rj: f64) -> f64 {
+        match self {
+            SubStyle::Table(set) => match set.get(ti, tj) {
+                Some(t) => {
+                    let rsq = d.x * d.x + d.y * d.y + d.z * d.z;
+                    if rsq < t.cutsq {
+                        t.energy(rsq)
+                    } else {
+                        0.0
+                    }
+                }
+                None => 0.0,
+            },
+            SubStyle::VdwHamaker(h) => h
+                .get(ti, tj)
+                .map(|l| l.energy(ri, rj, d.norm() - ri - rj))
+                .unwrap_or(0.0),
+            _ => 0.0,
         }
     }
     /// Non-hybrid styles without mixing need every type pair set (LAMMPS init_one).
