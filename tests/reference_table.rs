@@ -30,16 +30,29 @@ fn make_table(dir: &std::path::Path, extra: &[&str]) -> String {
 }
 
 fn cross_validate(name: &str, style: &str, ntab: &str, extra: &[&str]) {
+    cross_validate_units(name, style, ntab, extra, false);
+}
+
+/// Runs the deck in both codes (SI: deck scaled to SI, table written in SI) and compares every
+/// dumped column and thermo pe; returns the lmp dump.
+fn cross_validate_units(name: &str, style: &str, ntab: &str, extra: &[&str], si: bool) -> Dump {
     let tag = format!("table_two_sphere_{name}");
     let lmp_dir = out_dir(&format!("{tag}/lmp"));
     let dem_dir = out_dir(&format!("{tag}/csh-dem"));
-    let table = make_table(&lmp_dir, extra);
-    let vars = [
+    let mut extra = extra.to_vec();
+    if si {
+        extra.extend_from_slice(&["--units", "si"]);
+    }
+    let table = make_table(&lmp_dir, &extra);
+    let mut vars = vec![
         ("dump", "out.dump"),
         ("table", table.as_str()),
         ("style", style),
         ("ntab", ntab),
     ];
+    if si {
+        vars.extend_from_slice(SI);
+    }
     let file = deck("table_two_sphere.in");
     let l = lmp(&file, &vars, &lmp_dir, 1, "lmp");
     let c = csh_dem(&file, &vars, &dem_dir, "csh-dem");
@@ -54,8 +67,9 @@ fn cross_validate(name: &str, style: &str, ntab: &str, extra: &[&str]) {
         .zip(&x2)
         .map(|(p, q)| q - p)
         .fold(f64::INFINITY, f64::min);
+    let d = if si { 5e-9 } else { 5.0 };
     assert!(
-        closest < 5.0,
+        closest < d,
         "{tag}: spheres never touched (closest {closest})"
     );
     let w = compare(&a, &b, ALL, Scale::Series, 1e-300);
@@ -66,8 +80,9 @@ fn cross_validate(name: &str, style: &str, ntab: &str, extra: &[&str]) {
     let (pl, pc) = (tl[0].column("PotEng"), tc[0].column("PotEng"));
     assert_eq!(pl.len(), pc.len(), "{tag}: thermo rows differ");
     let scale = pl.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let zj = if si { 1e-21 } else { 1.0 };
     assert!(
-        scale > 1.0,
+        scale > zj,
         "{tag}: lmp pe {scale} should be the cohesion well (~100 zJ)"
     );
     let worst = pl
@@ -75,8 +90,35 @@ fn cross_validate(name: &str, style: &str, ntab: &str, extra: &[&str]) {
         .zip(&pc)
         .map(|(x, y)| (x - y).abs() / scale)
         .fold(0.0, f64::max);
-    println!("{tag}: thermo pe worst {worst:.3e} of {scale:.3} zJ");
+    println!("{tag}: thermo pe worst {worst:.3e} of {scale:.3e}");
     assert!(worst <= TOL, "{tag}: pe differs by {worst:e}");
+    a
+}
+
+/// The SI table (`cohesion-table --units si`) in the SI-scaled deck: csh-dem equals lmp, and lmp
+/// in SI equals lmp in nano units after conversion, so the SI table is the same law.
+#[test]
+fn si_table_equals_nano_table() {
+    let mut si = cross_validate_units("linear_si", "linear", "1500", &[], true);
+    let nano = cross_validate_units("linear_nano_for_si", "linear", "1500", &[], false);
+    let factor = |c: &str| match c {
+        "x" | "y" | "z" | "radius" => 1e9,
+        "fx" | "fy" | "fz" => 1e12,
+        "omegax" | "omegay" | "omegaz" => 1e-9,
+        "tqx" | "tqy" | "tqz" => 1e21,
+        _ => 1.0,
+    };
+    let f: Vec<f64> = si.columns.iter().map(|c| factor(c)).collect();
+    for fr in &mut si.frames {
+        for row in fr.atoms.values_mut() {
+            for (v, k) in row.iter_mut().zip(&f) {
+                *v *= k;
+            }
+        }
+    }
+    let w = compare(&nano, &si, ALL, Scale::Series, 1e-300);
+    // Measured 1.4e-11 (REFERENCE-NOTES: si and nano agree to ~1e-11).
+    assert_within("table lmp si vs lmp nano", &w, 1e-9);
 }
 
 #[test]
