@@ -150,8 +150,11 @@ impl FileTable {
         }
         // LAMMPS skips exactly one line after the parameters, whatever it holds.
         k = pline + 2;
-        let (mut r, mut e, mut f) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::new());
-        f.reserve(n);
+        let (mut r, mut e, mut f) = (
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+        );
         for i in 0..n {
             while k < lines.len() && content(lines[k]).is_none() {
                 k += 1;
@@ -558,7 +561,7 @@ impl TableSet {
         let bits = self.out_of_range.swap(0, Ordering::Relaxed);
         (bits != 0).then(|| {
             Error::new(format!(
-                "pair table: pair distance {} is outside the table (below its inner r): extend the table to smaller r",
+                "pair table: pair distance {} is outside the table (below its inner r, or in its last bin at the cutoff): extend the table",
                 f64::from_bits(bits)
             ))
         })

@@ -35,7 +35,7 @@ pub struct Args {
     #[arg(long, num_args = 2, value_names = ["D1", "D2"], default_values_t = [5.0, 5.0])]
     pub diameters: Vec<f64>,
     /// Hamaker constant [J] (Table 1: 1.6e-20).
-    #[arg(long, default_value_t = 1.6e-20)]
+    #[arg(long, default_value = "1.6e-20")]
     pub hamaker: f64,
     /// Gap below which vdW and ionic forces are held constant [nm] (Table 1: 0.45).
     #[arg(long, default_value_t = 0.45)]
