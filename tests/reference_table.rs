@@ -184,3 +184,42 @@ fn pair_inside_the_table_inner_cutoff_is_an_error_in_both_codes() {
         "lmp: {text}"
     );
 }
+
+/// Four spheres collapsing into a cluster (reference/table_cluster.in): six pairs, contacts
+/// forming while other pairs are still only cohesive. csh-dem sums per particle in its own
+/// order, so agreement is to rounding, not bitwise; the collapse is chaotic, so the deck stops
+/// at 1000 steps, before rounding differences grow past 1e-10.
+#[test]
+fn four_sphere_cluster_collapse() {
+    let lmp_dir = out_dir("table_cluster/lmp");
+    let dem_dir = out_dir("table_cluster/csh-dem");
+    let table = make_table(&lmp_dir, &[]);
+    let vars = [("dump", "out.dump"), ("table", table.as_str())];
+    let file = deck("table_cluster.in");
+    let l = lmp(&file, &vars, &lmp_dir, 1, "lmp");
+    let c = csh_dem(&file, &vars, &dem_dir, "csh-dem");
+    let a = read_dump(&l.file("out.dump"));
+    let b = read_dump(&c.file("out.dump"));
+    // Every sphere comes into contact with another during the run.
+    for i in 1..=4 {
+        let mut nearest = f64::INFINITY;
+        for fr in &a.frames {
+            let pos = |id: i64| {
+                let r = &fr.atoms[&id];
+                [r[a.col("x")], r[a.col("y")], r[a.col("z")]]
+            };
+            for j in (1..=4).filter(|&j| j != i) {
+                let (p, q) = (pos(i), pos(j));
+                let d =
+                    ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+                nearest = nearest.min(d);
+            }
+        }
+        assert!(
+            nearest < 5.0,
+            "sphere {i} never touched another (closest {nearest} nm)"
+        );
+    }
+    let w = compare(&a, &b, ALL, Scale::Series, 1e-300);
+    assert_within("table_cluster csh-dem vs lmp", &w, TOL);
+}
