@@ -57,6 +57,18 @@ fn reproject(h: &mut [f64], n: Vec3, stiffness: f64, cap: f64) {
 }
 
 impl GranularLaw {
+    /// Centre distance below which the pair interacts: ri + rj + g0 (`contact_gap`), plus the
+    /// JKR pull-off range.
+    #[inline]
+    pub fn interaction_distance(&self, ri: f64, rj: f64) -> f64 {
+        let touch = ri + rj + self.normal.gap;
+        if self.normal.kind == NormalKind::Jkr {
+            touch - jkr_pulloff_overlap(&self.normal, reff(ri, rj))
+        } else {
+            touch
+        }
+    }
+
     /// Whether the pair is in contact at squared distance r2 (JKR: hysteresis on `touched`).
     #[inline(always)]
     pub(super) fn touching(&self, r2: f64, radsum: f64, reff: f64, touched: bool) -> bool {
@@ -69,10 +81,17 @@ impl GranularLaw {
     }
 
     /// `wall`: fix wall/gran applies the tangential torque with lever ri, pairs with ri - delta/2.
+    ///
+    /// `contact_gap` g0: every surface carries half the gap, so the contact behaves as between
+    /// spheres of radii ri + g0/2 and rj + g0/2 (wall: ri + g0/2 against a plane moved by g0/2)
+    /// for the contact point (levers, contact-point velocity), while R* stays r_i r_j/(r_i + r_j)
+    /// of the true radii (report eq 15). g0 = 0 is LAMMPS bit for bit.
     pub(super) fn compute(&self, c: &Contact, h: &mut [f64], wall: bool) -> ContactForce {
         let lay = &self.layout;
         let r2 = c.dx.norm2();
-        let radsum = c.ri + c.rj;
+        let gap = self.normal.gap;
+        let radsum = c.ri + c.rj + gap;
+        let (ri_c, rj_c) = (c.ri + 0.5 * gap, c.rj + 0.5 * gap);
         let reff = reff(c.ri, c.rj);
         let touched = lay.jkr_touch.is_some_and(|k| h[k] != 0.0);
         if !self.touching(r2, radsum, reff, touched) {
@@ -153,7 +172,7 @@ impl GranularLaw {
 
         // ---- tangential
         let vt = vr - n * vnnr;
-        let wr = c.omegai * c.ri + c.omegaj * c.rj;
+        let wr = c.omegai * ri_c + c.omegaj * rj_c;
         let vtr = vt - wr.cross(n);
         let tg = &self.tangential;
         let fscrit = tg.mu * fncrit;
@@ -194,10 +213,25 @@ impl GranularLaw {
                 hv * (-k_t) - vtr * damp_t
             };
             let fsmag = fs.norm();
-            if fsmag > fscrit {
+            // the force cap if the contact slides this step
+            let cap = if tg.kind.static_dynamic() {
+                // report 2.5.4: start sliding above mu_s Fn, keep sliding while the trial
+                // force stays above mu_d Fn, and slide at mu_d Fn
+                let fdcrit = tg.mu_d * fncrit;
+                let slide = if ht[3] != 0.0 {
+                    fsmag > fdcrit
+                } else {
+                    fsmag > fscrit
+                };
+                ht[3] = f64::from(u8::from(slide));
+                slide.then_some(fdcrit)
+            } else {
+                (fsmag > fscrit).then_some(fscrit)
+            };
+            if let Some(cap) = cap {
                 if hv.norm() != 0.0 {
                     // slip: set the spring so that spring + damping sits on the Coulomb cone
-                    let target = fs * (fscrit / fsmag) + vtr * damp_t;
+                    let target = fs * (cap / fsmag) + vtr * damp_t;
                     let newh = if force_hist {
                         target
                     } else {
@@ -206,7 +240,7 @@ impl GranularLaw {
                     ht[0] = newh.x;
                     ht[1] = newh.y;
                     ht[2] = newh.z;
-                    fs *= fscrit / fsmag;
+                    fs *= cap / fsmag;
                 } else {
                     fs = Vec3::ZERO;
                 }
@@ -255,6 +289,37 @@ impl GranularLaw {
                 }
                 n.cross(fr) * reff
             }
+            Rolling::Csh { k_m, gamma, f_r } => {
+                // report eq 19-20: the history is the rolling angle theta_r (in the contact
+                // plane, turned with it like the sds displacement), M = -K_M theta - gamma w_r
+                let o = lay.rolling;
+                let hr = &mut h[o..o + 3];
+                let wrl = relrot - n * relrot.dot(n);
+                // centre distance; a wall counts as the particle's mirror image
+                let d = if wall { 2.0 * r } else { r };
+                let mcrit = f_r * d * fncrit;
+                if c.history_update {
+                    reproject(hr, n, k_m, mcrit);
+                    hr[0] += wrl.x * c.dt;
+                    hr[1] += wrl.y * c.dt;
+                    hr[2] += wrl.z * c.dt;
+                }
+                let theta = Vec3::new(hr[0], hr[1], hr[2]);
+                let mut m = theta * (-k_m) - wrl * gamma;
+                let mmag = m.norm();
+                if mmag > mcrit {
+                    if theta.norm() != 0.0 {
+                        let newh = (m * (mcrit / mmag) + wrl * gamma) * (-1.0 / k_m);
+                        hr[0] = newh.x;
+                        hr[1] = newh.y;
+                        hr[2] = newh.z;
+                        m *= mcrit / mmag;
+                    } else {
+                        m = Vec3::ZERO;
+                    }
+                }
+                m
+            }
         };
         let magtortwist = match self.twisting {
             Twisting::None => 0.0,
@@ -292,8 +357,8 @@ impl GranularLaw {
         let extra = tortwist + torroll;
         ContactForce {
             f,
-            torque_i: tor * (-(if wall { c.ri } else { c.ri - 0.5 * delta })) + extra,
-            torque_j: tor * (-(c.rj - 0.5 * delta)) - extra,
+            torque_i: tor * (-(if wall { ri_c } else { ri_c - 0.5 * delta })) + extra,
+            torque_j: tor * (-(rj_c - 0.5 * delta)) - extra,
             touching: true,
             fn_: fntot,
             ft: fs.norm(),

@@ -9,7 +9,8 @@
 //! - `pair_style gran/hooke`, `gran/hooke/history`, `gran/hertz/history` (`classic.rs`).
 //!
 //! History layout (doubles per contact, see [`HistoryLayout`]):
-//! `granular`: tangential 3 (+1: previous contact radius for `mindlin_rescale*`), then rolling 3,
+//! `granular`: tangential 3 (+1: previous contact radius for `mindlin_rescale*`, or the sliding
+//! flag of the `*/static` extensions), then rolling 3 (`sds` or `csh`),
 //! then twisting 1, then 1 JKR "touching" flag (LAMMPS keeps that flag in its neighbor list).
 //! Only the parts the model uses are present. `gran/*/history`: shear displacement 3.
 //! When the particles are apart, `compute` zeroes the history and returns `touching = false`.
@@ -77,7 +78,7 @@ pub struct ContactForce {
     pub fn_: f64,
     /// Tangential force magnitude.
     pub ft: f64,
-    /// Overlap ri + rj - |dx| (negative inside the JKR pull-off range).
+    /// Overlap ri + rj + g0 - |dx| (g0: `contact_gap`; negative inside the JKR pull-off range).
     pub overlap: f64,
 }
 
@@ -153,11 +154,7 @@ pub struct ContactModel {
 
 impl HistoryLayout {
     fn new(t: &Tangential, rolling: &Rolling, twisting: &Twisting, normal: &Normal) -> Self {
-        let tangential_len = match (t.kind.has_history(), t.kind.rescales()) {
-            (false, _) => 0,
-            (true, false) => 3,
-            (true, true) => 4,
-        };
+        let tangential_len = t.kind.history_len();
         let mut size = tangential_len;
         let rolling_at = size;
         if !matches!(rolling, Rolling::None) {
@@ -219,13 +216,11 @@ impl ContactModel {
         self.history_size() > 0
     }
 
-    /// Centre distance beyond which the pair exerts no force: ri + rj, plus the JKR pull-off
-    /// range. (rj = 0: distance from a wall.)
+    /// Centre distance beyond which the pair exerts no force: ri + rj, plus the `contact_gap`
+    /// and the JKR pull-off range. (rj = 0: distance from a wall.)
     pub fn interaction_distance(&self, ri: f64, rj: f64) -> f64 {
         match &self.law {
-            Law::Granular(g) if g.normal.kind == NormalKind::Jkr => {
-                ri + rj - jkr_pulloff_overlap(&g.normal, reff(ri, rj))
-            }
+            Law::Granular(g) => g.interaction_distance(ri, rj),
             _ => ri + rj,
         }
     }

@@ -43,6 +43,10 @@ pub struct Normal {
     pub nu: f64,
     /// Surface energy density for dmt/jkr.
     pub coh: f64,
+    /// `contact_gap g0` (extension, report Table 1): the normal law acts once the surface gap
+    /// is below g0, overlap h = ri + rj + g0 - r. Kept with the normal law because it moves
+    /// where that law starts; 0 is LAMMPS.
+    pub gap: f64,
 }
 
 /// Normal damping (`damping velocity|mass_velocity|viscoelastic|tsuji`; default viscoelastic).
@@ -92,6 +96,10 @@ pub enum TangentialKind {
     MindlinRescale,
     MindlinForce,
     MindlinRescaleForce,
+    /// Extension: `linear_history` with static and dynamic friction (report 2.5.4).
+    LinearHistoryStatic,
+    /// Extension: `mindlin` with static and dynamic friction (report 2.5.4).
+    MindlinStatic,
 }
 
 impl TangentialKind {
@@ -102,6 +110,8 @@ impl TangentialKind {
         "mindlin_rescale",
         "mindlin/force",
         "mindlin_rescale/force",
+        "linear_history/static",
+        "mindlin/static",
     ];
     pub fn from_name(s: &str) -> Option<TangentialKind> {
         Some(match s {
@@ -111,6 +121,8 @@ impl TangentialKind {
             "mindlin_rescale" => TangentialKind::MindlinRescale,
             "mindlin/force" => TangentialKind::MindlinForce,
             "mindlin_rescale/force" => TangentialKind::MindlinRescaleForce,
+            "linear_history/static" => TangentialKind::LinearHistoryStatic,
+            "mindlin/static" => TangentialKind::MindlinStatic,
             _ => return None,
         })
     }
@@ -121,7 +133,9 @@ impl TangentialKind {
     pub fn is_mindlin(self) -> bool {
         !matches!(
             self,
-            TangentialKind::LinearNoHistory | TangentialKind::LinearHistory
+            TangentialKind::LinearNoHistory
+                | TangentialKind::LinearHistory
+                | TangentialKind::LinearHistoryStatic
         )
     }
     /// Keeps the previous contact radius in history slot 3 and rescales on unloading.
@@ -130,6 +144,24 @@ impl TangentialKind {
             self,
             TangentialKind::MindlinRescale | TangentialKind::MindlinRescaleForce
         )
+    }
+    /// Static/dynamic friction with the sliding flag in history slot 3 (extension).
+    pub fn static_dynamic(self) -> bool {
+        matches!(
+            self,
+            TangentialKind::LinearHistoryStatic | TangentialKind::MindlinStatic
+        )
+    }
+    /// Doubles of history: none, the spring (3), plus slot 3 for the previous contact radius
+    /// (`*_rescale*`) or the sliding flag (`*/static`).
+    pub fn history_len(self) -> usize {
+        if !self.has_history() {
+            0
+        } else if self.rescales() || self.static_dynamic() {
+            4
+        } else {
+            3
+        }
     }
     /// History holds the elastic force rather than the displacement.
     pub fn stores_force(self) -> bool {
@@ -150,15 +182,21 @@ pub struct Tangential {
     pub kt_from_material: bool,
     /// x_gamma,t: tangential damping as a fraction of the normal damping prefactor.
     pub xgammat: f64,
-    /// Coulomb friction coefficient.
+    /// Coulomb friction coefficient (the static one, f_s, for the `/static` models).
     pub mu: f64,
+    /// Dynamic friction coefficient f_d (`/static` models; equal to `mu` for the others).
+    pub mu_d: f64,
 }
 
-/// Rolling resistance (`rolling sds k_roll gamma_roll mu_roll`).
+/// Rolling resistance (`rolling sds k_roll gamma_roll mu_roll`, or the extension
+/// `rolling csh K_M gamma_M f_R` of report eq 19-20: a torsion spring M = -K_M theta_r -
+/// gamma_M omega_r on the relative rolling angle, capped at f_R d Fn with d the centre distance).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Rolling {
     None,
     Sds { k: f64, gamma: f64, mu: f64 },
+    /// k_m: torque per radian; gamma: torque per (rad/time); f_r: dimensionless.
+    Csh { k_m: f64, gamma: f64, f_r: f64 },
 }
 
 /// Twisting resistance (`twisting marshall` or `twisting sds k gamma mu`).

@@ -18,6 +18,7 @@ const KEYWORDS: &[&str] = &[
     "twisting",
     "cutoff",
     "limit_damping",
+    "contact_gap",
 ];
 
 /// Poisson's ratio must give positive E* and G*.
@@ -39,12 +40,13 @@ impl ContactModel {
         let mut normal: Option<(Normal, f64)> = None; // with its raw damping coefficient
         let mut normal_word = None;
         let mut damping = DampingKind::Viscoelastic;
-        let mut tangential: Option<(TangentialKind, Option<f64>, f64, f64)> = None;
+        let mut tangential: Option<(TangentialKind, Option<f64>, f64, f64, f64)> = None;
         let mut kt_word = None;
         let mut rolling = Rolling::None;
         let mut twisting = Twisting::None;
         let mut cutoff = None;
         let mut limit_damping = false;
+        let mut gap = 0.0;
 
         while let Some(w) = args.peek() {
             if matches!(
@@ -80,6 +82,7 @@ impl ContactModel {
                             e,
                             nu,
                             coh,
+                            gap: 0.0,
                         },
                         damp,
                     ));
@@ -121,13 +124,31 @@ impl ContactModel {
                         Some(0.0)
                     };
                     let xgammat = args.non_negative("xgammat")?;
-                    let mu = args.non_negative("friction coefficient")?;
-                    tangential = Some((kind, kt, xgammat, mu));
+                    let (mu, mu_d);
+                    if kind.static_dynamic() {
+                        mu = args.non_negative("static friction coefficient")?;
+                        let w = args.peek().cloned();
+                        mu_d = args.non_negative("dynamic friction coefficient")?;
+                        if mu_d > mu {
+                            return Err(w.unwrap().err(format!(
+                                "dynamic friction coefficient {mu_d} exceeds the static one {mu}"
+                            )));
+                        }
+                    } else {
+                        mu = args.non_negative("friction coefficient")?;
+                        mu_d = mu;
+                    }
+                    tangential = Some((kind, kt, xgammat, mu, mu_d));
                 }
                 "rolling" => {
-                    let w = args.choice("rolling model", &["none", "sds"])?;
+                    let w = args.choice("rolling model", &["none", "sds", "csh"])?;
                     rolling = match w.as_str() {
                         "none" => Rolling::None,
+                        "csh" => Rolling::Csh {
+                            k_m: args.positive("K_M")?,
+                            gamma: args.non_negative("gamma_M")?,
+                            f_r: args.non_negative("f_R")?,
+                        },
                         _ => Rolling::Sds {
                             k: args.non_negative("k_roll")?,
                             gamma: args.non_negative("gamma_roll")?,
@@ -149,14 +170,16 @@ impl ContactModel {
                 }
                 "cutoff" => cutoff = Some(args.positive("cutoff")?),
                 "limit_damping" => limit_damping = true,
+                "contact_gap" => gap = args.non_negative("g0")?,
                 _ => return Err(unknown(kw, "granular keyword", KEYWORDS)),
             }
         }
 
-        let Some((normal, raw_damp)) = normal else {
+        let Some((mut normal, raw_damp)) = normal else {
             return Err(args.missing("normal model (hooke, hertz, hertz/material, dmt, jkr)"));
         };
-        let Some((tkind, kt, xgammat, mu)) = tangential else {
+        normal.gap = gap;
+        let Some((tkind, kt, xgammat, mu, mu_d)) = tangential else {
             return Err(args.missing("tangential model (tangential ...)"));
         };
         let nw = normal_word.unwrap();
@@ -186,6 +209,7 @@ impl ContactModel {
             kt_from_material,
             xgammat,
             mu,
+            mu_d,
         };
         let law = GranularLaw::new(
             normal,
@@ -302,6 +326,8 @@ impl ContactModel {
             e: mix_geom(na.e, nb.e),
             nu: 0.5 * (na.nu + nb.nu),
             coh: mix_geom(na.coh, nb.coh),
+            // each surface carries half the gap
+            gap: 0.5 * (na.gap + nb.gap),
         };
         let (ta, tb) = (&ga.tangential, &gb.tangential);
         let kt = if ta.kt_from_material && tb.kt_from_material {
@@ -315,6 +341,7 @@ impl ContactModel {
             kt_from_material: ta.kt_from_material && tb.kt_from_material,
             xgammat: mix_geom(ta.xgammat, tb.xgammat),
             mu: mix_geom(ta.mu, tb.mu),
+            mu_d: mix_geom(ta.mu_d, tb.mu_d),
         };
         let rolling = match (ga.rolling, gb.rolling) {
             (
@@ -332,6 +359,22 @@ impl ContactModel {
                 k: mix_geom(k1, k2),
                 gamma: mix_geom(g1, g2),
                 mu: mix_geom(m1, m2),
+            },
+            (
+                Rolling::Csh {
+                    k_m: k1,
+                    gamma: g1,
+                    f_r: f1,
+                },
+                Rolling::Csh {
+                    k_m: k2,
+                    gamma: g2,
+                    f_r: f2,
+                },
+            ) => Rolling::Csh {
+                k_m: mix_geom(k1, k2),
+                gamma: mix_geom(g1, g2),
+                f_r: mix_geom(f1, f2),
             },
             _ => Rolling::None,
         };
