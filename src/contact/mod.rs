@@ -37,6 +37,8 @@ pub mod models;
 mod parse;
 
 #[cfg(test)]
+mod csh_tests;
+#[cfg(test)]
 mod lmp_tests;
 #[cfg(test)]
 mod tests;

@@ -194,9 +194,17 @@ pub struct Tangential {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Rolling {
     None,
-    Sds { k: f64, gamma: f64, mu: f64 },
+    Sds {
+        k: f64,
+        gamma: f64,
+        mu: f64,
+    },
     /// k_m: torque per radian; gamma: torque per (rad/time); f_r: dimensionless.
-    Csh { k_m: f64, gamma: f64, f_r: f64 },
+    Csh {
+        k_m: f64,
+        gamma: f64,
+        f_r: f64,
+    },
 }
 
 /// Twisting resistance (`twisting marshall` or `twisting sds k gamma mu`).
