@@ -372,3 +372,53 @@ fn csh_law_parsing_layout_and_mixing() {
     assert!(err("tangential mindlin NULL 0 0.5 rolling bogus").contains("csh"));
     assert!(err("tangential bogus 1 0 0").contains("mindlin/static"));
 }
+
+/// Cost per contact of the full C-S-H law against plain hertz/material + mindlin (and + sds),
+/// measured in-process on the same 100,000 contact states (min over passes, robust to load on a
+/// shared machine). Not a pass/fail test: `cargo test --release --lib csh_tests::cost -- --ignored
+/// --nocapture`.
+#[test]
+#[ignore]
+fn cost_per_contact_csh_vs_plain() {
+    let laws = [
+        ("plain hertz/material+tsuji+mindlin", "0.5 0.25 damping tsuji tangential mindlin NULL 1.0 0.8", 0.0),
+        ("plain + rolling sds", "0.5 0.25 damping tsuji tangential mindlin NULL 1.0 0.8 rolling sds 2 0 0.1", 0.0),
+        ("csh: mindlin/static + rolling csh + gap", "0.5 0.25 damping tsuji tangential mindlin/static NULL 1.0 0.8 0.7 rolling csh 3e-18 0 0.1 contact_gap 0.45e-9", G0),
+    ];
+    let n = 100_000;
+    let mut base = f64::NAN;
+    for (name, words, gap) in laws {
+        let m = granular(&format!("hertz/material {E} {words}"));
+        let hs = m.history_size();
+        let contacts: Vec<Contact> = (0..n)
+            .map(|k| {
+                let s = k as f64;
+                let mut c = at_gap(gap - 1e-11 * (1.0 + (0.7 * s).sin().abs()));
+                c.dx.y = 1e-10 * (1.3 * s).cos();
+                c.vi = Vec3::new(0.1 * (0.3 * s).sin(), 0.2 * (1.1 * s).cos(), 0.1);
+                c.omegai = Vec3::new(1e7 * (0.5 * s).cos(), 2e7, 1e7 * (2.1 * s).sin());
+                c.omegaj = Vec3::new(-1e7, 1e7 * (0.9 * s).sin(), 0.0);
+                c
+            })
+            .collect();
+        let mut hist = vec![0.0; n * hs];
+        let mut best = f64::INFINITY;
+        let mut sink = 0.0;
+        for _ in 0..15 {
+            let t0 = std::time::Instant::now();
+            for (k, c) in contacts.iter().enumerate() {
+                let out = m.compute(c, &mut hist[k * hs..(k + 1) * hs]);
+                sink += out.f.x + out.torque_i.y;
+            }
+            best = best.min(t0.elapsed().as_secs_f64());
+        }
+        let ns = best / n as f64 * 1e9;
+        if base.is_nan() {
+            base = ns;
+        }
+        eprintln!(
+            "{name}: {ns:.1} ns/contact ({:.2}x plain) [{sink:.1e}]",
+            ns / base
+        );
+    }
+}

@@ -2,6 +2,12 @@
 //! normal, damping, limit_damping, friction limit (Fncrit), tangential, rolling, twisting.
 //! Formulas follow pair_granular.cpp of the 29 Sep 2021 release (verified against `lmp`, see
 //! `lmp_tests.rs`); comments name the quirks we keep on purpose.
+//!
+//! Extensions for the report's C-S-H law (docs/contact-law.md), each reducing to LAMMPS in a
+//! tested limit: `contact_gap` shifts where contact starts (overlap ri + rj + g0 - r, contact
+//! point half the gap beyond each surface), the `*/static` tangential models add the
+//! static/dynamic sliding state machine on top of LAMMPS's history spring (cap mu_d Fn while
+//! sliding), and `rolling csh` is a capped torsion spring on the rolling angle (cap f_R d Fn).
 
 use super::models::*;
 use super::{Contact, ContactForce, GranularLaw};

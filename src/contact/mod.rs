@@ -5,7 +5,8 @@
 //!
 //! Two families, matching LAMMPS 29 Sep 2021 (the Debian `lmp`):
 //! - `pair_style granular` (`granular.rs`): sub-models per category (`models.rs`) evaluated in
-//!   the order normal, damping, limit_damping, Fncrit, tangential, rolling, twisting.
+//!   the order normal, damping, limit_damping, Fncrit, tangential, rolling, twisting; with the
+//!   C-S-H extensions `contact_gap`, `*/static` friction and `rolling csh` (docs/contact-law.md).
 //! - `pair_style gran/hooke`, `gran/hooke/history`, `gran/hertz/history` (`classic.rs`).
 //!
 //! History layout (doubles per contact, see [`HistoryLayout`]):

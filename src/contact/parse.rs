@@ -1,5 +1,8 @@
 //! Parsing of `pair_coeff I J <granular model words>` and `pair_style gran/* ...`, and mixing of
 //! unlike types. Keyword loops mirror the LAMMPS manual pages pair_granular and pair_gran.
+//! Extensions (csh-dem only, docs/contact-law.md): the `contact_gap g0` category, the tangential
+//! models `linear_history/static` and `mindlin/static` (`... xgammat mu_s mu_d`), and
+//! `rolling csh K_M gamma_M f_R`.
 
 use super::models::*;
 use super::{ClassicLaw, ClassicStyle, ContactModel, GranularLaw, Law};
