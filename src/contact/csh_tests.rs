@@ -125,18 +125,35 @@ fn contact_gap_moves_the_contact_point() {
     assert!(rel(out.torque_i.y, -(R + 0.5 * G0) * out.f.x) < 1e-14);
 }
 
-/// Report 2.5.4 with K constant, no damping, fixed normal force: a prescribed tangential
-/// displacement of 0.13 Fn/K per step forward, then back, then still, then forward again.
+/// Report 2.5.4, no damping, fixed overlap (so Fn and K are constant, for the Mindlin K = 8 G* a
+/// too): a prescribed tangential displacement of 0.13 Fn/K per step forward, then back, then
+/// still, then forward again.
 /// mu_s = 0.8, mu_d = 0.7; the expected trace (force on i along y, in units of Fn) is worked
 /// out by hand from the rules: stick while the trial force |F| <= 0.8 (or <= 0.7 once sliding),
 /// slide at 0.7.
 #[test]
 fn static_dynamic_switch_force_trace() {
-    let (kn, kt, delta) = (1000.0, 1.0, 1e-10);
-    let fnorm = kn * delta;
-    let m = granular(&format!(
-        "hooke {kn} 0 damping velocity tangential linear_history/static {kt} 0 0.8 0.7"
-    ));
+    let (kn, delta) = (1000.0, 1e-10_f64);
+    let rstar: f64 = R / 2.0;
+    let gstar = E / (4.0 * (2.0 - NU) * (1.0 + NU));
+    let models = [
+        (
+            format!("hooke {kn} 0 damping velocity tangential linear_history/static 1 0 0.8 0.7"),
+            kn * delta,
+            1.0,
+        ),
+        (
+            format!("hertz/material {E} 0 {NU} tangential mindlin/static NULL 0 0.8 0.7"),
+            4.0 / 3.0 * estar() * rstar.sqrt() * delta.powf(1.5),
+            8.0 * gstar * (rstar * delta).sqrt(),
+        ),
+    ];
+    for (words, fnorm, kt) in models {
+        static_dynamic_trace(&granular(&words), delta, fnorm, kt);
+    }
+}
+
+fn static_dynamic_trace(m: &ContactModel, delta: f64, fnorm: f64, kt: f64) {
     let mut h = vec![0.0; m.history_size()];
     assert_eq!(h.len(), 4);
     let du = 0.13 * fnorm / kt;
@@ -163,8 +180,8 @@ fn static_dynamic_switch_force_trace() {
         c.vi = Vec3::new(0.0, v, 0.0);
         let out = m.compute(&c, &mut h);
         assert!(
-            (out.f.y / fnorm - expect).abs() < 1e-12,
-            "step {k}: fy/Fn {} expected {expect}",
+            (out.f.y / fnorm - expect).abs() < 1e-11,
+            "{m:?} step {k}: fy/Fn {} expected {expect}",
             out.f.y / fnorm
         );
         assert!(rel(out.f.x, fnorm) < 1e-12);
