@@ -8,6 +8,7 @@
 // Index loops over parallel per-atom arrays read more plainly than zipped iterators here.
 #![allow(clippy::needless_range_loop)]
 
+pub mod analysis;
 pub mod atoms;
 pub mod cli;
 pub mod commands;
@@ -24,6 +25,7 @@ pub mod lattice;
 pub mod math;
 pub mod neighbor;
 pub mod output;
+pub mod plot;
 pub mod pair;
 pub mod printf;
 pub mod random;

@@ -1,0 +1,293 @@
+//! Least-squares fit of the unloading power law P = b (h - h_p)^m (report eq 6).
+//!
+//! The residuals are taken in load (P-space), as Oliver and Pharr fit. The fit is nonlinear in
+//! h_p and m, so it runs in two stages that keep it robust on noisy DEM curves:
+//! 1. a profile over h_p on a logarithmic grid below the smallest fitted depth, each trial
+//!    solving b and m by linear regression of ln P on ln(h - h_p), scored by its P-space
+//!    residual; this finds the right basin without a starting guess;
+//! 2. Levenberg-Marquardt on (ln b, m, h_p) from the best trial, with h_p kept below the
+//!    smallest fitted depth.
+//!
+//! To fit another law, add a function of the same shape returning its own result struct.
+
+use serde::Serialize;
+
+/// A fitted power law and its quality over the fitted points.
+#[derive(Clone, Debug, Serialize)]
+pub struct PowerLaw {
+    pub b: f64,
+    pub m: f64,
+    pub h_p: f64,
+    /// Number of points fitted.
+    pub n: usize,
+    /// Coefficient of determination 1 - SS_res/SS_tot (in load).
+    pub r2: f64,
+    /// Root-mean-square load residual.
+    pub rms: f64,
+    /// Levenberg-Marquardt iterations taken.
+    pub iterations: usize,
+}
+
+impl PowerLaw {
+    #[inline]
+    pub fn load(&self, h: f64) -> f64 {
+        if h <= self.h_p {
+            0.0
+        } else {
+            self.b * (h - self.h_p).powf(self.m)
+        }
+    }
+    /// dP/dh.
+    #[inline]
+    pub fn slope(&self, h: f64) -> f64 {
+        if h <= self.h_p {
+            0.0
+        } else {
+            self.b * self.m * (h - self.h_p).powf(self.m - 1.0)
+        }
+    }
+}
+
+/// Why a fit could not be made.
+#[derive(Debug, PartialEq)]
+pub enum FitError {
+    TooFewPoints(usize),
+    NoDepthRange,
+    NoPositiveLoad,
+    NotConverged,
+}
+
+impl std::fmt::Display for FitError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FitError::TooFewPoints(n) => write!(
+                f,
+                "{n} points in the fit range: the power law needs at least 4 (widen the fit range)"
+            ),
+            FitError::NoDepthRange => write!(f, "the depth does not vary over the fit range"),
+            FitError::NoPositiveLoad => write!(
+                f,
+                "fewer than 3 positive loads in the fit range: the power law cannot start"
+            ),
+            FitError::NotConverged => write!(f, "the power-law fit did not converge"),
+        }
+    }
+}
+
+fn sse(h: &[f64], p: &[f64], lnb: f64, m: f64, hp: f64) -> f64 {
+    h.iter()
+        .zip(p)
+        .map(|(&h, &p)| {
+            let r = p - (lnb + m * (h - hp).ln()).exp();
+            r * r
+        })
+        .sum()
+}
+
+/// ln P = ln b + m ln(h - h_p) by linear regression over the points with P > 0.
+fn log_regression(h: &[f64], p: &[f64], hp: f64) -> Option<(f64, f64)> {
+    let (mut n, mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (&h, &p) in h.iter().zip(p) {
+        if p > 0.0 {
+            let x = (h - hp).ln();
+            let y = p.ln();
+            n += 1.0;
+            sx += x;
+            sy += y;
+            sxx += x * x;
+            sxy += x * y;
+        }
+    }
+    let d = n * sxx - sx * sx;
+    if n < 2.0 || d <= 0.0 {
+        return None;
+    }
+    let m = (n * sxy - sx * sy) / d;
+    Some(((sy - m * sx) / n, m))
+}
+
+/// Solve the 3x3 system a x = r by Gaussian elimination with partial pivoting.
+fn solve3(mut a: [[f64; 3]; 3], mut r: [f64; 3]) -> Option<[f64; 3]> {
+    for c in 0..3 {
+        let piv = (c..3).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
+        if a[piv][c] == 0.0 || !a[piv][c].is_finite() {
+            return None;
+        }
+        a.swap(c, piv);
+        r.swap(c, piv);
+        for i in c + 1..3 {
+            let f = a[i][c] / a[c][c];
+            for j in c..3 {
+                a[i][j] -= f * a[c][j];
+            }
+            r[i] -= f * r[c];
+        }
+    }
+    let mut x = [0.0; 3];
+    for c in (0..3).rev() {
+        let s: f64 = (c + 1..3).map(|j| a[c][j] * x[j]).sum();
+        x[c] = (r[c] - s) / a[c][c];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// Fit P = b (h - h_p)^m to the points (h, p).
+pub fn power_law(h: &[f64], p: &[f64]) -> Result<PowerLaw, FitError> {
+    let n = h.len();
+    if n < 4 {
+        return Err(FitError::TooFewPoints(n));
+    }
+    let hlo = h.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hhi = h.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let span = hhi - hlo;
+    if span <= 0.0 || span <= 1e-14 * hhi.abs() {
+        return Err(FitError::NoDepthRange);
+    }
+    if p.iter().filter(|&&v| v > 0.0).count() < 3 {
+        return Err(FitError::NoPositiveLoad);
+    }
+    // Stage 1: profile over h_p = hlo - span t, t from 1e-6 to 1e3.
+    let mut best: Option<(f64, f64, f64, f64)> = None;
+    let steps = 400;
+    for k in 0..=steps {
+        let t = 10f64.powf(-6.0 + 9.0 * k as f64 / steps as f64);
+        let hp = hlo - span * t;
+        if let Some((lnb, m)) = log_regression(h, p, hp) {
+            let s = sse(h, p, lnb, m, hp);
+            if s.is_finite() && best.is_none_or(|b| s < b.3) {
+                best = Some((lnb, m, hp, s));
+            }
+        }
+    }
+    let (mut lnb, mut m, mut hp, mut s) = best.ok_or(FitError::NotConverged)?;
+    // Stage 2: Levenberg-Marquardt with Marquardt's diagonal scaling.
+    let mut lambda = 1e-3;
+    let mut iterations = 0;
+    for it in 0..500 {
+        iterations = it + 1;
+        let mut jtj = [[0.0; 3]; 3];
+        let mut jtr = [0.0; 3];
+        for (&h, &p) in h.iter().zip(p) {
+            let x = h - hp;
+            let model = (lnb + m * x.ln()).exp();
+            let g = [model, model * x.ln(), -model * m / x];
+            let r = p - model;
+            for i in 0..3 {
+                jtr[i] += g[i] * r;
+                for j in 0..3 {
+                    jtj[i][j] += g[i] * g[j];
+                }
+            }
+        }
+        let mut improved = false;
+        while lambda < 1e12 {
+            let mut a = jtj;
+            for i in 0..3 {
+                a[i][i] += lambda * jtj[i][i].max(1e-300);
+            }
+            if let Some(d) = solve3(a, jtr) {
+                let (nl, nm, nh) = (lnb + d[0], m + d[1], hp + d[2]);
+                if nh < hlo {
+                    let ns = sse(h, p, nl, nm, nh);
+                    if ns.is_finite() && ns <= s {
+                        let rel = (s - ns) / s.max(1e-300);
+                        let small_step = d[2].abs() <= 1e-13 * span
+                            && d[1].abs() <= 1e-13 * m.abs().max(1.0);
+                        (lnb, m, hp, s) = (nl, nm, nh, ns);
+                        lambda = (lambda * 0.3).max(1e-15);
+                        improved = !(rel < 1e-15 || small_step);
+                        break;
+                    }
+                }
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    let b = lnb.exp();
+    if !(b.is_finite() && m.is_finite() && hp.is_finite()) {
+        return Err(FitError::NotConverged);
+    }
+    let mean = p.iter().sum::<f64>() / n as f64;
+    let sst: f64 = p.iter().map(|&v| (v - mean) * (v - mean)).sum();
+    Ok(PowerLaw {
+        b,
+        m,
+        h_p: hp,
+        n,
+        r2: if sst > 0.0 { 1.0 - s / sst } else { f64::NAN },
+        rms: (s / n as f64).sqrt(),
+        iterations,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn samples(b: f64, m: f64, hp: f64, lo: f64, hi: f64, n: usize) -> (Vec<f64>, Vec<f64>) {
+        let h: Vec<f64> = (0..n)
+            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+            .collect();
+        let p = h.iter().map(|&h| b * (h - hp).powf(m)).collect();
+        (h, p)
+    }
+
+    #[test]
+    fn exact_power_law_is_recovered() {
+        for &(b, m, hp) in &[(40.0, 1.5, 12.0), (3.0e3, 1.2, 20.0), (0.7, 2.1, -1.0)] {
+            let (h, p) = samples(b, m, hp, hp + 2.0, hp + 10.0, 40);
+            let f = power_law(&h, &p).unwrap();
+            assert!((f.m - m).abs() < 1e-8 * m, "m {} vs {m}", f.m);
+            assert!((f.b / b - 1.0).abs() < 1e-7, "b {} vs {b}", f.b);
+            assert!((f.h_p - hp).abs() < 1e-7, "h_p {} vs {hp}", f.h_p);
+            assert!(f.r2 > 1.0 - 1e-14, "r2 {}", f.r2);
+        }
+    }
+
+    #[test]
+    fn scale_free_in_units() {
+        // The same curve in SI metres and newtons.
+        let (h, p) = samples(40.0, 1.5, 12.0, 14.0, 25.0, 30);
+        let hs: Vec<f64> = h.iter().map(|v| v * 1e-9).collect();
+        let ps: Vec<f64> = p.iter().map(|v| v * 1e-12).collect();
+        let f = power_law(&hs, &ps).unwrap();
+        assert!((f.m - 1.5).abs() < 1e-7, "m {}", f.m);
+        assert!((f.h_p / 12e-9 - 1.0).abs() < 1e-7, "h_p {}", f.h_p);
+    }
+
+    #[test]
+    fn slope_is_the_derivative() {
+        let f = PowerLaw {
+            b: 2.0,
+            m: 1.5,
+            h_p: 1.0,
+            n: 0,
+            r2: 1.0,
+            rms: 0.0,
+            iterations: 0,
+        };
+        let h = 3.0;
+        let fd = (f.load(h + 1e-6) - f.load(h - 1e-6)) / 2e-6;
+        assert!((f.slope(h) - fd).abs() < 1e-8);
+        assert_eq!(f.slope(h), 2.0 * 1.5 * 2f64.sqrt());
+    }
+
+    #[test]
+    fn bad_inputs() {
+        assert_eq!(
+            power_law(&[1.0, 2.0, 3.0], &[1.0, 2.0, 3.0]).unwrap_err(),
+            FitError::TooFewPoints(3)
+        );
+        assert_eq!(
+            power_law(&[1.0; 5], &[1.0, 2.0, 3.0, 4.0, 5.0]).unwrap_err(),
+            FitError::NoDepthRange
+        );
+        assert_eq!(
+            power_law(&[1.0, 2.0, 3.0, 4.0], &[-1.0, 0.0, 0.0, 1.0]).unwrap_err(),
+            FitError::NoPositiveLoad
+        );
+    }
+}

@@ -1,0 +1,596 @@
+//! Oliver-Pharr analysis of a load-depth curve (report section 2.2, eq 1-6), pop-in detection,
+//! and the curve plot. The pieces, in the order [`analyze`] runs them:
+//!
+//! * [`curve`]: read the file (LAMMPS `fix print`/`fix ave/time` text, plain columns, CSV) and
+//!   cut it at the maximum depth into loading and unloading branches;
+//! * [`fit`]: fit P = b (h - h_p)^m to the upper unloading branch (eq 6);
+//! * [`oliver_pharr`]: S, h_c, A_c, M, H (eq 1-5) with a configurable area function;
+//! * [`popin`]: load drops and depth bursts on the loading branch;
+//! * [`units`]: the curve's unit style and the conversion of M and H to GPa.
+//!
+//! Callers: `csh-dem analyze` (src/tools/analyze.rs), the deck command `analyze`
+//! (src/commands/analyze.rs), and study drivers through [`analyze_file`]. To add a quantity,
+//! compute it in [`analyze`], add a field to [`Analysis`] (it is serialised to JSON as is), a
+//! line to [`Analysis::report`] and a column to [`Analysis::csv`].
+
+pub mod curve;
+pub mod fit;
+pub mod oliver_pharr;
+pub mod popin;
+pub mod units;
+
+pub use curve::{Column, Curve};
+pub use fit::PowerLaw;
+pub use oliver_pharr::{AreaFunction, OliverPharr};
+pub use popin::{Popin, PopinKind, PopinOptions};
+pub use units::CurveUnits;
+
+use crate::error::{Error, Result};
+use crate::plot::{Figure, Series};
+use curve::file_error;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// What to analyse and how.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub depth: Column,
+    pub load: Column,
+    /// The fitted part of the unloading branch, as fractions of P_max: (low, high).
+    pub fit_range: (f64, f64),
+    pub area: AreaFunction,
+    /// The geometry factor of eq 5 (0.75 for a paraboloid of revolution / Berkovich).
+    pub epsilon: f64,
+    pub units: CurveUnits,
+    pub popin: PopinOptions,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            depth: Column::Containing("depth"),
+            load: Column::Containing("load"),
+            fit_range: (0.25, 1.0),
+            area: AreaFunction::default(),
+            epsilon: 0.75,
+            units: CurveUnits::from_name("nano").unwrap(),
+            popin: PopinOptions::default(),
+        }
+    }
+}
+
+/// Everything the analysis found. Lengths, loads, S and A_c are in the curve's units;
+/// `modulus` and `hardness` are M and H in `pressure_unit` (GPa, except under `lj`).
+#[derive(Clone, Debug, Serialize)]
+pub struct Analysis {
+    pub file: String,
+    pub depth_column: String,
+    pub load_column: String,
+    pub units: CurveUnits,
+    pub points: usize,
+    pub loading_points: usize,
+    pub unloading_points: usize,
+    pub fit_range: (f64, f64),
+    /// File lines of the first and last fitted points.
+    pub fit_lines: (usize, usize),
+    pub fit: PowerLaw,
+    pub area: AreaFunction,
+    pub epsilon: f64,
+    /// h_max, P_max (load at the start of unloading), S, h_c, A_c, and M, H in curve units.
+    pub oliver_pharr: OliverPharr,
+    pub modulus: f64,
+    pub hardness: f64,
+    pub pressure_unit: &'static str,
+    /// The largest load anywhere on the curve and its depth.
+    pub peak_load: f64,
+    pub peak_load_depth: f64,
+    /// Load noise sigma of the loading branch (see [`popin`]).
+    pub load_noise: f64,
+    pub popins: Vec<Popin>,
+}
+
+/// Read and analyse a curve file.
+pub fn analyze_file(path: &Path, o: &Options) -> Result<Analysis> {
+    let c = curve::read(path, &o.depth, &o.load)?;
+    analyze(&c, o)
+}
+
+/// Analyse a curve already read.
+pub fn analyze(c: &Curve, o: &Options) -> Result<Analysis> {
+    let (lo, hi) = o.fit_range;
+    if !(0.0..1.0).contains(&lo) || !(hi > lo && hi <= 1.0) {
+        return Err(Error::new(format!(
+            "the fit range must satisfy 0 <= low < high <= 1 (fractions of P_max), not {lo} {hi}"
+        )));
+    }
+    let br = c.branches()?;
+    let u0 = *br.unloading.start();
+    let (h_max, p_max) = (c.depth[u0], c.load[u0]);
+    if !(p_max > 0.0) {
+        return Err(file_error(
+            &c.file,
+            format!(
+                "the load at maximum depth (line {}) is {p_max}: Oliver-Pharr needs a positive load",
+                c.line[u0]
+            ),
+        ));
+    }
+    // The fitted points: from the start of unloading until the load first falls below
+    // low P_max, those at or below high P_max.
+    let top = hi * p_max * (1.0 + 1e-12);
+    let mut idx = Vec::new();
+    for i in br.unloading.clone() {
+        if c.load[i] < lo * p_max {
+            break;
+        }
+        if c.load[i] <= top {
+            idx.push(i);
+        }
+    }
+    let range_text = format!(
+        "fit range {:.0}%..{:.0}% of P_max = {}",
+        100.0 * lo,
+        100.0 * hi,
+        g(p_max)
+    );
+    let fh: Vec<f64> = idx.iter().map(|&i| c.depth[i]).collect();
+    let fp: Vec<f64> = idx.iter().map(|&i| c.load[i]).collect();
+    let fit = fit::power_law(&fh, &fp).map_err(|e| {
+        let lines = match (idx.first(), idx.last()) {
+            (Some(&a), Some(&b)) => format!(" (lines {}-{})", c.line[a], c.line[b]),
+            _ => String::new(),
+        };
+        file_error(&c.file, format!("unloading branch, {range_text}{lines}: {e}"))
+    })?;
+    let op = oliver_pharr::compute(h_max, p_max, &fit, &o.area, o.epsilon)
+        .map_err(|e| file_error(&c.file, e.to_string()))?;
+    let lr = br.loading.clone();
+    let (lh, lp, ll) = (&c.depth[lr.clone()], &c.load[lr.clone()], &c.line[lr]);
+    let (pk, peak) = c
+        .load
+        .iter()
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
+    Ok(Analysis {
+        file: c.file.clone(),
+        depth_column: c.depth_name.clone(),
+        load_column: c.load_name.clone(),
+        units: o.units,
+        points: c.depth.len(),
+        loading_points: lh.len(),
+        unloading_points: br.unloading.clone().count(),
+        fit_range: o.fit_range,
+        fit_lines: (c.line[idx[0]], c.line[*idx.last().unwrap()]),
+        fit,
+        area: o.area.clone(),
+        epsilon: o.epsilon,
+        modulus: o.units.gpa(op.m),
+        hardness: o.units.gpa(op.h),
+        pressure_unit: o.units.report_pressure(),
+        oliver_pharr: op,
+        peak_load: peak,
+        peak_load_depth: c.depth[pk],
+        load_noise: popin::load_noise(lp),
+        popins: popin::detect(lh, lp, ll, &o.popin),
+    })
+}
+
+/// A number with 6 significant digits, fixed or scientific as fits its size.
+pub fn g(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let e = v.abs().log10().floor() as i32;
+    if (-4..6).contains(&e) {
+        let d = (5 - e).max(0) as usize;
+        let s = format!("{v:.d$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        format!("{v:.5e}")
+    }
+}
+
+impl Analysis {
+    /// The human-readable summary, one line each (printed to screen and log).
+    pub fn report(&self) -> Vec<String> {
+        let u = &self.units;
+        let (l, f) = (u.length, u.force);
+        let op = &self.oliver_pharr;
+        let fit = &self.fit;
+        let area = self
+            .area
+            .coeffs
+            .iter()
+            .enumerate()
+            .map(|(k, c)| match k {
+                0 => format!("{} h^2", g(*c)),
+                1 => format!("{} h", g(*c)),
+                _ => format!("{} h^(1/{})", g(*c), 1u64 << (k - 1)),
+            })
+            .collect::<Vec<_>>()
+            .join(" + ");
+        let mut out = vec![
+            format!(
+                "Oliver-Pharr analysis of {} (depth '{}', load '{}', units {}): {} points, {} loading, {} unloading",
+                self.file, self.depth_column, self.load_column, u.style, self.points,
+                self.loading_points, self.unloading_points
+            ),
+            format!(
+                "  unloading fit P = b (h - h_p)^m over {:.0}%..{:.0}% of P_max ({} points, lines {}-{}): b = {} {f}/{l}^m, m = {}, h_p = {} {l}",
+                100.0 * self.fit_range.0, 100.0 * self.fit_range.1, fit.n, self.fit_lines.0,
+                self.fit_lines.1, g(fit.b), g(fit.m), g(fit.h_p)
+            ),
+            format!(
+                "  fit quality: R^2 = {:.6}, RMS residual = {} {f} ({:.3}% of P_max)",
+                fit.r2,
+                g(fit.rms),
+                100.0 * fit.rms / op.p_max
+            ),
+            format!(
+                "  h_max = {} {l}, P_max = {} {f}, S = dP/dh(h_max) = {} {f}/{l}",
+                g(op.h_max), g(op.p_max), g(op.s)
+            ),
+            format!(
+                "  h_c = h_max - {} P_max/S = {} {l}, A_c = {area} = {} {l}^2",
+                g(self.epsilon), g(op.h_c), g(op.a_c)
+            ),
+            format!(
+                "  M = {} {p}, H = {} {p}",
+                g(self.modulus),
+                g(self.hardness),
+                p = self.pressure_unit
+            ),
+        ];
+        if self.popins.is_empty() {
+            out.push(format!(
+                "  pop-ins: none (load noise {} {f})",
+                g(self.load_noise)
+            ));
+        } else {
+            out.push(format!(
+                "  pop-ins: {} (load noise {} {f})",
+                self.popins.len(),
+                g(self.load_noise)
+            ));
+            for p in &self.popins {
+                out.push(match p.kind {
+                    PopinKind::LoadDrop => format!(
+                        "    load drop at h = {} {l} (line {}): P {} -> {} {f} (-{} {f}, {:.1}%) over {} {l}",
+                        g(p.depth), p.line, g(p.load), g(p.end_load), g(p.load_drop),
+                        100.0 * p.load_drop / p.load.abs().max(f64::MIN_POSITIVE), g(p.depth_jump)
+                    ),
+                    PopinKind::DepthBurst => format!(
+                        "    depth burst at h = {} {l} (line {}): +{} {l} at P = {} {f} (load change {} {f})",
+                        g(p.depth), p.line, g(p.depth_jump), g(p.load), g(-p.load_drop)
+                    ),
+                });
+            }
+        }
+        out
+    }
+
+    /// A one-row CSV table with a header (for study drivers).
+    pub fn csv(&self) -> String {
+        let op = &self.oliver_pharr;
+        let head = "file,units,h_max,P_max,S,h_c,A_c,M,H,pressure_unit,b,m,h_p,fit_low,fit_high,fit_points,R2,rms,popins";
+        let quoted = format!("\"{}\"", self.file.replace('"', "\"\""));
+        let vals = [
+            quoted,
+            self.units.style.to_string(),
+            format!("{:e}", op.h_max),
+            format!("{:e}", op.p_max),
+            format!("{:e}", op.s),
+            format!("{:e}", op.h_c),
+            format!("{:e}", op.a_c),
+            format!("{:e}", self.modulus),
+            format!("{:e}", self.hardness),
+            self.pressure_unit.to_string(),
+            format!("{:e}", self.fit.b),
+            format!("{:e}", self.fit.m),
+            format!("{:e}", self.fit.h_p),
+            format!("{}", self.fit_range.0),
+            format!("{}", self.fit_range.1),
+            self.fit.n.to_string(),
+            format!("{:e}", self.fit.r2),
+            format!("{:e}", self.fit.rms),
+            self.popins.len().to_string(),
+        ];
+        format!("{head}\n{}\n", vals.join(","))
+    }
+
+    /// The whole result as pretty JSON.
+    pub fn json(&self) -> String {
+        // Non-finite numbers (an R^2 of a flat fit) become null.
+        serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+            + "\n"
+    }
+}
+
+/// The curve with the fit, the tangent at h_max, h_c, and the pop-ins marked.
+pub fn figure(c: &Curve, a: &Analysis) -> Figure {
+    let br = c.branches().ok();
+    let pts = |r: std::ops::RangeInclusive<usize>| -> Vec<(f64, f64)> {
+        r.map(|i| (c.depth[i], c.load[i])).collect()
+    };
+    let op = &a.oliver_pharr;
+    let (l, f) = (a.units.length, a.units.force);
+    let mut series = Vec::new();
+    if let Some(b) = &br {
+        series.push(Series {
+            label: "loading".into(),
+            points: pts(b.loading.clone()),
+            ..Default::default()
+        });
+        series.push(Series {
+            label: "unloading".into(),
+            points: pts(b.unloading.clone()),
+            ..Default::default()
+        });
+    }
+    let h0 = a.fit.h_p.max(c.depth.iter().cloned().fold(f64::INFINITY, f64::min));
+    let n = 100;
+    series.push(Series {
+        label: format!(
+            "fit P = {} (h - {})^{}, R² = {:.4}",
+            g(a.fit.b),
+            g(a.fit.h_p),
+            g(a.fit.m),
+            a.fit.r2
+        ),
+        points: (0..=n)
+            .map(|k| {
+                let h = h0 + (op.h_max - h0) * k as f64 / n as f64;
+                (h, a.fit.load(h))
+            })
+            .collect(),
+        dashed: true,
+        ..Default::default()
+    });
+    let h_s = op.h_max - op.p_max / op.s;
+    series.push(Series {
+        label: format!("stiffness S = {} {f}/{l}", g(op.s)),
+        points: vec![(h_s, 0.0), (op.h_max, op.p_max)],
+        dashed: true,
+        ..Default::default()
+    });
+    if !a.popins.is_empty() {
+        series.push(Series {
+            label: format!("pop-ins ({})", a.popins.len()),
+            points: a.popins.iter().map(|p| (p.depth, p.load)).collect(),
+            scatter: true,
+            ..Default::default()
+        });
+    }
+    Figure {
+        title: format!(
+            "{}: M = {} {p}, H = {} {p}",
+            Path::new(&a.file)
+                .file_name()
+                .map_or(a.file.clone(), |n| n.to_string_lossy().into_owned()),
+            g(a.modulus),
+            g(a.hardness),
+            p = a.pressure_unit
+        ),
+        xlabel: format!("indentation depth h ({l})"),
+        ylabel: format!("indentation load P ({f})"),
+        series,
+        vlines: vec![(op.h_c, format!("h_c = {} {l}", g(op.h_c)))],
+        ..Default::default()
+    }
+}
+
+/// Files to write after an analysis; None leaves one out.
+#[derive(Clone, Debug, Default)]
+pub struct Outputs {
+    pub plot: Option<PathBuf>,
+    pub json: Option<PathBuf>,
+    pub csv: Option<PathBuf>,
+}
+
+/// Write the requested outputs, all or none: each goes to a temporary file first, and the
+/// temporaries are renamed only when every one was written.
+pub fn write_outputs(c: &Curve, a: &Analysis, o: &Outputs) -> Result<()> {
+    let mut jobs: Vec<(&PathBuf, String)> = Vec::new();
+    if let Some(p) = &o.plot {
+        jobs.push((p, crate::plot::render_svg(&figure(c, a))));
+    }
+    if let Some(p) = &o.json {
+        jobs.push((p, a.json()));
+    }
+    if let Some(p) = &o.csv {
+        jobs.push((p, a.csv()));
+    }
+    let temps: Vec<PathBuf> = jobs.iter().map(|j| crate::plot::temp_path(j.0)).collect();
+    let cleanup = |upto: usize| {
+        for t in &temps[..upto] {
+            let _ = std::fs::remove_file(t);
+        }
+    };
+    for (k, (path, text)) in jobs.iter().enumerate() {
+        if let Err(e) = std::fs::write(&temps[k], text) {
+            cleanup(k + 1);
+            return Err(Error::new(format!("cannot write '{}': {e}", path.display())));
+        }
+    }
+    for (k, (path, _)) in jobs.iter().enumerate() {
+        if let Err(e) = std::fs::rename(&temps[k], path) {
+            cleanup(jobs.len());
+            return Err(Error::new(format!("cannot write '{}': {e}", path.display())));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// Synthetic indentation: Hertz-like loading P = k h^1.5 up to h_max, then the exact
+    /// unloading law P = b (h - h_p)^m with b set so the branches meet at h_max.
+    pub(crate) fn synthetic(m: f64, h_p: f64, noise: f64) -> (String, f64, f64) {
+        let (h_max, k) = (25.0f64, 40.0);
+        let p_max = k * h_max.powf(1.5);
+        let b = p_max / (h_max - h_p).powf(m);
+        let mut t = String::from("# Fix print output for fix out\n# step v_depth v_load v_contacts v_ke\n");
+        let mut state = 99u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let n = 500;
+        let mut step = 0;
+        for i in 0..=n {
+            let h = h_max * i as f64 / n as f64;
+            let p = k * h.powf(1.5) + if i > 0 { noise * rnd() } else { 0.0 };
+            t += &format!("{step} {h} {p} 10 0.5\n");
+            step += 100;
+        }
+        for i in 1..=n {
+            let h = h_max - h_max * i as f64 / n as f64;
+            if h <= h_p {
+                break;
+            }
+            let p = b * (h - h_p).powf(m) + noise * rnd();
+            t += &format!("{step} {h} {p} 10 0.5\n");
+            step += 100;
+        }
+        // The closed-form answer.
+        let s = b * m * (h_max - h_p).powf(m - 1.0);
+        let hc = h_max - 0.75 * p_max / s;
+        let ac = 23.96 * hc * hc;
+        (t, PI.sqrt() / 2.0 * s / ac.sqrt() * 1e-3, p_max / ac * 1e-3)
+    }
+
+    fn run(text: &str, o: &Options) -> Result<Analysis> {
+        let c = curve::parse("synthetic.txt", text, &o.depth, &o.load)?;
+        analyze(&c, o)
+    }
+
+    #[test]
+    fn oliver_pharr_recovers_known_m_and_h_exactly() {
+        for &(m, hp) in &[(1.5, 18.0), (1.3, 12.0), (2.0, 20.0)] {
+            let (t, mm, hh) = synthetic(m, hp, 0.0);
+            let a = run(&t, &Options::default()).unwrap();
+            assert!((a.modulus / mm - 1.0).abs() < 1e-8, "M {} vs {mm}", a.modulus);
+            assert!((a.hardness / hh - 1.0).abs() < 1e-8, "H {} vs {hh}", a.hardness);
+            assert!((a.fit.m - m).abs() < 1e-8 && (a.fit.h_p - hp).abs() < 1e-7);
+            assert!(a.popins.is_empty(), "{:?}", a.popins);
+            assert_eq!(a.pressure_unit, "GPa");
+        }
+    }
+
+    #[test]
+    fn oliver_pharr_with_noise_within_two_percent() {
+        // Noise of +-0.5 % of P_max (uniform) on every point.
+        let (t0, _, _) = synthetic(1.5, 18.0, 0.0);
+        let p_max = 40.0 * 125.0;
+        let (t, mm, hh) = synthetic(1.5, 18.0, 0.01 * p_max);
+        assert_ne!(t0, t);
+        let a = run(&t, &Options::default()).unwrap();
+        assert!((a.modulus / mm - 1.0).abs() < 0.02, "M {} vs {mm}", a.modulus);
+        assert!((a.hardness / hh - 1.0).abs() < 0.02, "H {} vs {hh}", a.hardness);
+        assert!(a.fit.r2 > 0.99, "{}", a.fit.r2);
+        assert!(a.popins.is_empty(), "{:?}", a.popins);
+    }
+
+    #[test]
+    fn fit_range_is_an_option() {
+        let (t, mm, _) = synthetic(1.5, 18.0, 0.0);
+        let o = Options {
+            fit_range: (0.5, 0.95),
+            ..Default::default()
+        };
+        let a = run(&t, &o).unwrap();
+        assert!((a.modulus / mm - 1.0).abs() < 1e-7);
+        assert!(a.fit.n < run(&t, &Options::default()).unwrap().fit.n);
+        let bad = Options {
+            fit_range: (0.5, 0.4),
+            ..Default::default()
+        };
+        assert!(run(&t, &bad).unwrap_err().to_string().contains("fit range"));
+    }
+
+    #[test]
+    fn si_units_give_the_same_gpa() {
+        let (t, mm, hh) = synthetic(1.5, 18.0, 0.0);
+        // Rescale nm -> m, pN -> N.
+        let si: String = t
+            .lines()
+            .map(|l| {
+                if l.starts_with('#') {
+                    return format!("{l}\n");
+                }
+                let f: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+                format!("{} {:e} {:e} {} {}\n", f[0], f[1] * 1e-9, f[2] * 1e-12, f[3], f[4])
+            })
+            .collect();
+        let o = Options {
+            units: CurveUnits::from_name("si").unwrap(),
+            ..Default::default()
+        };
+        let a = run(&si, &o).unwrap();
+        assert!((a.modulus / mm - 1.0).abs() < 1e-7, "M {} vs {mm}", a.modulus);
+        assert!((a.hardness / hh - 1.0).abs() < 1e-7);
+    }
+
+    #[test]
+    fn user_area_function_changes_a_c() {
+        let (t, _, _) = synthetic(1.5, 18.0, 0.0);
+        let o = Options {
+            area: AreaFunction {
+                coeffs: vec![24.5, 100.0],
+            },
+            ..Default::default()
+        };
+        let a = run(&t, &o).unwrap();
+        let hc = a.oliver_pharr.h_c;
+        assert!((a.oliver_pharr.a_c - (24.5 * hc * hc + 100.0 * hc)).abs() < 1e-9);
+        assert!((a.hardness - a.oliver_pharr.p_max / a.oliver_pharr.a_c * 1e-3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn curve_without_unloading_or_with_too_few_fit_points() {
+        let t = "# depth load\n0 0\n1 1\n2 4\n3 9\n";
+        let e = run(t, &Options::default()).unwrap_err().to_string();
+        assert!(e.starts_with("synthetic.txt: error: the curve has no unloading branch"), "{e}");
+        let t = "# depth load\n0 0\n1 1\n2 4\n3 9\n2.9 8\n2.8 7\n";
+        let e = run(t, &Options::default()).unwrap_err().to_string();
+        assert!(e.contains("3 points in the fit range") && e.contains("lines 5-7"), "{e}");
+    }
+
+    #[test]
+    fn report_csv_json_and_figure() {
+        let (t, _, _) = synthetic(1.5, 18.0, 0.0);
+        let c = curve::parse("s.txt", &t, &Column::Containing("depth"), &Column::Containing("load")).unwrap();
+        let a = analyze(&c, &Options::default()).unwrap();
+        let r = a.report().join("\n");
+        assert!(r.contains("M = ") && r.contains("GPa") && r.contains("R^2 = 1.000000"), "{r}");
+        let csv = a.csv();
+        let rows: Vec<&str> = csv.lines().collect();
+        assert_eq!(rows.len(), 2);
+        assert_eq!(rows[0].split(',').count(), rows[1].split(',').count());
+        let v: serde_json::Value = serde_json::from_str(&a.json()).unwrap();
+        assert!((v["modulus"].as_f64().unwrap() - a.modulus).abs() < 1e-12 * a.modulus);
+        assert_eq!(v["popins"].as_array().unwrap().len(), 0);
+        let f = figure(&c, &a);
+        assert_eq!(f.series.len(), 4);
+        assert_eq!(f.vlines.len(), 1);
+    }
+
+    #[test]
+    fn g_formats_significant_digits() {
+        assert_eq!(g(1.5), "1.5");
+        assert_eq!(g(23.96), "23.96");
+        assert_eq!(g(123456.7), "123457");
+        assert_eq!(g(1234567.0), "1.23457e6");
+        assert_eq!(g(0.000123), "0.000123");
+        assert_eq!(g(1.0 / 3.0), "0.333333");
+    }
+}
