@@ -405,8 +405,15 @@ fn legend(
     if entries.is_empty() {
         return;
     }
-    let chars = entries.iter().map(|e| e.1.label.chars().count()).max().unwrap_or(0);
-    let (bw, bh) = (48.0 + 7.6 * chars as f64, 10.0 + 22.0 * entries.len() as f64);
+    let chars = entries
+        .iter()
+        .map(|e| e.1.label.chars().count())
+        .max()
+        .unwrap_or(0);
+    let (bw, bh) = (
+        48.0 + 7.6 * chars as f64,
+        10.0 + 22.0 * entries.len() as f64,
+    );
     let corners = [
         (LEFT + 10.0, TOP + 10.0),
         (LEFT + pw - bw - 10.0, TOP + 10.0),
@@ -543,9 +550,16 @@ mod tests {
         let a = axis(&[0.013, 0.087], false);
         assert!(a.lo <= 0.013 && a.hi >= 0.087);
         let labels: Vec<&str> = a.ticks.iter().map(|t| t.1.as_str()).collect();
-        assert_eq!(labels, ["0.01", "0.02", "0.03", "0.04", "0.05", "0.06", "0.07", "0.08", "0.09"]);
+        assert_eq!(
+            labels,
+            ["0.01", "0.02", "0.03", "0.04", "0.05", "0.06", "0.07", "0.08", "0.09"]
+        );
         let a = axis(&[0.0, 2.5e-8], false);
-        assert!(a.ticks.iter().any(|t| t.1 == "2e-8"), "{:?}", a.ticks.iter().map(|t| &t.1).collect::<Vec<_>>());
+        assert!(
+            a.ticks.iter().any(|t| t.1 == "2e-8"),
+            "{:?}",
+            a.ticks.iter().map(|t| &t.1).collect::<Vec<_>>()
+        );
         let a = axis(&[1e-4, 1e3], true);
         assert_eq!((a.lo, a.hi), (-4.0, 3.0));
         assert_eq!(a.ticks.first().unwrap().1, "1e-4");

@@ -172,7 +172,10 @@ pub fn parse(file: &str, text: &str, depth: &Column, load: &Column) -> Result<Cu
             parse_number(s).ok_or_else(|| {
                 Error::at(
                     &span(file, lineno, raw, col, s.len().max(1)),
-                    format!("expected a finite number for the {what} (column {}), found '{s}'", c + 1),
+                    format!(
+                        "expected a finite number for the {what} (column {}), found '{s}'",
+                        c + 1
+                    ),
                 )
             })
         };
@@ -319,7 +322,10 @@ mod tests {
         let c = parse("c.csv", t, &Column::parse("depth"), &Column::parse("2")).unwrap();
         assert_eq!(c.depth, vec![0.1, 0.2]);
         assert_eq!(c.load, vec![2.5, 3.5]);
-        assert_eq!((c.depth_name.as_str(), c.load_name.as_str()), ("Depth", "Load"));
+        assert_eq!(
+            (c.depth_name.as_str(), c.load_name.as_str()),
+            ("Depth", "Load")
+        );
         let e = parse("c.csv", t, &Column::parse("depth"), &Column::parse("3")).unwrap_err();
         assert!(e.to_string().contains("same column"), "{e}");
     }
@@ -347,7 +353,10 @@ mod tests {
         let t = "# step v_depth v_force\n1 2 3\n";
         let (d, l) = dl();
         let s = parse("m.txt", t, &d, &l).unwrap_err().to_string();
-        assert!(s.starts_with("m.txt:2:1: error: no column name contains 'load'"), "{s}");
+        assert!(
+            s.starts_with("m.txt:2:1: error: no column name contains 'load'"),
+            "{s}"
+        );
         assert!(s.contains("step v_depth v_force"), "{s}");
         let s = parse("m.txt", t, &Column::parse("depth"), &Column::parse("7"))
             .unwrap_err()
@@ -359,7 +368,10 @@ mod tests {
     fn ragged_line_is_an_error() {
         let (d, l) = dl();
         let s = parse("r", "1 2\n3\n", &d, &l).unwrap_err().to_string();
-        assert!(s.starts_with("r:2:1: error: this line has 1 columns"), "{s}");
+        assert!(
+            s.starts_with("r:2:1: error: this line has 1 columns"),
+            "{s}"
+        );
     }
 
     #[test]
@@ -371,6 +383,9 @@ mod tests {
         assert_eq!(b.unloading, 3..=5);
         let c = parse("b", "0 0\n1 1\n2 2\n", &d, &l).unwrap();
         let s = c.branches().unwrap_err().to_string();
-        assert!(s.contains("no unloading branch") && s.contains("line 3"), "{s}");
+        assert!(
+            s.contains("no unloading branch") && s.contains("line 3"),
+            "{s}"
+        );
     }
 }

@@ -191,8 +191,8 @@ pub fn power_law(h: &[f64], p: &[f64]) -> Result<PowerLaw, FitError> {
                     let ns = sse(h, p, nl, nm, nh);
                     if ns.is_finite() && ns <= s {
                         let rel = (s - ns) / s.max(1e-300);
-                        let small_step = d[2].abs() <= 1e-13 * span
-                            && d[1].abs() <= 1e-13 * m.abs().max(1.0);
+                        let small_step =
+                            d[2].abs() <= 1e-13 * span && d[1].abs() <= 1e-13 * m.abs().max(1.0);
                         (lnb, m, hp, s) = (nl, nm, nh, ns);
                         lambda = (lambda * 0.3).max(1e-15);
                         improved = !(rel < 1e-15 || small_step);

@@ -140,17 +140,20 @@ pub fn analyze(c: &Curve, o: &Options) -> Result<Analysis> {
             (Some(&a), Some(&b)) => format!(" (lines {}-{})", c.line[a], c.line[b]),
             _ => String::new(),
         };
-        file_error(&c.file, format!("unloading branch, {range_text}{lines}: {e}"))
+        file_error(
+            &c.file,
+            format!("unloading branch, {range_text}{lines}: {e}"),
+        )
     })?;
     let op = oliver_pharr::compute(h_max, p_max, &fit, &o.area, o.epsilon)
         .map_err(|e| file_error(&c.file, e.to_string()))?;
     let lr = br.loading.clone();
     let (lh, lp, ll) = (&c.depth[lr.clone()], &c.load[lr.clone()], &c.line[lr]);
-    let (pk, peak) = c
-        .load
-        .iter()
-        .enumerate()
-        .fold((0, f64::NEG_INFINITY), |a, (i, &v)| if v > a.1 { (i, v) } else { a });
+    let (pk, peak) =
+        c.load.iter().enumerate().fold(
+            (0, f64::NEG_INFINITY),
+            |a, (i, &v)| if v > a.1 { (i, v) } else { a },
+        );
     Ok(Analysis {
         file: c.file.clone(),
         depth_column: c.depth_name.clone(),
@@ -331,7 +334,10 @@ pub fn figure(c: &Curve, a: &Analysis) -> Figure {
             ..Default::default()
         });
     }
-    let h0 = a.fit.h_p.max(c.depth.iter().cloned().fold(f64::INFINITY, f64::min));
+    let h0 = a
+        .fit
+        .h_p
+        .max(c.depth.iter().cloned().fold(f64::INFINITY, f64::min));
     let n = 100;
     series.push(Series {
         label: format!(
@@ -413,13 +419,19 @@ pub fn write_outputs(c: &Curve, a: &Analysis, o: &Outputs) -> Result<()> {
     for (k, (path, text)) in jobs.iter().enumerate() {
         if let Err(e) = std::fs::write(&temps[k], text) {
             cleanup(k + 1);
-            return Err(Error::new(format!("cannot write '{}': {e}", path.display())));
+            return Err(Error::new(format!(
+                "cannot write '{}': {e}",
+                path.display()
+            )));
         }
     }
     for (k, (path, _)) in jobs.iter().enumerate() {
         if let Err(e) = std::fs::rename(&temps[k], path) {
             cleanup(jobs.len());
-            return Err(Error::new(format!("cannot write '{}': {e}", path.display())));
+            return Err(Error::new(format!(
+                "cannot write '{}': {e}",
+                path.display()
+            )));
         }
     }
     Ok(())
@@ -436,7 +448,8 @@ mod tests {
         let (h_max, k) = (25.0f64, 40.0);
         let p_max = k * h_max.powf(1.5);
         let b = p_max / (h_max - h_p).powf(m);
-        let mut t = String::from("# Fix print output for fix out\n# step v_depth v_load v_contacts v_ke\n");
+        let mut t =
+            String::from("# Fix print output for fix out\n# step v_depth v_load v_contacts v_ke\n");
         let mut state = 99u64;
         let mut rnd = || {
             state = state
@@ -478,8 +491,16 @@ mod tests {
         for &(m, hp) in &[(1.5, 18.0), (1.3, 12.0), (2.0, 20.0)] {
             let (t, mm, hh) = synthetic(m, hp, 0.0);
             let a = run(&t, &Options::default()).unwrap();
-            assert!((a.modulus / mm - 1.0).abs() < 1e-8, "M {} vs {mm}", a.modulus);
-            assert!((a.hardness / hh - 1.0).abs() < 1e-8, "H {} vs {hh}", a.hardness);
+            assert!(
+                (a.modulus / mm - 1.0).abs() < 1e-8,
+                "M {} vs {mm}",
+                a.modulus
+            );
+            assert!(
+                (a.hardness / hh - 1.0).abs() < 1e-8,
+                "H {} vs {hh}",
+                a.hardness
+            );
             assert!((a.fit.m - m).abs() < 1e-8 && (a.fit.h_p - hp).abs() < 1e-7);
             assert!(a.popins.is_empty(), "{:?}", a.popins);
             assert_eq!(a.pressure_unit, "GPa");
@@ -494,8 +515,16 @@ mod tests {
         let (t, mm, hh) = synthetic(1.5, 18.0, 0.01 * p_max);
         assert_ne!(t0, t);
         let a = run(&t, &Options::default()).unwrap();
-        assert!((a.modulus / mm - 1.0).abs() < 0.02, "M {} vs {mm}", a.modulus);
-        assert!((a.hardness / hh - 1.0).abs() < 0.02, "H {} vs {hh}", a.hardness);
+        assert!(
+            (a.modulus / mm - 1.0).abs() < 0.02,
+            "M {} vs {mm}",
+            a.modulus
+        );
+        assert!(
+            (a.hardness / hh - 1.0).abs() < 0.02,
+            "H {} vs {hh}",
+            a.hardness
+        );
         assert!(a.fit.r2 > 0.99, "{}", a.fit.r2);
         assert!(a.popins.is_empty(), "{:?}", a.popins);
     }
@@ -528,7 +557,14 @@ mod tests {
                     return format!("{l}\n");
                 }
                 let f: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
-                format!("{} {:e} {:e} {} {}\n", f[0], f[1] * 1e-9, f[2] * 1e-12, f[3], f[4])
+                format!(
+                    "{} {:e} {:e} {} {}\n",
+                    f[0],
+                    f[1] * 1e-9,
+                    f[2] * 1e-12,
+                    f[3],
+                    f[4]
+                )
             })
             .collect();
         let o = Options {
@@ -536,7 +572,11 @@ mod tests {
             ..Default::default()
         };
         let a = run(&si, &o).unwrap();
-        assert!((a.modulus / mm - 1.0).abs() < 1e-7, "M {} vs {mm}", a.modulus);
+        assert!(
+            (a.modulus / mm - 1.0).abs() < 1e-7,
+            "M {} vs {mm}",
+            a.modulus
+        );
         assert!((a.hardness / hh - 1.0).abs() < 1e-7);
     }
 
@@ -559,19 +599,34 @@ mod tests {
     fn curve_without_unloading_or_with_too_few_fit_points() {
         let t = "# depth load\n0 0\n1 1\n2 4\n3 9\n";
         let e = run(t, &Options::default()).unwrap_err().to_string();
-        assert!(e.starts_with("synthetic.txt: error: the curve has no unloading branch"), "{e}");
+        assert!(
+            e.starts_with("synthetic.txt: error: the curve has no unloading branch"),
+            "{e}"
+        );
         let t = "# depth load\n0 0\n1 1\n2 4\n3 9\n2.9 8\n2.8 7\n";
         let e = run(t, &Options::default()).unwrap_err().to_string();
-        assert!(e.contains("3 points in the fit range") && e.contains("lines 5-7"), "{e}");
+        assert!(
+            e.contains("3 points in the fit range") && e.contains("lines 5-7"),
+            "{e}"
+        );
     }
 
     #[test]
     fn report_csv_json_and_figure() {
         let (t, _, _) = synthetic(1.5, 18.0, 0.0);
-        let c = curve::parse("s.txt", &t, &Column::Containing("depth"), &Column::Containing("load")).unwrap();
+        let c = curve::parse(
+            "s.txt",
+            &t,
+            &Column::Containing("depth"),
+            &Column::Containing("load"),
+        )
+        .unwrap();
         let a = analyze(&c, &Options::default()).unwrap();
         let r = a.report().join("\n");
-        assert!(r.contains("M = ") && r.contains("GPa") && r.contains("R^2 = 1.000000"), "{r}");
+        assert!(
+            r.contains("M = ") && r.contains("GPa") && r.contains("R^2 = 1.000000"),
+            "{r}"
+        );
         let csv = a.csv();
         let rows: Vec<&str> = csv.lines().collect();
         assert_eq!(rows.len(), 2);

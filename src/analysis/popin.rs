@@ -189,7 +189,9 @@ mod tests {
         let p = h
             .iter()
             .map(|&h| {
-                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 let u = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
                 10.0 * h * h + amp * u
             })

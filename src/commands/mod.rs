@@ -7,6 +7,7 @@ use crate::error::Result;
 use crate::input::words::{unknown, Command};
 use crate::sim::Simulation;
 
+mod analyze;
 mod atoms;
 mod io;
 mod setup;
@@ -15,6 +16,7 @@ mod styles;
 pub use io::write_frame;
 
 pub const COMMANDS: &[&str] = &[
+    "analyze",
     "atom_modify",
     "atom_style",
     "boundary",
@@ -60,6 +62,7 @@ pub const COMMANDS: &[&str] = &[
 /// Run one command. In check mode (`-check`), `run` validates but does not advance.
 pub fn execute(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let r = match cmd.name.text.as_str() {
+        "analyze" => analyze::analyze(sim, cmd),
         "units" => setup::units(sim, cmd),
         "dimension" => setup::dimension(sim, cmd),
         "boundary" => setup::boundary(sim, cmd),

@@ -7,6 +7,8 @@
 
 use crate::error::{Error, Result};
 
+pub mod analyze;
+
 /// A subcommand: its name, a one-line description, and its entry point (arguments after the name).
 pub struct Subcommand {
     pub name: &'static str,
@@ -15,7 +17,11 @@ pub struct Subcommand {
 }
 
 /// Every subcommand, in the order `csh-dem -h` lists them.
-pub const SUBCOMMANDS: &[Subcommand] = &[];
+pub const SUBCOMMANDS: &[Subcommand] = &[Subcommand {
+    name: "analyze",
+    about: "Oliver-Pharr M and H, pop-ins and a plot from a load-depth curve file",
+    main: analyze::main,
+}];
 
 /// Look a subcommand up by name.
 pub fn find(name: &str) -> Option<&'static Subcommand> {

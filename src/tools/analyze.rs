@@ -1,0 +1,203 @@
+//! `csh-dem analyze CURVE`: Oliver-Pharr analysis of a load-depth curve file (report eq 1-6),
+//! pop-in detection, and the curve plot with the fit. The work is in [`crate::analysis`]; this
+//! module maps the command line onto [`crate::analysis::Options`] and [`crate::analysis::Outputs`].
+//! To add an option: add a field to [`Args`] and carry it into `options` or `outputs`.
+
+use crate::analysis::{self, AreaFunction, Column, CurveUnits, Options, Outputs, PopinOptions};
+use crate::error::{Error, Result};
+use clap::Parser;
+use std::path::{Path, PathBuf};
+
+/// Fit the unloading branch of an indentation curve to P = b (h - h_p)^m and print the
+/// indentation modulus M and hardness H (Oliver-Pharr), with pop-ins and a plot.
+#[derive(Parser, Debug)]
+#[command(name = "csh-dem analyze")]
+pub struct Args {
+    /// Load-depth curve: text with '#' comments (the last one before the data names the
+    /// columns, as LAMMPS fix print/ave/time write), plain columns, or CSV.
+    pub curve: PathBuf,
+    /// Depth column: a name from the header or a 1-based number [default: first name containing "depth"].
+    #[arg(long)]
+    pub depth: Option<String>,
+    /// Load column: a name or a 1-based number [default: first name containing "load"].
+    #[arg(long)]
+    pub load: Option<String>,
+    /// Fitted part of the unloading branch, as fractions of P_max (low high).
+    #[arg(long, num_args = 2, value_names = ["LOW", "HIGH"], default_values_t = [0.25, 1.0])]
+    pub fit_range: Vec<f64>,
+    /// Area function coefficients C0 C1 ... of A = C0 h^2 + C1 h + C2 h^(1/2) + C3 h^(1/4) + ...
+    #[arg(long, num_args = 1.., value_name = "C", default_values_t = [23.96])]
+    pub area: Vec<f64>,
+    /// Geometry factor of h_c = h_max - epsilon P_max / S.
+    #[arg(long, default_value_t = 0.75)]
+    pub epsilon: f64,
+    /// Unit style the curve was written in (nano: nm and pN; si: m and N; micro; cgs; lj).
+    #[arg(long, default_value = "nano")]
+    pub units: String,
+    /// A load drop must lose at least this fraction of its peak load.
+    #[arg(long, default_value_t = PopinOptions::default().drop_rel)]
+    pub drop_rel: f64,
+    /// ... and at least this many times the load noise sigma.
+    #[arg(long, default_value_t = PopinOptions::default().drop_noise)]
+    pub drop_noise: f64,
+    /// A depth burst is an increment this many times the median of the 10 before it.
+    #[arg(long, default_value_t = PopinOptions::default().burst_factor)]
+    pub burst_factor: f64,
+    /// The plot (SVG) [default: the curve file with extension .svg].
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Write no plot.
+    #[arg(long, conflicts_with = "plot")]
+    pub no_plot: bool,
+    /// Also write the full result as JSON.
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    /// Also write a one-row CSV summary.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+fn column(v: &Option<String>, default: &'static str) -> Column {
+    v.as_deref()
+        .map_or(Column::Containing(default), Column::parse)
+}
+
+/// The analysis options the arguments ask for.
+pub fn options(a: &Args) -> Result<Options> {
+    let units = CurveUnits::from_name(&a.units).ok_or_else(|| {
+        Error::new(format!(
+            "csh-dem analyze: unknown --units '{}' (known: {})",
+            a.units,
+            CurveUnits::NAMES.join(", ")
+        ))
+    })?;
+    Ok(Options {
+        depth: column(&a.depth, "depth"),
+        load: column(&a.load, "load"),
+        fit_range: (a.fit_range[0], a.fit_range[1]),
+        area: AreaFunction {
+            coeffs: a.area.clone(),
+        },
+        epsilon: a.epsilon,
+        units,
+        popin: PopinOptions {
+            drop_rel: a.drop_rel,
+            drop_noise: a.drop_noise,
+            burst_factor: a.burst_factor,
+        },
+    })
+}
+
+/// The files the arguments ask for.
+pub fn outputs(a: &Args) -> Result<Outputs> {
+    let plot = if a.no_plot {
+        None
+    } else {
+        Some(
+            a.plot
+                .clone()
+                .unwrap_or_else(|| a.curve.with_extension("svg")),
+        )
+    };
+    let o = Outputs {
+        plot,
+        json: a.json.clone(),
+        csv: a.csv.clone(),
+    };
+    let same = |p: &Option<PathBuf>| p.as_deref() == Some(Path::new(&a.curve));
+    if same(&o.plot) || same(&o.json) || same(&o.csv) {
+        return Err(Error::new(format!(
+            "csh-dem analyze: an output would overwrite the curve file '{}'",
+            a.curve.display()
+        )));
+    }
+    Ok(o)
+}
+
+pub fn main(args: &[String]) -> Result<()> {
+    let Some(a) = crate::tools::parse_args::<Args>("analyze", args)? else {
+        return Ok(());
+    };
+    let opts = options(&a)?;
+    let outs = outputs(&a)?;
+    let curve = analysis::curve::read(&a.curve, &opts.depth, &opts.load)?;
+    let result = analysis::analyze(&curve, &opts)?;
+    analysis::write_outputs(&curve, &result, &outs)?;
+    for line in result.report() {
+        println!("{line}");
+    }
+    for (what, p) in [
+        ("plot", &outs.plot),
+        ("JSON", &outs.json),
+        ("CSV", &outs.csv),
+    ] {
+        if let Some(p) = p {
+            println!("  {what} written to {}", p.display());
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(v: &[&str]) -> Args {
+        let argv: Vec<String> = v.iter().map(|s| s.to_string()).collect();
+        crate::tools::parse_args::<Args>("analyze", &argv)
+            .unwrap()
+            .unwrap()
+    }
+
+    #[test]
+    fn defaults_match_the_report() {
+        let a = parse(&["c.txt"]);
+        let o = options(&a).unwrap();
+        assert_eq!(o.fit_range, (0.25, 1.0));
+        assert_eq!(o.area.coeffs, vec![23.96]);
+        assert_eq!(o.epsilon, 0.75);
+        assert_eq!(o.units.style, "nano");
+        assert_eq!(o.depth, Column::Containing("depth"));
+        let out = outputs(&a).unwrap();
+        assert_eq!(out.plot, Some(PathBuf::from("c.svg")));
+        assert!(out.json.is_none() && out.csv.is_none());
+    }
+
+    #[test]
+    fn options_are_carried() {
+        let a = parse(&[
+            "c.txt",
+            "--depth",
+            "2",
+            "--load",
+            "f_ind",
+            "--fit-range",
+            "0.4",
+            "0.9",
+            "--area",
+            "24.5",
+            "10",
+            "--units",
+            "si",
+            "--no-plot",
+            "--json",
+            "r.json",
+        ]);
+        let o = options(&a).unwrap();
+        assert_eq!(o.depth, Column::Index(2));
+        assert_eq!(o.load, Column::Name("f_ind".into()));
+        assert_eq!(o.fit_range, (0.4, 0.9));
+        assert_eq!(o.area.coeffs, vec![24.5, 10.0]);
+        assert_eq!(o.units.style, "si");
+        let out = outputs(&a).unwrap();
+        assert!(out.plot.is_none());
+        assert_eq!(out.json, Some(PathBuf::from("r.json")));
+        let bad = parse(&["c.txt", "--units", "metal"]);
+        assert!(options(&bad)
+            .unwrap_err()
+            .to_string()
+            .contains("known: nano, si"));
+        let clash = parse(&["c.svg"]);
+        assert!(outputs(&clash).is_err());
+    }
+}
