@@ -167,13 +167,25 @@ fn axis(vals: &[f64], log: bool) -> Axis {
             ticks,
         };
     }
-    let step = nice_step(hi - lo, 6.0);
-    let a = (lo / step).floor() * step;
-    let b = (hi / step).ceil() * step;
-    let n = ((b - a) / step).round() as i64;
-    let ticks = (0..=n)
+    // Limits: the data padded by 3 %, but not across zero (curves that start at 0 start
+    // at the axis); ticks at the nice multiples inside.
+    let pad = 0.03 * (hi - lo);
+    let a = if lo >= 0.0 {
+        (lo - pad).max(0.0)
+    } else {
+        lo - pad
+    };
+    let b = if hi <= 0.0 {
+        (hi + pad).min(0.0)
+    } else {
+        hi + pad
+    };
+    let step = nice_step(b - a, 6.0);
+    let first = (a / step).ceil() as i64;
+    let last = (b / step).floor() as i64;
+    let ticks = (first..=last)
         .map(|k| {
-            let v = a + k as f64 * step;
+            let v = k as f64 * step;
             (v, fmt_tick(v, step, b - a))
         })
         .collect();
@@ -552,7 +564,7 @@ mod tests {
         let labels: Vec<&str> = a.ticks.iter().map(|t| t.1.as_str()).collect();
         assert_eq!(
             labels,
-            ["0.01", "0.02", "0.03", "0.04", "0.05", "0.06", "0.07", "0.08", "0.09"]
+            ["0.02", "0.03", "0.04", "0.05", "0.06", "0.07", "0.08"]
         );
         let a = axis(&[0.0, 2.5e-8], false);
         assert!(

@@ -98,7 +98,8 @@ pub fn analyze_file(path: &Path, o: &Options) -> Result<Analysis> {
 /// Analyse a curve already read.
 pub fn analyze(c: &Curve, o: &Options) -> Result<Analysis> {
     let (lo, hi) = o.fit_range;
-    if !(0.0..1.0).contains(&lo) || !(hi > lo && hi <= 1.0) {
+    let valid = (0.0..1.0).contains(&lo) && hi > lo && hi <= 1.0;
+    if !valid {
         return Err(Error::new(format!(
             "the fit range must satisfy 0 <= low < high <= 1 (fractions of P_max), not {lo} {hi}"
         )));
@@ -106,7 +107,7 @@ pub fn analyze(c: &Curve, o: &Options) -> Result<Analysis> {
     let br = c.branches()?;
     let u0 = *br.unloading.start();
     let (h_max, p_max) = (c.depth[u0], c.load[u0]);
-    if !(p_max > 0.0) {
+    if p_max.is_nan() || p_max <= 0.0 {
         return Err(file_error(
             &c.file,
             format!(

@@ -99,15 +99,15 @@ pub fn compute(
     eps: f64,
 ) -> Result<OliverPharr, OpError> {
     let s = fit.slope(h_max);
-    if !(s > 0.0) {
+    if s.is_nan() || s <= 0.0 {
         return Err(OpError::NonPositiveStiffness(s));
     }
     let h_c = h_max - eps * p_max / s;
-    if !(h_c > 0.0) {
+    if h_c.is_nan() || h_c <= 0.0 {
         return Err(OpError::NonPositiveContactDepth(h_c));
     }
     let a_c = area.area(h_c);
-    if !(a_c > 0.0) {
+    if a_c.is_nan() || a_c <= 0.0 {
         return Err(OpError::NonPositiveArea(a_c));
     }
     Ok(OliverPharr {
