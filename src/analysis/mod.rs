@@ -43,6 +43,31 @@ pub struct Options {
     pub epsilon: f64,
     pub units: CurveUnits,
     pub popin: PopinOptions,
+    /// Where P_max comes from (eq 3 and 5).
+    pub p_max: PmaxSource,
+    /// Factors applied to the depth and load columns as read (sign flips, unit changes).
+    pub depth_scale: f64,
+    pub load_scale: f64,
+}
+
+/// P_max of eq 3 and 5: the measured load at the start of unloading (Oliver-Pharr), or the
+/// fitted law at h_max (less sensitive to the noise of one sample in a DEM curve).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PmaxSource {
+    Measured,
+    Fit,
+}
+
+impl PmaxSource {
+    pub const NAMES: [&'static str; 2] = ["measured", "fit"];
+    pub fn from_name(s: &str) -> Option<PmaxSource> {
+        match s {
+            "measured" => Some(PmaxSource::Measured),
+            "fit" => Some(PmaxSource::Fit),
+            _ => None,
+        }
+    }
 }
 
 impl Default for Options {
@@ -55,6 +80,9 @@ impl Default for Options {
             epsilon: 0.75,
             units: CurveUnits::from_name("nano").unwrap(),
             popin: PopinOptions::default(),
+            p_max: PmaxSource::Measured,
+            depth_scale: 1.0,
+            load_scale: 1.0,
         }
     }
 }
@@ -76,7 +104,10 @@ pub struct Analysis {
     pub fit: PowerLaw,
     pub area: AreaFunction,
     pub epsilon: f64,
-    /// h_max, P_max (load at the start of unloading), S, h_c, A_c, and M, H in curve units.
+    pub p_max_source: PmaxSource,
+    /// The load measured at the start of unloading.
+    pub measured_p_max: f64,
+    /// h_max, P_max (per `p_max_source`), S, h_c, A_c, and M, H in curve units.
     pub oliver_pharr: OliverPharr,
     pub modulus: f64,
     pub hardness: f64,
@@ -89,13 +120,20 @@ pub struct Analysis {
     pub popins: Vec<Popin>,
 }
 
-/// Read and analyse a curve file.
-pub fn analyze_file(path: &Path, o: &Options) -> Result<Analysis> {
-    let c = curve::read(path, &o.depth, &o.load)?;
-    analyze(&c, o)
+/// Read a curve file with the columns of `o`, its depth and load multiplied by the scale factors.
+pub fn read(path: &Path, o: &Options) -> Result<Curve> {
+    let mut c = curve::read(path, &o.depth, &o.load)?;
+    c.depth.iter_mut().for_each(|v| *v *= o.depth_scale);
+    c.load.iter_mut().for_each(|v| *v *= o.load_scale);
+    Ok(c)
 }
 
-/// Analyse a curve already read.
+/// Read and analyse a curve file.
+pub fn analyze_file(path: &Path, o: &Options) -> Result<Analysis> {
+    analyze(&read(path, o)?, o)
+}
+
+/// Analyse a curve already read (see [`read`] for the scale factors).
 pub fn analyze(c: &Curve, o: &Options) -> Result<Analysis> {
     let (lo, hi) = o.fit_range;
     let valid = (0.0..1.0).contains(&lo) && hi > lo && hi <= 1.0;
@@ -146,7 +184,11 @@ pub fn analyze(c: &Curve, o: &Options) -> Result<Analysis> {
             format!("unloading branch, {range_text}{lines}: {e}"),
         )
     })?;
-    let op = oliver_pharr::compute(h_max, p_max, &fit, &o.area, o.epsilon)
+    let p_used = match o.p_max {
+        PmaxSource::Measured => p_max,
+        PmaxSource::Fit => fit.load(h_max),
+    };
+    let op = oliver_pharr::compute(h_max, p_used, &fit, &o.area, o.epsilon)
         .map_err(|e| file_error(&c.file, e.to_string()))?;
     let lr = br.loading.clone();
     let (lh, lp, ll) = (&c.depth[lr.clone()], &c.load[lr.clone()], &c.line[lr]);
@@ -168,6 +210,8 @@ pub fn analyze(c: &Curve, o: &Options) -> Result<Analysis> {
         fit,
         area: o.area.clone(),
         epsilon: o.epsilon,
+        p_max_source: o.p_max,
+        measured_p_max: p_max,
         modulus: o.units.gpa(op.m),
         hardness: o.units.gpa(op.h),
         pressure_unit: o.units.report_pressure(),
@@ -235,8 +279,14 @@ impl Analysis {
                 100.0 * fit.rms / op.p_max
             ),
             format!(
-                "  h_max = {} {l}, P_max = {} {f}, S = dP/dh(h_max) = {} {f}/{l}",
-                g(op.h_max), g(op.p_max), g(op.s)
+                "  h_max = {} {l}, P_max = {} {f}{}, S = dP/dh(h_max) = {} {f}/{l}",
+                g(op.h_max),
+                g(op.p_max),
+                match self.p_max_source {
+                    PmaxSource::Measured => String::new(),
+                    PmaxSource::Fit => format!(" (from the fit; measured {} {f})", g(self.measured_p_max)),
+                },
+                g(op.s)
             ),
             format!(
                 "  h_c = h_max - {} P_max/S = {} {l}, A_c = {area} = {} {l}^2",
@@ -446,12 +496,17 @@ mod tests {
     /// Synthetic indentation: Hertz-like loading P = k h^1.5 up to h_max, then the exact
     /// unloading law P = b (h - h_p)^m with b set so the branches meet at h_max.
     pub(crate) fn synthetic(m: f64, h_p: f64, noise: f64) -> (String, f64, f64) {
+        synthetic_seeded(m, h_p, noise, 99)
+    }
+
+    /// [`synthetic`] with uniform noise of full width `noise` from generator seed `seed`.
+    fn synthetic_seeded(m: f64, h_p: f64, noise: f64, seed: u64) -> (String, f64, f64) {
         let (h_max, k) = (25.0f64, 40.0);
         let p_max = k * h_max.powf(1.5);
         let b = p_max / (h_max - h_p).powf(m);
         let mut t =
             String::from("# Fix print output for fix out\n# step v_depth v_load v_contacts v_ke\n");
-        let mut state = 99u64;
+        let mut state = seed;
         let mut rnd = || {
             state = state
                 .wrapping_mul(6364136223846793005)
@@ -509,25 +564,34 @@ mod tests {
     }
 
     #[test]
-    fn oliver_pharr_with_noise_within_two_percent() {
-        // Noise of +-0.5 % of P_max (uniform) on every point.
-        let (t0, _, _) = synthetic(1.5, 18.0, 0.0);
+    fn oliver_pharr_with_noise_within_stated_tolerance() {
+        // Uniform noise of full width 1.73 % of P_max (sigma = 0.5 % of P_max) on every point,
+        // 10 seeds. Measured worst errors (csh-dem analyze, 20 Gaussian seeds, same sigma):
+        // M 1.5 %, H 1.6 % with the measured P_max, H 0.4 % with P_max from the fit.
+        // Tolerances: 3 % (M, H measured), 1 % (H fit).
         let p_max = 40.0 * 125.0;
-        let (t, mm, hh) = synthetic(1.5, 18.0, 0.01 * p_max);
-        assert_ne!(t0, t);
-        let a = run(&t, &Options::default()).unwrap();
+        let width = 0.005 * p_max * 12f64.sqrt();
+        let fit_pmax = Options {
+            p_max: PmaxSource::Fit,
+            ..Default::default()
+        };
+        let (mut wm, mut wh, mut whf) = (0.0f64, 0.0f64, 0.0f64);
+        for seed in 1..=10 {
+            let (t, mm, hh) = synthetic_seeded(1.5, 18.0, width, seed);
+            let a = run(&t, &Options::default()).unwrap();
+            wm = wm.max((a.modulus / mm - 1.0).abs());
+            wh = wh.max((a.hardness / hh - 1.0).abs());
+            assert!(a.fit.r2 > 0.99, "{}", a.fit.r2);
+            assert!(a.popins.is_empty(), "{:?}", a.popins);
+            let f = run(&t, &fit_pmax).unwrap();
+            whf = whf.max((f.hardness / hh - 1.0).abs());
+        }
         assert!(
-            (a.modulus / mm - 1.0).abs() < 0.02,
-            "M {} vs {mm}",
-            a.modulus
+            wm < 0.03 && wh < 0.03 && whf < 0.01,
+            "M {wm} H {wh} H(fit) {whf}"
         );
-        assert!(
-            (a.hardness / hh - 1.0).abs() < 0.02,
-            "H {} vs {hh}",
-            a.hardness
-        );
-        assert!(a.fit.r2 > 0.99, "{}", a.fit.r2);
-        assert!(a.popins.is_empty(), "{:?}", a.popins);
+        // The noise made a difference (the test can fail).
+        assert!(wm > 1e-4, "{wm}");
     }
 
     #[test]
@@ -638,6 +702,44 @@ mod tests {
         let f = figure(&c, &a);
         assert_eq!(f.series.len(), 4);
         assert_eq!(f.vlines.len(), 1);
+    }
+
+    #[test]
+    fn p_max_from_the_fit_and_scale_factors() {
+        let (t, mm, hh) = synthetic(1.5, 18.0, 0.0);
+        let o = Options {
+            p_max: PmaxSource::Fit,
+            ..Default::default()
+        };
+        let a = run(&t, &o).unwrap();
+        assert!((a.modulus / mm - 1.0).abs() < 1e-8 && (a.hardness / hh - 1.0).abs() < 1e-8);
+        assert!((a.oliver_pharr.p_max / a.measured_p_max - 1.0).abs() < 1e-9);
+        // A curve with negative loads in metres, read with scale factors -1 and 1e9.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("neg.txt");
+        let flipped: String = t
+            .lines()
+            .map(|l| {
+                if l.starts_with('#') {
+                    return format!("{l}\n");
+                }
+                let f: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+                format!("{} {:e} {:e} 0 0\n", f[0], f[1] * 1e-9, -f[2])
+            })
+            .collect();
+        std::fs::write(&path, flipped).unwrap();
+        let o = Options {
+            depth_scale: 1e9,
+            load_scale: -1.0,
+            ..Default::default()
+        };
+        let a = analyze_file(&path, &o).unwrap();
+        assert!(
+            (a.modulus / mm - 1.0).abs() < 1e-7,
+            "M {} vs {mm}",
+            a.modulus
+        );
+        assert!(analyze_file(&path, &Options::default()).is_err());
     }
 
     #[test]

@@ -21,8 +21,11 @@ const KEYWORDS: &[&str] = &[
     "json",
     "load",
     "plot",
+    "pmax",
     "prefix",
     "range",
+    "scale_depth",
+    "scale_load",
 ];
 
 /// The variables set, `PREFIX_NAME`, in the order of [`values`].
@@ -98,6 +101,12 @@ pub fn analyze(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             }
             "json" => outs.json = Some(PathBuf::from(args.str("JSON file")?)),
             "csv" => outs.csv = Some(PathBuf::from(args.str("CSV file")?)),
+            "pmax" => {
+                let w = args.choice("pmax source", &analysis::PmaxSource::NAMES)?;
+                o.p_max = analysis::PmaxSource::from_name(&w.text).unwrap_or(o.p_max);
+            }
+            "scale_depth" => o.depth_scale = args.f64("depth scale")?,
+            "scale_load" => o.load_scale = args.f64("load scale")?,
             "prefix" => prefix = args.str("variable prefix")?.to_string(),
             _ => return Err(unknown(kw, "analyze keyword", KEYWORDS)),
         }
@@ -120,7 +129,7 @@ pub fn analyze(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         msg: format!("analyze: {}", e.msg),
         span: e.span.or_else(|| Some(file.span.clone())),
     };
-    let curve = analysis::curve::read(&curve_path, &o.depth, &o.load).map_err(tag)?;
+    let curve = analysis::read(&curve_path, &o).map_err(tag)?;
     let a = analysis::analyze(&curve, &o).map_err(tag)?;
     analysis::write_outputs(&curve, &a, &outs).map_err(|e| e.or_at(&file.span))?;
     for line in a.report() {

@@ -43,6 +43,15 @@ pub struct Args {
     /// A depth burst is an increment this many times the median of the 10 before it.
     #[arg(long, default_value_t = PopinOptions::default().burst_factor)]
     pub burst_factor: f64,
+    /// P_max of eq 3 and 5: the measured load at the start of unloading, or the fitted law at h_max.
+    #[arg(long, default_value = "measured", value_parser = ["measured", "fit"])]
+    pub pmax: String,
+    /// Multiply the depth column by this (e.g. -1 for a depth recorded as negative).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub depth_scale: f64,
+    /// Multiply the load column by this (e.g. -1 for a force recorded along -z).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub load_scale: f64,
     /// The plot (SVG) [default: the curve file with extension .svg].
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
@@ -85,6 +94,9 @@ pub fn options(a: &Args) -> Result<Options> {
             drop_noise: a.drop_noise,
             burst_factor: a.burst_factor,
         },
+        p_max: analysis::PmaxSource::from_name(&a.pmax).unwrap_or(analysis::PmaxSource::Measured),
+        depth_scale: a.depth_scale,
+        load_scale: a.load_scale,
     })
 }
 
@@ -120,7 +132,7 @@ pub fn main(args: &[String]) -> Result<()> {
     };
     let opts = options(&a)?;
     let outs = outputs(&a)?;
-    let curve = analysis::curve::read(&a.curve, &opts.depth, &opts.load)?;
+    let curve = analysis::read(&a.curve, &opts)?;
     let result = analysis::analyze(&curve, &opts)?;
     analysis::write_outputs(&curve, &result, &outs)?;
     for line in result.report() {
@@ -182,6 +194,10 @@ mod tests {
             "--no-plot",
             "--json",
             "r.json",
+            "--pmax",
+            "fit",
+            "--load-scale",
+            "-1",
         ]);
         let o = options(&a).unwrap();
         assert_eq!(o.depth, Column::Index(2));
@@ -189,6 +205,8 @@ mod tests {
         assert_eq!(o.fit_range, (0.4, 0.9));
         assert_eq!(o.area.coeffs, vec![24.5, 10.0]);
         assert_eq!(o.units.style, "si");
+        assert_eq!(o.p_max, analysis::PmaxSource::Fit);
+        assert_eq!((o.depth_scale, o.load_scale), (1.0, -1.0));
         let out = outputs(&a).unwrap();
         assert!(out.plot.is_none());
         assert_eq!(out.json, Some(PathBuf::from("r.json")));
