@@ -141,24 +141,32 @@ fn axis(vals: &[f64], log: bool) -> Axis {
         (lo, hi) = (lo - d, hi + d);
     }
     if log {
-        let (a, b) = (lo.floor(), hi.ceil());
-        let mut ticks = Vec::new();
-        let decades = (b - a) as i32;
-        let stride = (decades / 8).max(1);
-        let mut k = a as i32;
-        while k as f64 <= b {
-            if (k - a as i32) % stride == 0 {
-                ticks.push((k as f64, format!("1e{k}")));
+        // Padded by 3 % of the span (at least 0.05 decade) so end markers are whole; decade
+        // ticks inside, with 2 and 5 between them when the range is short.
+        let pad = (0.03 * (hi - lo)).max(0.05);
+        let (a, b) = (lo - pad, hi + pad);
+        let decade = |k: i32| {
+            if (-2..=3).contains(&k) {
+                format!("{}", 10f64.powi(k))
+            } else {
+                format!("1e{k}")
             }
-            if decades <= 2 {
+        };
+        let mut ticks = Vec::new();
+        let (k0, k1) = (a.floor() as i32, b.ceil() as i32);
+        let stride = ((k1 - k0) / 8).max(1);
+        for k in k0..=k1 {
+            if k as f64 >= a && k as f64 <= b && (k - k0) % stride == 0 {
+                ticks.push((k as f64, decade(k)));
+            }
+            if k1 - k0 <= 2 {
                 for m in [2.0f64, 5.0] {
                     let v = k as f64 + m.log10();
-                    if v < b {
+                    if v >= a && v <= b {
                         ticks.push((v, format!("{}", m * 10f64.powi(k))));
                     }
                 }
             }
-            k += 1;
         }
         return Axis {
             log,
@@ -364,8 +372,8 @@ pub fn render_svg(fig: &Figure) -> String {
         if let (Some(a), Some(b)) = (ay.tr(*y0), ay.tr(*y1)) {
             let _ = writeln!(
                 o,
-                r##"<text x="{:.2}" y="{:.2}" font-size="13" fill="#333333">{}</text>"##,
-                LEFT + 6.0,
+                r##"<text x="{:.2}" y="{:.2}" font-size="13" fill="#333333" text-anchor="end">{}</text>"##,
+                LEFT + pw - 6.0,
                 py(a).min(py(b)) + 15.0,
                 esc(label)
             );
@@ -395,7 +403,20 @@ pub fn render_svg(fig: &Figure) -> String {
         W / 2.0,
         esc(&fig.title)
     );
-    legend(&mut o, fig, &|x, y| pt(x, y), pw, ph);
+    // Where annotation labels sit (right end of hlines and bands, top of vlines).
+    let mut labels: Vec<(f64, f64)> = Vec::new();
+    for (y, _) in &fig.hlines {
+        labels.extend(ay.tr(*y).map(|t| (LEFT + pw - 40.0, py(t) - 8.0)));
+    }
+    for (y0, y1, _) in &fig.bands {
+        if let (Some(a), Some(b)) = (ay.tr(*y0), ay.tr(*y1)) {
+            labels.push((LEFT + pw - 40.0, py(a).min(py(b)) + 10.0));
+        }
+    }
+    for (x, _) in &fig.vlines {
+        labels.extend(ax.tr(*x).map(|t| (px(t) + 8.0, TOP + 30.0)));
+    }
+    legend(&mut o, fig, &|x, y| pt(x, y), &labels, pw, ph);
     o.push_str("</svg>\n");
     o
 }
@@ -405,6 +426,7 @@ fn legend(
     o: &mut String,
     fig: &Figure,
     pt: &dyn Fn(f64, f64) -> Option<(f64, f64)>,
+    labels: &[(f64, f64)],
     pw: f64,
     ph: f64,
 ) {
@@ -432,13 +454,18 @@ fn legend(
         (LEFT + pw - bw - 10.0, TOP + ph - bh - 10.0),
         (LEFT + 10.0, TOP + ph - bh - 10.0),
     ];
+    let inside =
+        |x0: f64, y0: f64, (x, y): (f64, f64)| x >= x0 && x <= x0 + bw && y >= y0 && y <= y0 + bh;
+    // A covered label costs more than any number of covered points.
     let covered = |&(x0, y0): &(f64, f64)| {
-        fig.series
+        let pts = fig
+            .series
             .iter()
             .flat_map(|s| s.points.iter())
             .filter_map(|&(x, y)| pt(x, y))
-            .filter(|&(x, y)| x >= x0 && x <= x0 + bw && y >= y0 && y <= y0 + bh)
-            .count()
+            .filter(|&q| inside(x0, y0, q))
+            .count();
+        pts + 1_000_000 * labels.iter().filter(|&&q| inside(x0, y0, q)).count()
     };
     let (x0, y0) = *corners.iter().min_by_key(|c| covered(c)).unwrap();
     let _ = writeln!(
@@ -573,9 +600,12 @@ mod tests {
             a.ticks.iter().map(|t| &t.1).collect::<Vec<_>>()
         );
         let a = axis(&[1e-4, 1e3], true);
-        assert_eq!((a.lo, a.hi), (-4.0, 3.0));
+        assert!(a.lo < -4.0 && a.lo > -4.3 && a.hi > 3.0 && a.hi < 3.3);
         assert_eq!(a.ticks.first().unwrap().1, "1e-4");
-        assert_eq!(a.ticks.last().unwrap().1, "1e3");
+        assert_eq!(a.ticks.last().unwrap().1, "1000");
+        let a = axis(&[3.0, 40.0], true);
+        let l: Vec<&str> = a.ticks.iter().map(|t| t.1.as_str()).collect();
+        assert_eq!(l, ["5", "10", "20"]);
     }
 
     #[test]
