@@ -1,7 +1,8 @@
-//! Line plots as standalone SVG: axes with ticks and labels, a legend, distinct colours, dashed
+//! Line plots as standalone SVG (and PNG): axes with ticks and labels, a legend, distinct colours, dashed
 //! lines, markers, vertical and horizontal reference lines, shaded horizontal bands (e.g. an
 //! experimental range), linear or logarithmic axes. No fonts or system libraries are needed:
-//! text is left to the SVG viewer (sans-serif).
+//! SVG text is left to the viewer (sans-serif); PNG is rendered by resvg with DejaVu Sans
+//! compiled in ([`write_png`], or [`render_for`] choosing by file extension).
 //!
 //! Build a [`Figure`] (use `..Default::default()` for the fields you do not need) and call
 //! [`write_svg`], or [`render_svg`] for the text. Files are written whole or not at all
@@ -533,6 +534,55 @@ pub fn write_svg(fig: &Figure, path: &Path) -> Result<()> {
     write_atomic(path, render_svg(fig).as_bytes())
 }
 
+/// The figure as PNG bytes, `scale` times the SVG's 800 x 560 pixels. Rendered by resvg with
+/// the DejaVu Sans font compiled in, so no system fonts or libraries are needed.
+pub fn render_png(fig: &Figure, scale: f32) -> Result<Vec<u8>> {
+    use resvg::{tiny_skia, usvg};
+    let mut opt = usvg::Options {
+        font_family: "DejaVu Sans".into(),
+        ..Default::default()
+    };
+    opt.fontdb_mut()
+        .load_font_data(dejavu::sans::regular().to_vec());
+    let svg = render_svg(fig).replace(
+        r#"font-family="DejaVu Sans, Helvetica, Arial, sans-serif""#,
+        r#"font-family="DejaVu Sans""#,
+    );
+    let tree =
+        usvg::Tree::from_str(&svg, &opt).map_err(|e| Error::new(format!("PNG rendering: {e}")))?;
+    let (w, h) = (
+        (W * scale as f64).ceil() as u32,
+        (H * scale as f64).ceil() as u32,
+    );
+    let mut pixmap = tiny_skia::Pixmap::new(w, h)
+        .ok_or_else(|| Error::new(format!("PNG rendering: cannot make a {w} x {h} image")))?;
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::from_scale(scale, scale),
+        &mut pixmap.as_mut(),
+    );
+    pixmap
+        .encode_png()
+        .map_err(|e| Error::new(format!("PNG encoding: {e}")))
+}
+
+/// Write the figure as a PNG file (2x, 1600 x 1120 pixels).
+pub fn write_png(fig: &Figure, path: &Path) -> Result<()> {
+    write_atomic(path, &render_png(fig, 2.0)?)
+}
+
+/// The figure in the format `path`'s extension names: `.png` is PNG, anything else SVG.
+pub fn render_for(fig: &Figure, path: &Path) -> Result<Vec<u8>> {
+    let png = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if png {
+        render_png(fig, 2.0)
+    } else {
+        Ok(render_svg(fig).into_bytes())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -606,6 +656,24 @@ mod tests {
         let a = axis(&[3.0, 40.0], true);
         let l: Vec<&str> = a.ticks.iter().map(|t| t.1.as_str()).collect();
         assert_eq!(l, ["5", "10", "20"]);
+    }
+
+    #[test]
+    fn png_renders_text_with_the_embedded_font() {
+        let png = render_png(&fig(), 1.0).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+        // Same figure without any text: the text must have added ink.
+        let mut bare = fig();
+        bare.title.clear();
+        bare.xlabel.clear();
+        bare.ylabel.clear();
+        let a = render_png(&fig(), 1.0).unwrap();
+        let b = render_png(&bare, 1.0).unwrap();
+        assert_ne!(a, b);
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("f.png");
+        write_atomic(&p, &render_for(&fig(), &p).unwrap()).unwrap();
+        assert_eq!(&std::fs::read(&p).unwrap()[..4], b"\x89PNG");
     }
 
     #[test]

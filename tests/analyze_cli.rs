@@ -86,6 +86,22 @@ fn analyze_recovers_known_m_and_h_and_writes_outputs() {
     assert!(csv.starts_with("file,units,h_max,P_max,S,h_c,A_c,M,H,"));
 }
 
+#[test]
+fn plot_named_png_is_a_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let (t, _, _) = synthetic();
+    std::fs::write(dir.path().join("curve.txt"), t).unwrap();
+    let o = bin()
+        .current_dir(dir.path())
+        .args(["analyze", "curve.txt", "--plot", "c.png"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{:?}", text(&o));
+    let png = std::fs::read(dir.path().join("c.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    assert_eq!(files(dir.path()), ["c.png", "curve.txt"]);
+}
+
 /// A bad curve: the tool fails with `want` in its message and leaves only the curve file.
 fn rejects(name: &str, curve: &str, want: &[&str]) {
     let dir = tempfile::tempdir().unwrap();

@@ -440,7 +440,7 @@ pub fn figure(c: &Curve, a: &Analysis) -> Figure {
     }
 }
 
-/// Files to write after an analysis; None leaves one out.
+/// Files to write after an analysis; None leaves one out. A plot named `*.png` is PNG, else SVG.
 #[derive(Clone, Debug, Default)]
 pub struct Outputs {
     pub plot: Option<PathBuf>,
@@ -451,15 +451,15 @@ pub struct Outputs {
 /// Write the requested outputs, all or none: each goes to a temporary file first, and the
 /// temporaries are renamed only when every one was written.
 pub fn write_outputs(c: &Curve, a: &Analysis, o: &Outputs) -> Result<()> {
-    let mut jobs: Vec<(&PathBuf, String)> = Vec::new();
+    let mut jobs: Vec<(&PathBuf, Vec<u8>)> = Vec::new();
     if let Some(p) = &o.plot {
-        jobs.push((p, crate::plot::render_svg(&figure(c, a))));
+        jobs.push((p, crate::plot::render_for(&figure(c, a), p)?));
     }
     if let Some(p) = &o.json {
-        jobs.push((p, a.json()));
+        jobs.push((p, a.json().into_bytes()));
     }
     if let Some(p) = &o.csv {
-        jobs.push((p, a.csv()));
+        jobs.push((p, a.csv().into_bytes()));
     }
     let temps: Vec<PathBuf> = jobs.iter().map(|j| crate::plot::temp_path(j.0)).collect();
     let cleanup = |upto: usize| {

@@ -52,7 +52,7 @@ pub struct Args {
     /// Multiply the load column by this (e.g. -1 for a force recorded along -z).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub load_scale: f64,
-    /// The plot (SVG) [default: the curve file with extension .svg].
+    /// The plot: PNG if FILE ends in .png, else SVG [default: the curve file with extension .svg].
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
     /// Write no plot.
