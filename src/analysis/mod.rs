@@ -595,6 +595,44 @@ mod tests {
     }
 
     #[test]
+    fn adhesive_tail_and_hold_do_not_change_the_result() {
+        // A hold at h_max (the load relaxes 2 % at constant depth: P_max is the load after it),
+        // then unloading, then an adhesive tail with negative loads below h_p.
+        let (h_max, p_max, m, h_p) = (25.0f64, 4900.0, 1.5, 18.0);
+        let b = p_max / (h_max - h_p).powf(m);
+        let mut t = String::from("# depth load\n");
+        for i in 0..=100 {
+            let h = h_max * i as f64 / 100.0;
+            t += &format!("{h} {}\n", 5000.0 * (h / h_max).powi(2));
+        }
+        for i in 1..=10 {
+            t += &format!("{h_max} {}\n", 5000.0 - 10.0 * i as f64);
+        }
+        for i in 1..=100 {
+            let h = h_max - 10.0 * i as f64 / 100.0;
+            let p = if h > h_p {
+                b * (h - h_p).powf(m)
+            } else {
+                -50.0 * (h_p - h).min(1.0)
+            };
+            t += &format!("{h} {p}\n");
+        }
+        let a = run(&t, &Options::default()).unwrap();
+        let s = b * m * (h_max - h_p).powf(m - 1.0);
+        let hc = h_max - 0.75 * p_max / s;
+        let ac = 23.96 * hc * hc;
+        assert_eq!(a.oliver_pharr.p_max, p_max);
+        assert_eq!(a.loading_points, 101);
+        assert!(
+            (a.hardness / (p_max / ac * 1e-3) - 1.0).abs() < 1e-8,
+            "{}",
+            a.hardness
+        );
+        let mm = PI.sqrt() / 2.0 * s / ac.sqrt() * 1e-3;
+        assert!((a.modulus / mm - 1.0).abs() < 1e-8, "{} vs {mm}", a.modulus);
+    }
+
+    #[test]
     fn fit_range_is_an_option() {
         let (t, mm, _) = synthetic(1.5, 18.0, 0.0);
         let o = Options {
