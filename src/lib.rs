@@ -8,6 +8,7 @@
 // Index loops over parallel per-atom arrays read more plainly than zipped iterators here.
 #![allow(clippy::needless_range_loop)]
 
+pub mod analysis;
 pub mod atoms;
 pub mod cli;
 pub mod cohesion;

@@ -1,218 +1,585 @@
-//! Line plots written as SVG (hand-written, no dependencies). Placeholder implementation of the
-//! shared plotting API: series of (x, y) points, dashed or with markers, vertical and
-//! horizontal reference lines, axes with ticks and labels.
+//! Line plots as standalone SVG (and PNG): axes with ticks and labels, a legend, distinct colours, dashed
+//! lines, markers, vertical and horizontal reference lines, shaded horizontal bands (e.g. an
+//! experimental range), linear or logarithmic axes. No fonts or system libraries are needed:
+//! SVG text is left to the viewer (sans-serif); PNG is rendered by resvg with DejaVu Sans
+//! compiled in ([`write_png`], or [`render_for`] choosing by file extension).
+//!
+//! Build a [`Figure`] (use `..Default::default()` for the fields you do not need) and call
+//! [`write_svg`], or [`render_svg`] for the text. Files are written whole or not at all
+//! ([`write_atomic`]). To add an element, add a field with a `Default`, draw it in
+//! [`render_svg`] inside the clip group if it is data, outside if it is annotation.
 
 use crate::error::{Error, Result};
-use std::fmt::Write;
+use std::fmt::Write as _;
+use std::path::Path;
 
+/// One curve: points in data coordinates, drawn as a line (solid or dashed) with optional
+/// markers at the points, or as markers alone (`scatter`).
+#[derive(Clone, Debug, Default)]
 pub struct Series {
     pub label: String,
     pub points: Vec<(f64, f64)>,
     pub dashed: bool,
     pub markers: bool,
+    /// Markers only, no connecting line.
+    pub scatter: bool,
 }
 
+#[derive(Clone, Debug, Default)]
 pub struct Figure {
     pub title: String,
     pub xlabel: String,
     pub ylabel: String,
     pub series: Vec<Series>,
+    /// Vertical reference lines at x, labelled.
     pub vlines: Vec<(f64, String)>,
+    /// Horizontal reference lines at y, labelled.
     pub hlines: Vec<(f64, String)>,
+    /// Shaded horizontal bands from y0 to y1, labelled (e.g. an experimental range).
+    pub bands: Vec<(f64, f64, String)>,
+    /// Logarithmic axes (non-positive values are left out).
+    pub xlog: bool,
+    pub ylog: bool,
 }
 
 const W: f64 = 800.0;
 const H: f64 = 560.0;
-const L: f64 = 80.0;
-const R: f64 = 190.0;
-const T: f64 = 50.0;
-const B: f64 = 60.0;
-const COLORS: &[&str] = &[
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
+const LEFT: f64 = 95.0;
+const RIGHT: f64 = 30.0;
+const TOP: f64 = 50.0;
+const BOTTOM: f64 = 70.0;
+/// Colour-blind-safe, distinct on white (Tableau 10).
+const PALETTE: [&str; 10] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+    "#bcbd22", "#17becf",
 ];
 
-/// About 6 "nice" tick values covering lo..hi.
-fn ticks(lo: f64, hi: f64) -> Vec<f64> {
-    let span = (hi - lo).max(1e-300);
-    let raw = span / 6.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw)
-        .unwrap_or(10.0 * mag);
-    let mut v = Vec::new();
-    let mut t = (lo / step).ceil() * step;
-    while t <= hi + 1e-9 * span {
-        v.push(if t.abs() < 1e-12 * span { 0.0 } else { t });
-        t += step;
+/// One axis: data range after the log transform, tick positions (transformed) and labels.
+struct Axis {
+    log: bool,
+    lo: f64,
+    hi: f64,
+    ticks: Vec<(f64, String)>,
+}
+
+impl Axis {
+    fn tr(&self, v: f64) -> Option<f64> {
+        if self.log {
+            (v > 0.0 && v.is_finite()).then(|| v.log10())
+        } else {
+            v.is_finite().then_some(v)
+        }
     }
-    v
+    /// Fraction 0..1 along the axis.
+    fn frac(&self, t: f64) -> f64 {
+        (t - self.lo) / (self.hi - self.lo)
+    }
+}
+
+fn nice_step(range: f64, target: f64) -> f64 {
+    let raw = range / target;
+    let e = raw.log10().floor();
+    let base = 10f64.powf(e);
+    let m = raw / base;
+    let nice = if m < 1.5 {
+        1.0
+    } else if m < 3.0 {
+        2.0
+    } else if m < 7.0 {
+        5.0
+    } else {
+        10.0
+    };
+    nice * base
+}
+
+fn fmt_tick(v: f64, step: f64, span: f64) -> String {
+    if v.abs() < 1e-9 * step {
+        return "0".into();
+    }
+    let big = span.abs().max(v.abs());
+    if step >= 1e-3 && big < 1e6 {
+        let dec = (-step.log10().floor()).max(0.0) as usize;
+        format!("{v:.dec$}")
+    } else {
+        let d = (v.abs().log10().floor() - step.log10().floor()).max(0.0) as usize;
+        let s = format!("{v:.d$e}");
+        let (mant, exp) = s.split_once('e').unwrap_or((&s, "0"));
+        let mant = if mant.contains('.') {
+            mant.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            mant
+        };
+        if exp == "0" {
+            mant.to_string()
+        } else {
+            format!("{mant}e{exp}")
+        }
+    }
+}
+
+fn axis(vals: &[f64], log: bool) -> Axis {
+    let t: Vec<f64> = vals
+        .iter()
+        .filter_map(|&v| {
+            if log {
+                (v > 0.0 && v.is_finite()).then(|| v.log10())
+            } else {
+                v.is_finite().then_some(v)
+            }
+        })
+        .collect();
+    let (mut lo, mut hi) = t
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    if !lo.is_finite() {
+        (lo, hi) = (0.0, 1.0);
+    }
+    if hi - lo <= 1e-12 * lo.abs().max(hi.abs()).max(1e-300) {
+        let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        (lo, hi) = (lo - d, hi + d);
+    }
+    if log {
+        // Padded by 3 % of the span (at least 0.05 decade) so end markers are whole; decade
+        // ticks inside, with 2 and 5 between them when the range is short.
+        let pad = (0.03 * (hi - lo)).max(0.05);
+        let (a, b) = (lo - pad, hi + pad);
+        let decade = |k: i32| {
+            if (-2..=3).contains(&k) {
+                format!("{}", 10f64.powi(k))
+            } else {
+                format!("1e{k}")
+            }
+        };
+        let mut ticks = Vec::new();
+        let (k0, k1) = (a.floor() as i32, b.ceil() as i32);
+        let stride = ((k1 - k0) / 8).max(1);
+        for k in k0..=k1 {
+            if k as f64 >= a && k as f64 <= b && (k - k0) % stride == 0 {
+                ticks.push((k as f64, decade(k)));
+            }
+            if k1 - k0 <= 2 {
+                for m in [2.0f64, 5.0] {
+                    let v = k as f64 + m.log10();
+                    if v >= a && v <= b {
+                        ticks.push((v, format!("{}", m * 10f64.powi(k))));
+                    }
+                }
+            }
+        }
+        return Axis {
+            log,
+            lo: a,
+            hi: b,
+            ticks,
+        };
+    }
+    // Limits: the data padded by 3 %, but not across zero (curves that start at 0 start
+    // at the axis); ticks at the nice multiples inside.
+    let pad = 0.03 * (hi - lo);
+    let a = if lo >= 0.0 {
+        (lo - pad).max(0.0)
+    } else {
+        lo - pad
+    };
+    let b = if hi <= 0.0 {
+        (hi + pad).min(0.0)
+    } else {
+        hi + pad
+    };
+    let step = nice_step(b - a, 6.0);
+    let first = (a / step).ceil() as i64;
+    let last = (b / step).floor() as i64;
+    let ticks = (first..=last)
+        .map(|k| {
+            let v = k as f64 * step;
+            (v, fmt_tick(v, step, b - a))
+        })
+        .collect();
+    Axis {
+        log,
+        lo: a,
+        hi: b,
+        ticks,
+    }
 }
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
-/// Write `fig` as an SVG file.
-pub fn write_svg(fig: &Figure, path: &std::path::Path) -> Result<()> {
-    let pts = fig.series.iter().flat_map(|s| s.points.iter());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for &(x, y) in pts.filter(|p| p.0.is_finite() && p.1.is_finite()) {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
+/// The figure as SVG text.
+pub fn render_svg(fig: &Figure) -> String {
+    let mut xs: Vec<f64> = fig.vlines.iter().map(|v| v.0).collect();
+    let mut ys: Vec<f64> = fig.hlines.iter().map(|v| v.0).collect();
+    for b in &fig.bands {
+        ys.push(b.0);
+        ys.push(b.1);
     }
-    for (v, _) in &fig.hlines {
-        y0 = y0.min(*v);
-        y1 = y1.max(*v);
+    for s in &fig.series {
+        for &(x, y) in &s.points {
+            xs.push(x);
+            ys.push(y);
+        }
     }
-    if x0 > x1 {
-        return Err(Error::new("plot: no finite points to draw"));
-    }
-    if x1 == x0 {
-        x1 = x0 + 1.0;
-    }
-    if y1 == y0 {
-        y1 = y0 + 1.0;
-    }
-    let pad = 0.05 * (y1 - y0);
-    let (y0, y1) = (y0 - pad, y1 + pad);
-    let sx = |x: f64| L + (x - x0) / (x1 - x0) * (W - L - R);
-    let sy = |y: f64| H - B - (y - y0) / (y1 - y0) * (H - T - B);
-    let mut s = String::new();
+    let ax = axis(&xs, fig.xlog);
+    let ay = axis(&ys, fig.ylog);
+    let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
+    let px = |t: f64| LEFT + ax.frac(t) * pw;
+    let py = |t: f64| TOP + (1.0 - ay.frac(t)) * ph;
+    let pt = |x: f64, y: f64| Some((px(ax.tr(x)?), py(ay.tr(y)?)));
+
+    let mut o = String::new();
     let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="13">"#
+        o,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="DejaVu Sans, Helvetica, Arial, sans-serif">"#
     );
-    let _ = writeln!(s, r#"<rect width="{W}" height="{H}" fill="white"/>"#);
+    let _ = writeln!(o, r#"<rect width="{W}" height="{H}" fill="white"/>"#);
     let _ = writeln!(
-        s,
-        r#"<text x="{}" y="28" text-anchor="middle" font-size="16">{}</text>"#,
-        (L + W - R) / 2.0,
-        esc(&fig.title)
+        o,
+        r#"<defs><clipPath id="plotarea"><rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}"/></clipPath></defs>"#
     );
-    // Axes box, ticks, grid.
-    let _ = writeln!(
-        s,
-        r#"<rect x="{L}" y="{T}" width="{}" height="{}" fill="none" stroke="black"/>"#,
-        W - L - R,
-        H - T - B
-    );
-    for t in ticks(x0, x1) {
-        let x = sx(t);
+    // Grid and ticks.
+    for (t, label) in &ax.ticks {
+        let x = px(*t);
         let _ = writeln!(
-            s,
-            r##"<line x1="{x:.2}" y1="{T}" x2="{x:.2}" y2="{}" stroke="#ddd"/><text x="{x:.2}" y="{}" text-anchor="middle">{}</text>"##,
-            H - B,
-            H - B + 18.0,
-            fmt_tick(t)
+            o,
+            r##"<line x1="{x:.2}" y1="{TOP}" x2="{x:.2}" y2="{:.2}" stroke="#e6e6e6" stroke-width="1"/>"##,
+            TOP + ph
+        );
+        let _ = writeln!(
+            o,
+            r##"<line x1="{x:.2}" y1="{:.2}" x2="{x:.2}" y2="{:.2}" stroke="black" stroke-width="1"/>"##,
+            TOP + ph,
+            TOP + ph + 6.0
+        );
+        let _ = writeln!(
+            o,
+            r#"<text x="{x:.2}" y="{:.2}" font-size="14" text-anchor="middle">{}</text>"#,
+            TOP + ph + 22.0,
+            esc(label)
         );
     }
-    for t in ticks(y0, y1) {
-        let y = sy(t);
+    for (t, label) in &ay.ticks {
+        let y = py(*t);
         let _ = writeln!(
-            s,
-            r##"<line x1="{L}" y1="{y:.2}" x2="{}" y2="{y:.2}" stroke="#ddd"/><text x="{}" y="{:.2}" text-anchor="end">{}</text>"##,
-            W - R,
-            L - 6.0,
-            y + 4.0,
-            fmt_tick(t)
+            o,
+            r##"<line x1="{LEFT}" y1="{y:.2}" x2="{:.2}" y2="{y:.2}" stroke="#e6e6e6" stroke-width="1"/>"##,
+            LEFT + pw
+        );
+        let _ = writeln!(
+            o,
+            r#"<line x1="{:.2}" y1="{y:.2}" x2="{LEFT}" y2="{y:.2}" stroke="black" stroke-width="1"/>"#,
+            LEFT - 6.0
+        );
+        let _ = writeln!(
+            o,
+            r#"<text x="{:.2}" y="{:.2}" font-size="14" text-anchor="end">{}</text>"#,
+            LEFT - 10.0,
+            y + 5.0,
+            esc(label)
         );
     }
-    let _ = writeln!(
-        s,
-        r#"<text x="{}" y="{}" text-anchor="middle">{}</text>"#,
-        (L + W - R) / 2.0,
-        H - 15.0,
-        esc(&fig.xlabel)
-    );
-    let _ = writeln!(
-        s,
-        r#"<text x="20" y="{}" text-anchor="middle" transform="rotate(-90 20 {})">{}</text>"#,
-        (T + H - B) / 2.0,
-        (T + H - B) / 2.0,
-        esc(&fig.ylabel)
-    );
-    for (k, (v, label)) in fig.vlines.iter().enumerate() {
-        if *v >= x0 && *v <= x1 {
-            let x = sx(*v);
+    // Data, clipped to the plot area.
+    let _ = writeln!(o, r#"<g clip-path="url(#plotarea)">"#);
+    for (k, (y0, y1, _)) in fig.bands.iter().enumerate() {
+        if let (Some(a), Some(b)) = (ay.tr(*y0), ay.tr(*y1)) {
+            let (ya, yb) = (py(a).min(py(b)), py(a).max(py(b)));
             let _ = writeln!(
-                s,
-                r##"<line x1="{x:.2}" y1="{T}" x2="{x:.2}" y2="{}" stroke="#555" stroke-dasharray="2,3"/><text x="{:.2}" y="{}" font-size="11">{}</text>"##,
-                H - B,
-                x + 3.0,
-                T + 14.0 + 14.0 * k as f64,
+                o,
+                r#"<rect x="{LEFT}" y="{ya:.2}" width="{pw}" height="{:.2}" fill="{}" fill-opacity="0.15"/>"#,
+                yb - ya,
+                PALETTE[(k + 7) % PALETTE.len()]
+            );
+        }
+    }
+    for (x, _) in &fig.vlines {
+        if let Some(t) = ax.tr(*x) {
+            let _ = writeln!(
+                o,
+                r##"<line x1="{0:.2}" y1="{TOP}" x2="{0:.2}" y2="{1:.2}" stroke="#555555" stroke-width="1.2" stroke-dasharray="3,3"/>"##,
+                px(t),
+                TOP + ph
+            );
+        }
+    }
+    for (y, _) in &fig.hlines {
+        if let Some(t) = ay.tr(*y) {
+            let _ = writeln!(
+                o,
+                r##"<line x1="{LEFT}" y1="{0:.2}" x2="{1:.2}" y2="{0:.2}" stroke="#555555" stroke-width="1.2" stroke-dasharray="3,3"/>"##,
+                py(t),
+                LEFT + pw
+            );
+        }
+    }
+    for (k, s) in fig.series.iter().enumerate() {
+        let c = PALETTE[k % PALETTE.len()];
+        let pts: Vec<(f64, f64)> = s.points.iter().filter_map(|&(x, y)| pt(x, y)).collect();
+        if !s.scatter && pts.len() > 1 {
+            let mut d = String::new();
+            for (i, (x, y)) in pts.iter().enumerate() {
+                let _ = write!(d, "{}{x:.2},{y:.2}", if i == 0 { "M" } else { " L" });
+            }
+            let dash = if s.dashed {
+                r#" stroke-dasharray="8,5""#
+            } else {
+                ""
+            };
+            let _ = writeln!(
+                o,
+                r#"<path d="{d}" fill="none" stroke="{c}" stroke-width="2" stroke-linejoin="round"{dash}/>"#
+            );
+        }
+        if s.markers || s.scatter || pts.len() == 1 {
+            for (x, y) in &pts {
+                let _ = writeln!(
+                    o,
+                    r#"<circle cx="{x:.2}" cy="{y:.2}" r="4.5" fill="{c}" stroke="white" stroke-width="1"/>"#
+                );
+            }
+        }
+    }
+    let _ = writeln!(o, "</g>");
+    // Annotation labels.
+    for (x, label) in &fig.vlines {
+        if let Some(t) = ax.tr(*x) {
+            let xx = px(t) + 4.0;
+            let yy = TOP + 14.0;
+            let _ = writeln!(
+                o,
+                r##"<text x="{xx:.2}" y="{yy:.2}" font-size="13" fill="#333333" transform="rotate(90 {xx:.2} {yy:.2})">{}</text>"##,
                 esc(label)
             );
         }
     }
-    for (v, label) in &fig.hlines {
-        let y = sy(*v);
-        let _ = writeln!(
-            s,
-            r##"<line x1="{L}" y1="{y:.2}" x2="{}" y2="{y:.2}" stroke="#555" stroke-dasharray="2,3"/><text x="{}" y="{:.2}" font-size="11" text-anchor="end">{}</text>"##,
-            W - R,
-            W - R - 4.0,
-            y - 4.0,
-            esc(label)
-        );
-    }
-    let _ = writeln!(
-        s,
-        r#"<clipPath id="plot"><rect x="{L}" y="{T}" width="{}" height="{}"/></clipPath>"#,
-        W - L - R,
-        H - T - B
-    );
-    for (k, ser) in fig.series.iter().enumerate() {
-        let c = COLORS[k % COLORS.len()];
-        let d: Vec<String> = ser
-            .points
-            .iter()
-            .filter(|p| p.0.is_finite() && p.1.is_finite())
-            .map(|&(x, y)| format!("{:.2},{:.2}", sx(x), sy(y)))
-            .collect();
-        let dash = if ser.dashed {
-            r#" stroke-dasharray="6,4""#
-        } else {
-            ""
-        };
-        let _ = writeln!(
-            s,
-            r#"<polyline clip-path="url(#plot)" fill="none" stroke="{c}" stroke-width="2"{dash} points="{}"/>"#,
-            d.join(" ")
-        );
-        if ser.markers {
-            for p in &d {
-                let (x, y) = p.split_once(',').unwrap_or(("0", "0"));
-                let _ = writeln!(s, r#"<circle cx="{x}" cy="{y}" r="3" fill="{c}"/>"#);
-            }
+    for (y, label) in &fig.hlines {
+        if let Some(t) = ay.tr(*y) {
+            let _ = writeln!(
+                o,
+                r##"<text x="{:.2}" y="{:.2}" font-size="13" fill="#333333" text-anchor="end">{}</text>"##,
+                LEFT + pw - 4.0,
+                py(t) - 4.0,
+                esc(label)
+            );
         }
-        let ly = T + 20.0 + 22.0 * k as f64;
-        let _ = writeln!(
-            s,
-            r#"<line x1="{}" y1="{ly}" x2="{}" y2="{ly}" stroke="{c}" stroke-width="2"{dash}/><text x="{}" y="{}">{}</text>"#,
-            W - R + 12.0,
-            W - R + 42.0,
-            W - R + 48.0,
-            ly + 4.0,
-            esc(&ser.label)
-        );
     }
-    s.push_str("</svg>\n");
-    std::fs::write(path, s).map_err(|e| Error::new(format!("cannot write {}: {e}", path.display())))
+    for (y0, y1, label) in &fig.bands {
+        if let (Some(a), Some(b)) = (ay.tr(*y0), ay.tr(*y1)) {
+            let _ = writeln!(
+                o,
+                r##"<text x="{:.2}" y="{:.2}" font-size="13" fill="#333333" text-anchor="end">{}</text>"##,
+                LEFT + pw - 6.0,
+                py(a).min(py(b)) + 15.0,
+                esc(label)
+            );
+        }
+    }
+    // Frame, labels, title.
+    let _ = writeln!(
+        o,
+        r#"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="black" stroke-width="1.2"/>"#
+    );
+    let _ = writeln!(
+        o,
+        r#"<text x="{:.2}" y="{:.2}" font-size="16" text-anchor="middle">{}</text>"#,
+        LEFT + pw / 2.0,
+        H - 20.0,
+        esc(&fig.xlabel)
+    );
+    let (lx, ly) = (22.0, TOP + ph / 2.0);
+    let _ = writeln!(
+        o,
+        r#"<text x="{lx}" y="{ly:.2}" font-size="16" text-anchor="middle" transform="rotate(-90 {lx} {ly:.2})">{}</text>"#,
+        esc(&fig.ylabel)
+    );
+    let _ = writeln!(
+        o,
+        r#"<text x="{:.2}" y="30" font-size="17" text-anchor="middle">{}</text>"#,
+        W / 2.0,
+        esc(&fig.title)
+    );
+    // Where annotation labels sit (right end of hlines and bands, top of vlines).
+    let mut labels: Vec<(f64, f64)> = Vec::new();
+    for (y, _) in &fig.hlines {
+        labels.extend(ay.tr(*y).map(|t| (LEFT + pw - 40.0, py(t) - 8.0)));
+    }
+    for (y0, y1, _) in &fig.bands {
+        if let (Some(a), Some(b)) = (ay.tr(*y0), ay.tr(*y1)) {
+            labels.push((LEFT + pw - 40.0, py(a).min(py(b)) + 10.0));
+        }
+    }
+    for (x, _) in &fig.vlines {
+        labels.extend(ax.tr(*x).map(|t| (px(t) + 8.0, TOP + 30.0)));
+    }
+    legend(&mut o, fig, &|x, y| pt(x, y), &labels, pw, ph);
+    o.push_str("</svg>\n");
+    o
 }
 
-fn fmt_tick(t: f64) -> String {
-    let s = format!("{t:.6}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".into()
+/// The legend, in the plot corner that covers the fewest data points.
+fn legend(
+    o: &mut String,
+    fig: &Figure,
+    pt: &dyn Fn(f64, f64) -> Option<(f64, f64)>,
+    labels: &[(f64, f64)],
+    pw: f64,
+    ph: f64,
+) {
+    let entries: Vec<(usize, &Series)> = fig
+        .series
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| !s.label.is_empty())
+        .collect();
+    if entries.is_empty() {
+        return;
+    }
+    let chars = entries
+        .iter()
+        .map(|e| e.1.label.chars().count())
+        .max()
+        .unwrap_or(0);
+    let (bw, bh) = (
+        48.0 + 7.6 * chars as f64,
+        10.0 + 22.0 * entries.len() as f64,
+    );
+    let corners = [
+        (LEFT + 10.0, TOP + 10.0),
+        (LEFT + pw - bw - 10.0, TOP + 10.0),
+        (LEFT + pw - bw - 10.0, TOP + ph - bh - 10.0),
+        (LEFT + 10.0, TOP + ph - bh - 10.0),
+    ];
+    let inside =
+        |x0: f64, y0: f64, (x, y): (f64, f64)| x >= x0 && x <= x0 + bw && y >= y0 && y <= y0 + bh;
+    // A covered label costs more than any number of covered points.
+    let covered = |&(x0, y0): &(f64, f64)| {
+        let pts = fig
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .filter_map(|&(x, y)| pt(x, y))
+            .filter(|&q| inside(x0, y0, q))
+            .count();
+        pts + 1_000_000 * labels.iter().filter(|&&q| inside(x0, y0, q)).count()
+    };
+    let (x0, y0) = *corners.iter().min_by_key(|c| covered(c)).unwrap();
+    let _ = writeln!(
+        o,
+        r##"<rect x="{x0:.2}" y="{y0:.2}" width="{bw:.2}" height="{bh:.2}" fill="white" fill-opacity="0.9" stroke="#999999"/>"##
+    );
+    for (row, (k, s)) in entries.iter().enumerate() {
+        let c = PALETTE[k % PALETTE.len()];
+        let y = y0 + 16.0 + 22.0 * row as f64;
+        if !s.scatter {
+            let dash = if s.dashed {
+                r#" stroke-dasharray="8,5""#
+            } else {
+                ""
+            };
+            let _ = writeln!(
+                o,
+                r#"<line x1="{:.2}" y1="{y:.2}" x2="{:.2}" y2="{y:.2}" stroke="{c}" stroke-width="2"{dash}/>"#,
+                x0 + 8.0,
+                x0 + 36.0
+            );
+        }
+        if s.markers || s.scatter {
+            let _ = writeln!(
+                o,
+                r#"<circle cx="{:.2}" cy="{y:.2}" r="4.5" fill="{c}"/>"#,
+                x0 + 22.0
+            );
+        }
+        let _ = writeln!(
+            o,
+            r#"<text x="{:.2}" y="{:.2}" font-size="14">{}</text>"#,
+            x0 + 42.0,
+            y + 5.0,
+            esc(&s.label)
+        );
+    }
+}
+
+/// Write `bytes` to `path` whole or not at all: a temporary file beside it, then a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let tmp = temp_path(path);
+    let fail = |e: std::io::Error| Error::new(format!("cannot write '{}': {e}", path.display()));
+    if let Err(e) = std::fs::write(&tmp, bytes) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(fail(e));
+    }
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        fail(e)
+    })
+}
+
+/// The temporary name [`write_atomic`] uses for `path`.
+pub fn temp_path(path: &Path) -> std::path::PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.tmp{}", std::process::id()))
+}
+
+/// Write the figure as an SVG file.
+pub fn write_svg(fig: &Figure, path: &Path) -> Result<()> {
+    write_atomic(path, render_svg(fig).as_bytes())
+}
+
+/// The figure as PNG bytes, `scale` times the SVG's 800 x 560 pixels. Rendered by resvg with
+/// the DejaVu Sans font compiled in, so no system fonts or libraries are needed.
+pub fn render_png(fig: &Figure, scale: f32) -> Result<Vec<u8>> {
+    use resvg::{tiny_skia, usvg};
+    let mut opt = usvg::Options {
+        font_family: "DejaVu Sans".into(),
+        ..Default::default()
+    };
+    opt.fontdb_mut()
+        .load_font_data(dejavu::sans::regular().to_vec());
+    let svg = render_svg(fig).replace(
+        r#"font-family="DejaVu Sans, Helvetica, Arial, sans-serif""#,
+        r#"font-family="DejaVu Sans""#,
+    );
+    let tree =
+        usvg::Tree::from_str(&svg, &opt).map_err(|e| Error::new(format!("PNG rendering: {e}")))?;
+    let (w, h) = (
+        (W * scale as f64).ceil() as u32,
+        (H * scale as f64).ceil() as u32,
+    );
+    let mut pixmap = tiny_skia::Pixmap::new(w, h)
+        .ok_or_else(|| Error::new(format!("PNG rendering: cannot make a {w} x {h} image")))?;
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::from_scale(scale, scale),
+        &mut pixmap.as_mut(),
+    );
+    pixmap
+        .encode_png()
+        .map_err(|e| Error::new(format!("PNG encoding: {e}")))
+}
+
+/// Write the figure as a PNG file (2x, 1600 x 1120 pixels).
+pub fn write_png(fig: &Figure, path: &Path) -> Result<()> {
+    write_atomic(path, &render_png(fig, 2.0)?)
+}
+
+/// The figure in the format `path`'s extension names: `.png` is PNG, anything else SVG.
+pub fn render_for(fig: &Figure, path: &Path) -> Result<Vec<u8>> {
+    let png = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if png {
+        render_png(fig, 2.0)
     } else {
-        s.to_string()
+        Ok(render_svg(fig).into_bytes())
     }
 }
 
@@ -220,37 +587,103 @@ fn fmt_tick(t: f64) -> String {
 mod tests {
     use super::*;
 
-    #[test]
-    fn writes_an_svg_with_every_series() {
-        let fig = Figure {
-            title: "t".into(),
-            xlabel: "x".into(),
-            ylabel: "y".into(),
+    fn fig() -> Figure {
+        Figure {
+            title: "a <b> & c".into(),
+            xlabel: "depth h (nm)".into(),
+            ylabel: "load P (pN)".into(),
             series: vec![
                 Series {
-                    label: "a<b".into(),
-                    points: vec![(0.0, 0.0), (1.0, 1.0)],
-                    dashed: false,
-                    markers: true,
+                    label: "loading".into(),
+                    points: (0..=10).map(|i| (i as f64, (i * i) as f64)).collect(),
+                    ..Default::default()
                 },
                 Series {
-                    label: "b".into(),
-                    points: vec![(0.0, 1.0), (1.0, -1.0)],
+                    label: "fit".into(),
+                    points: vec![(5.0, 0.0), (10.0, 100.0)],
                     dashed: true,
-                    markers: false,
+                    ..Default::default()
+                },
+                Series {
+                    label: "pop-ins".into(),
+                    points: vec![(7.0, 49.0)],
+                    scatter: true,
+                    ..Default::default()
                 },
             ],
-            vlines: vec![(0.5, "v".into())],
-            hlines: vec![(0.0, "h".into())],
-        };
+            vlines: vec![(8.5, "h_c".into())],
+            hlines: vec![(30.0, "P".into())],
+            bands: vec![(60.0, 80.0, "experiment".into())],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn svg_has_every_element_and_escapes_text() {
+        let s = render_svg(&fig());
+        assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"));
+        assert!(s.contains("a &lt;b&gt; &amp; c"));
+        assert_eq!(s.matches("<path ").count(), 2, "two line series");
+        assert!(s.contains("stroke-dasharray=\"8,5\""));
+        assert!(s.contains(">h_c</text>") && s.contains(">experiment</text>"));
+        assert!(s.contains(">loading</text>") && s.contains(">pop-ins</text>"));
+        assert!(s.contains("fill-opacity=\"0.15\""), "band");
+        // Nice ticks 0, 2, ..., 10 on x and 0, 20, ..., 100 on y.
+        for t in ["0", "2", "10", "20", "100"] {
+            assert!(s.contains(&format!(">{t}</text>")), "tick {t}");
+        }
+    }
+
+    #[test]
+    fn ticks_are_nice_and_cover_the_data() {
+        let a = axis(&[0.013, 0.087], false);
+        assert!(a.lo <= 0.013 && a.hi >= 0.087);
+        let labels: Vec<&str> = a.ticks.iter().map(|t| t.1.as_str()).collect();
+        assert_eq!(
+            labels,
+            ["0.02", "0.03", "0.04", "0.05", "0.06", "0.07", "0.08"]
+        );
+        let a = axis(&[0.0, 2.5e-8], false);
+        assert!(
+            a.ticks.iter().any(|t| t.1 == "2e-8"),
+            "{:?}",
+            a.ticks.iter().map(|t| &t.1).collect::<Vec<_>>()
+        );
+        let a = axis(&[1e-4, 1e3], true);
+        assert!(a.lo < -4.0 && a.lo > -4.3 && a.hi > 3.0 && a.hi < 3.3);
+        assert_eq!(a.ticks.first().unwrap().1, "1e-4");
+        assert_eq!(a.ticks.last().unwrap().1, "1000");
+        let a = axis(&[3.0, 40.0], true);
+        let l: Vec<&str> = a.ticks.iter().map(|t| t.1.as_str()).collect();
+        assert_eq!(l, ["5", "10", "20"]);
+    }
+
+    #[test]
+    fn png_renders_text_with_the_embedded_font() {
+        let png = render_png(&fig(), 1.0).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+        // Same figure without any text: the text must have added ink.
+        let mut bare = fig();
+        bare.title.clear();
+        bare.xlabel.clear();
+        bare.ylabel.clear();
+        let a = render_png(&fig(), 1.0).unwrap();
+        let b = render_png(&bare, 1.0).unwrap();
+        assert_ne!(a, b);
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("f.png");
+        write_atomic(&p, &render_for(&fig(), &p).unwrap()).unwrap();
+        assert_eq!(&std::fs::read(&p).unwrap()[..4], b"\x89PNG");
+    }
+
+    #[test]
+    fn write_svg_leaves_no_temporary() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("f.svg");
-        write_svg(&fig, &p).unwrap();
-        let s = std::fs::read_to_string(&p).unwrap();
-        assert_eq!(s.matches("<polyline").count(), 2);
-        assert!(s.contains("a&lt;b"));
-        let t = ticks(0.0, 1.0);
-        assert_eq!(t.len(), 6);
-        assert_eq!((t[0], t[5]), (0.0, 1.0));
+        write_svg(&fig(), &p).unwrap();
+        assert!(std::fs::read_to_string(&p).unwrap().contains("</svg>"));
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+        let bad = dir.path().join("missing-dir").join("f.svg");
+        assert!(write_svg(&fig(), &bad).is_err());
     }
 }

@@ -239,7 +239,7 @@ fn write_figure10(fig: &Figure10, dir: &Path, cmdline: &str) -> Result<()> {
         label: label.to_string(),
         points: rows.iter().map(|r| (r.gap, f(r) / 1000.0)).collect(),
         dashed,
-        markers: false,
+        ..Default::default()
     };
     let mut vlines = vec![(
         fig.cohesion.threshold,
@@ -266,6 +266,7 @@ fn write_figure10(fig: &Figure10, dir: &Path, cmdline: &str) -> Result<()> {
             -peak / 1000.0,
             format!("peak cohesion {:.3} nN", peak / 1000.0),
         )],
+        ..Default::default()
     };
     write_svg(&plot, &dir.join("figure10.svg"))?;
     match eq {

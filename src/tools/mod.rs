@@ -7,6 +7,7 @@
 
 use crate::error::{Error, Result};
 
+pub mod analyze;
 pub mod cohesion_table;
 
 /// A subcommand: its name, a one-line description, and its entry point (arguments after the name).
@@ -21,6 +22,11 @@ pub const SUBCOMMANDS: &[Subcommand] = &[Subcommand {
     name: "cohesion-table",
     about: "write the report's net cohesion (vdW + ionic) as a LAMMPS table file; --figure10",
     main: cohesion_table::main,
+},
+Subcommand {
+    name: "analyze",
+    about: "Oliver-Pharr M and H, pop-ins and a plot from a load-depth curve file",
+    main: analyze::main,
 }];
 
 /// Look a subcommand up by name.
