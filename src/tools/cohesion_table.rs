@@ -198,7 +198,7 @@ pub fn main(argv: &[String]) -> Result<()> {
     Ok(())
 }
 
-/// figure10.csv and figure10.svg in `dir`; prints the equilibrium gap and the peak.
+/// figure10.csv, figure10.svg and figure10.png in `dir`; prints the equilibrium gap and the peak.
 fn write_figure10(fig: &Figure10, dir: &Path, cmdline: &str) -> Result<()> {
     std::fs::create_dir_all(dir)
         .map_err(|e| Error::new(format!("cannot create {}: {e}", dir.display())))?;
@@ -269,6 +269,7 @@ fn write_figure10(fig: &Figure10, dir: &Path, cmdline: &str) -> Result<()> {
         ..Default::default()
     };
     write_svg(&plot, &dir.join("figure10.svg"))?;
+    crate::plot::write_png(&plot, &dir.join("figure10.png"))?;
     match eq {
         Some(g) => println!("equilibrium gap {g:.5} nm"),
         None => println!("equilibrium gap: none (the net force does not change sign)"),
@@ -278,6 +279,6 @@ fn write_figure10(fig: &Figure10, dir: &Path, cmdline: &str) -> Result<()> {
         peak / 1000.0,
         gpeak
     );
-    println!("wrote {} and figure10.svg", csv_path.display());
+    println!("wrote {}, figure10.svg and figure10.png", csv_path.display());
     Ok(())
 }
