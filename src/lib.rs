@@ -21,6 +21,7 @@ pub mod group;
 pub mod group_fn;
 pub mod input;
 pub mod lattice;
+pub mod liggghts;
 pub mod math;
 pub mod neighbor;
 pub mod output;

@@ -57,6 +57,8 @@ pub struct Simulation {
     pub pair_forces: Vec<crate::contact::ContactForce>,
     /// Echo commands to (screen, log).
     pub echo: (bool, bool),
+    /// LIGGGHTS-only settings (soft_particles, hard_particles).
+    pub liggghts: crate::liggghts::Settings,
 }
 
 impl Simulation {
@@ -97,6 +99,7 @@ impl Simulation {
             lost_ok: false,
             echo: (false, true),
             pair_forces: Vec::new(),
+            liggghts: Default::default(),
         }
     }
 
@@ -322,6 +325,7 @@ impl Simulation {
 
     /// Everything a run needs before its first step: settings checks, neighbors, forces, step-0 output.
     pub fn setup_run(&mut self) -> Result<()> {
+        crate::liggghts::init(self)?;
         if let Some(pair) = &mut self.pair {
             pair.init(self.atoms.ntypes)?;
         }

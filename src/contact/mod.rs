@@ -7,6 +7,7 @@
 //! - `pair_style granular` (`granular.rs`): sub-models per category (`models.rs`) evaluated in
 //!   the order normal, damping, limit_damping, Fncrit, tangential, rolling, twisting.
 //! - `pair_style gran/hooke`, `gran/hooke/history`, `gran/hertz/history` (`classic.rs`).
+//! - LIGGGHTS 3.8.0 `pair_style gran model ...` (`liggghts.rs`; materials from fix property/global).
 //!
 //! History layout (doubles per contact, see [`HistoryLayout`]):
 //! `granular`: tangential 3 (+1: previous contact radius for `mindlin_rescale*`), then rolling 3,
@@ -32,6 +33,7 @@
 
 mod classic;
 mod granular;
+mod liggghts;
 pub mod models;
 mod parse;
 
@@ -41,6 +43,7 @@ mod lmp_tests;
 mod tests;
 
 pub use granular::{jkr_pulloff_overlap, reff};
+pub use liggghts::*;
 pub use models::*;
 
 use crate::math::Vec3;
@@ -141,6 +144,8 @@ pub struct ClassicLaw {
 pub enum Law {
     Granular(GranularLaw),
     Classic(ClassicLaw),
+    /// LIGGGHTS `pair_style gran` / `fix wall/gran model ...` (`liggghts.rs`).
+    Liggghts(LiggghtsLaw),
 }
 
 /// One contact law for one type pair (or one wall).
@@ -212,6 +217,7 @@ impl ContactModel {
                 ClassicStyle::Hooke => 0,
                 _ => 3,
             },
+            Law::Liggghts(l) => l.history_size(),
         }
     }
 
@@ -244,6 +250,7 @@ impl ContactModel {
         match &self.law {
             Law::Granular(g) => g.compute(c, history, false),
             Law::Classic(k) => k.compute(c, history),
+            Law::Liggghts(l) => l.compute(c, history, false),
         }
     }
 
@@ -258,6 +265,7 @@ impl ContactModel {
         match &self.law {
             Law::Granular(g) => g.compute(&w, history, true),
             Law::Classic(k) => k.compute(&w, history),
+            Law::Liggghts(l) => l.compute(&w, history, true),
         }
     }
 }

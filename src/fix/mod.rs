@@ -83,6 +83,8 @@ pub const STYLES: &[&str] = &[
     "print",
     "ave/time",
     "wall/gran",
+    "property/global",
+    "check/timestep/gran",
 ];
 
 /// Common head of every fix command: `fix ID group style ...`.
@@ -106,7 +108,13 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
         "aveforce" => Box::new(aveforce::AveForce::parse(id, bit, sim, args)?),
         "gravity" => Box::new(gravity::Gravity::parse(id, bit, sim, args)?),
         "move" => Box::new(move_fix::Move::parse(id, bit, sim, args)?),
+        // LIGGGHTS syntax: `wall/gran model ...`
+        "wall/gran" if args.peek().is_some_and(|w| w.as_str() == "model") => {
+            Box::new(crate::liggghts::wall::LiggghtsWall::parse(id, bit, sim, args)?)
+        }
         "wall/gran" => Box::new(wall_gran::WallGran::parse(id, bit, sim, args)?),
+        "property/global" => Box::new(crate::liggghts::materials::PropertyGlobal::parse(id, sim, args)?),
+        "check/timestep/gran" => Box::new(crate::liggghts::timestep::CheckTimestepGran::parse(id, bit, args)?),
         _ => return Err(unknown(head.style, "fix style", STYLES)),
     })
 }

@@ -73,6 +73,17 @@ impl Formats {
             }
             "int" => self.int = Some(a.str("int format")?.to_string()),
             "float" => self.float = Some(a.str("float format")?.to_string()),
+            // the whole-line form of LAMMPS before 2017 and of LIGGGHTS: `format "%d %g ..."`
+            line if line.contains('%') => {
+                let words: Vec<String> = line.split_whitespace().map(String::from).collect();
+                if words.len() < ncol {
+                    return Err(what.err(format!(
+                        "format string is too short: {} fields for {ncol} columns",
+                        words.len()
+                    )));
+                }
+                self.line = Some(words[..ncol].to_vec());
+            }
             _ => {
                 let m = what
                     .text

@@ -22,6 +22,7 @@ pub const STYLES: &[&str] = &[
     "hybrid",
     "hybrid/overlay",
     "zero",
+    "gran",
 ];
 
 /// One pair style with its per-type-pair coefficients.
@@ -33,6 +34,8 @@ pub enum SubStyle {
     Gran { name: String, model: ContactModel },
     /// `zero cutoff`: a neighbor range and no force.
     Zero { cutoff: f64 },
+    /// LIGGGHTS `gran model ...` (materials from fix property/global).
+    Liggghts(crate::liggghts::pair::GranPair),
 }
 
 /// A symmetric table over type pairs, 1-based.
@@ -169,6 +172,7 @@ impl Pair {
                 }
                 SubStyle::Zero { cutoff }
             }
+            "gran" => SubStyle::Liggghts(crate::liggghts::pair::GranPair::parse(args, ntypes, 3)?),
             "hybrid" | "hybrid/overlay" => return Err(w.err("hybrid styles cannot be nested")),
             _ => return Err(unknown(w, "pair style", STYLES)),
         })
@@ -225,6 +229,7 @@ impl Pair {
                 SubStyle::Gran { .. } => {
                     args.done()?;
                 }
+                SubStyle::Liggghts(g) => g.coeff(&mut args)?,
                 SubStyle::Zero { .. } => {
                     // pair_coeff I J [cutoff]
                     if !args.is_empty() {
@@ -444,6 +449,7 @@ impl SubStyle {
             SubStyle::Granular { .. } => "granular",
             SubStyle::Gran { name, .. } => name,
             SubStyle::Zero { .. } => "zero",
+            SubStyle::Liggghts(_) => "gran",
         }
     }
     fn history_size(&self) -> usize {
@@ -461,6 +467,7 @@ impl SubStyle {
             }
             SubStyle::Gran { model, .. } => model.history_size(),
             SubStyle::Zero { .. } => 0,
+            SubStyle::Liggghts(g) => g.history_size(),
         }
     }
     #[inline]
@@ -472,6 +479,7 @@ impl SubStyle {
             },
             SubStyle::Gran { model, .. } => model.compute(c, h),
             SubStyle::Zero { .. } => ContactForce::APART,
+            SubStyle::Liggghts(g) => g.eval(ti, tj, c, h),
         }
     }
     fn range(&self, ti: usize, tj: usize, ri: f64, rj: f64) -> f64 {
@@ -482,6 +490,7 @@ impl SubStyle {
                 .unwrap_or(0.0),
             SubStyle::Gran { model, .. } => model.neighbor_cutoff(ri, rj),
             SubStyle::Zero { cutoff } => *cutoff,
+            SubStyle::Liggghts(g) => g.range(ri, rj),
         }
     }
 }

@@ -1,0 +1,254 @@
+//! `fix ID group wall/gran model hertz|hooke [tangential ...] [cohesion ...]
+//! [rolling_friction ...] [settings] primitive type N xplane|yplane|zplane POS |
+//! xcylinder|ycylinder|zcylinder R C1 C2 [shear x|y|z V]` (LIGGGHTS 3.8.0 primitive walls).
+//!
+//! One primitive per fix. A plane at POS acts on spheres on either side of it; a cylinder of
+//! radius R about an axis through (C1, C2) (the two other coordinates in x, y, z order) acts on
+//! spheres inside or outside. The wall is flat for the contact law (R* = R_i, LIGGGHTS uses no
+//! curvature for primitives), m* = m_i, and its material is atom type N: the coefficients are
+//! those of the type pair (type of i, N) from fix property/global, resolved at each run start.
+//! `shear DIM V` moves a plane's surface at V along DIM (in its own plane).
+//! `mesh` walls come with fix mesh/surface (not here yet): an error says so.
+//! To add a primitive: a `Primitive` variant, its parsing and its nearest point in `offset`.
+
+use super::materials::Materials;
+use super::pair::parse_models;
+use crate::contact::{Contact, ContactModel, Law, LigModels, LiggghtsLaw};
+use crate::error::{Error, Result};
+use crate::fix::Fix;
+use crate::input::words::{unknown, Args, Word};
+use crate::math::Vec3;
+use crate::sim::Simulation;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Primitive {
+    Plane { dim: usize, pos: f64 },
+    Cylinder { axis: usize, radius: f64, c1: f64, c2: f64 },
+}
+
+const PRIMITIVES: &[&str] = &[
+    "xplane",
+    "yplane",
+    "zplane",
+    "xcylinder",
+    "ycylinder",
+    "zcylinder",
+];
+
+impl Primitive {
+    /// x_i minus the nearest wall point.
+    #[inline]
+    fn offset(&self, x: Vec3) -> Vec3 {
+        match *self {
+            Primitive::Plane { dim, pos } => {
+                let mut d = Vec3::ZERO;
+                d[dim] = x[dim] - pos;
+                d
+            }
+            Primitive::Cylinder {
+                axis,
+                radius,
+                c1,
+                c2,
+            } => {
+                let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+                let (dy, dz) = (x[a] - c1, x[b] - c2);
+                let dist = (dy * dy + dz * dz).sqrt();
+                let mut d = Vec3::ZERO;
+                if dist == 0.0 {
+                    // on the axis: LIGGGHTS reports no direction and no contact
+                    d[a] = f64::INFINITY;
+                    return d;
+                }
+                let fact = (dist - radius) / dist;
+                d[a] = dy * fact;
+                d[b] = dz * fact;
+                d
+            }
+        }
+    }
+}
+
+pub struct LiggghtsWall {
+    id: String,
+    group: u32,
+    models: LigModels,
+    wall_type: usize,
+    wall_type_word: Word,
+    primitive: Primitive,
+    vwall: Vec3,
+    /// One law per particle type against the wall material, resolved at init.
+    laws: Vec<ContactModel>,
+    nhist: usize,
+    history: Vec<f64>,
+    setup: bool,
+}
+
+fn dim_of(w: &Word) -> Result<usize> {
+    match w.as_str() {
+        "x" => Ok(0),
+        "y" => Ok(1),
+        "z" => Ok(2),
+        _ => Err(unknown(w, "direction", &["x", "y", "z"])),
+    }
+}
+
+impl LiggghtsWall {
+    pub fn parse(id: String, group: u32, sim: &Simulation, args: &mut Args) -> Result<Self> {
+        let models = parse_models(args, sim.domain.dimension)?;
+        let w = args.word("'primitive' (or 'mesh')")?;
+        match w.as_str() {
+            "primitive" => {}
+            "mesh" => {
+                return Err(w.err(
+                    "mesh walls need fix mesh/surface, which csh-dem does not have yet; use 'primitive type N xplane|yplane|zplane|xcylinder|ycylinder|zcylinder ...'",
+                ))
+            }
+            _ => return Err(unknown(w, "fix wall/gran wall kind", &["primitive", "mesh"])),
+        }
+        let tw = args.word("'type'")?;
+        if tw.as_str() != "type" {
+            return Err(tw.err("expected 'type N' after 'primitive'"));
+        }
+        let type_word = args.peek().cloned();
+        let wall_type = args.usize("wall material type")?;
+        let type_word = type_word.expect("usize consumed a word");
+        if wall_type < 1 || wall_type > sim.atoms.ntypes {
+            return Err(type_word.err(format!(
+                "wall type {wall_type} is outside 1..{} (the atom types carry the materials)",
+                sim.atoms.ntypes
+            )));
+        }
+        let pw = args.word("primitive style")?;
+        let primitive = match pw.as_str() {
+            s @ ("xplane" | "yplane" | "zplane") => Primitive::Plane {
+                dim: (s.as_bytes()[0] - b'x') as usize,
+                pos: args.f64("plane position")?,
+            },
+            s @ ("xcylinder" | "ycylinder" | "zcylinder") => Primitive::Cylinder {
+                axis: (s.as_bytes()[0] - b'x') as usize,
+                radius: args.positive("cylinder radius")?,
+                c1: args.f64("first centre coordinate")?,
+                c2: args.f64("second centre coordinate")?,
+            },
+            _ => return Err(unknown(pw, "primitive wall style", PRIMITIVES)),
+        };
+        let mut vwall = Vec3::ZERO;
+        while let Some(kw) = args.next_keyword() {
+            match kw.as_str() {
+                "shear" => {
+                    let dw = args.word("shear direction")?;
+                    let d = dim_of(dw)?;
+                    let v = args.f64("shear velocity")?;
+                    match primitive {
+                        Primitive::Plane { dim, .. } if dim != d => vwall[d] = v,
+                        Primitive::Plane { .. } => {
+                            return Err(dw.err("a plane cannot shear along its own normal"))
+                        }
+                        Primitive::Cylinder { .. } => {
+                            return Err(kw.err("shear of a primitive cylinder is not supported"))
+                        }
+                    }
+                }
+                _ => return Err(unknown(kw, "fix wall/gran keyword", &["shear"])),
+            }
+        }
+        let nhist = models.history_size();
+        Ok(LiggghtsWall {
+            id,
+            group,
+            models,
+            wall_type,
+            wall_type_word: type_word,
+            primitive,
+            vwall,
+            laws: Vec::new(),
+            nhist,
+            history: vec![0.0; nhist * sim.atoms.len()],
+            setup: false,
+        })
+    }
+}
+
+impl Fix for LiggghtsWall {
+    fn id(&self) -> &str {
+        &self.id
+    }
+    fn style(&self) -> &str {
+        "wall/gran"
+    }
+    fn init(&mut self, sim: &mut Simulation) -> Result<()> {
+        if self.wall_type > sim.atoms.ntypes {
+            return Err(self.wall_type_word.err("wall type is outside the atom types"));
+        }
+        let mat = Materials::gather(sim);
+        let c = (1..=sim.atoms.ntypes)
+            .map(|t| mat.coeffs(&self.models, t, self.wall_type, "fix wall/gran"))
+            .collect::<Result<Vec<_>>>()
+            .map_err(|e| Error::new(format!("fix {}: {e}", self.id)))?;
+        self.laws = c
+            .into_iter()
+            .map(|c| ContactModel {
+                law: Law::Liggghts(LiggghtsLaw {
+                    models: self.models,
+                    c,
+                }),
+                cutoff: None,
+            })
+            .collect();
+        Ok(())
+    }
+    fn setup(&mut self, sim: &mut Simulation) -> Result<()> {
+        self.setup = true;
+        let r = self.post_force(sim);
+        self.setup = false;
+        r
+    }
+    fn post_force(&mut self, sim: &mut Simulation) -> Result<()> {
+        let n = sim.atoms.len();
+        self.history.resize(self.nhist * n, 0.0);
+        let a = &mut sim.atoms;
+        for i in 0..n {
+            if a.mask[i] & self.group == 0 {
+                continue;
+            }
+            let ri = a.radius[i];
+            let dx = self.primitive.offset(a.x[i]);
+            let h = &mut self.history[i * self.nhist..(i + 1) * self.nhist];
+            if !(dx.norm2() <= ri * ri) {
+                h.iter_mut().for_each(|s| *s = 0.0);
+                continue;
+            }
+            let c = Contact {
+                dx,
+                ri,
+                rj: 0.0,
+                meff: a.rmass[i],
+                vi: a.v[i],
+                vj: self.vwall,
+                omegai: a.omega[i],
+                omegaj: Vec3::ZERO,
+                dt: sim.dt,
+                history_update: !self.setup,
+            };
+            let cf = self.laws[a.type_[i] - 1].compute_wall(&c, h);
+            a.f[i] += cf.f;
+            a.torque[i] += cf.torque_i;
+        }
+        Ok(())
+    }
+    fn permute(&mut self, order: &[usize]) {
+        let nh = self.nhist;
+        let old = std::mem::take(&mut self.history);
+        self.history = Vec::with_capacity(order.len() * nh);
+        for &o in order {
+            match old.get(o * nh..(o + 1) * nh) {
+                Some(s) => self.history.extend_from_slice(s),
+                None => self.history.extend(std::iter::repeat_n(0.0, nh)),
+            }
+        }
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
