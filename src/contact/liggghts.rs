@@ -148,7 +148,8 @@ impl LigCoeffs {
 /// Effective Young's and shear moduli of two materials as LIGGGHTS mixes them.
 pub fn mix_moduli(e_i: f64, nu_i: f64, e_j: f64, nu_j: f64) -> (f64, f64) {
     let y = 1.0 / ((1.0 - nu_i * nu_i) / e_i + (1.0 - nu_j * nu_j) / e_j);
-    let g = 1.0 / (2.0 * (2.0 - nu_i) * (1.0 + nu_i) / e_i + 2.0 * (2.0 - nu_j) * (1.0 + nu_j) / e_j);
+    let g =
+        1.0 / (2.0 * (2.0 - nu_i) * (1.0 + nu_i) / e_i + 2.0 * (2.0 - nu_j) * (1.0 + nu_j) / e_j);
     (y, g)
 }
 
@@ -440,7 +441,11 @@ mod tests {
         let d = 1e-6;
         let out = l.compute(&head_on(d, 0.0), &mut [0.0; 3], false);
         let expect = 4.0 / 3.0 * l.c.yeff * (0.5e-3f64).sqrt() * d.powf(1.5);
-        assert!((out.f.x - expect).abs() < 1e-13 * expect, "{} {expect}", out.f.x);
+        assert!(
+            (out.f.x - expect).abs() < 1e-13 * expect,
+            "{} {expect}",
+            out.f.x
+        );
         // E* of like materials: E/(2(1-nu^2))
         assert!((l.c.yeff - 5e9 / (2.0 * (1.0 - 0.0625))).abs() < 1e-3);
     }
@@ -466,8 +471,7 @@ mod tests {
         let d = 1e-6;
         let f = l.compute(&head_on(d, 0.0), &mut [0.0; 3], false).f.x;
         let sr = (0.5e-3f64).sqrt();
-        let kn =
-            16.0 / 15.0 * sr * l.c.yeff * (15.0 * 5e-6 / (16.0 * sr * l.c.yeff)).powf(0.2);
+        let kn = 16.0 / 15.0 * sr * l.c.yeff * (15.0 * 5e-6 / (16.0 * sr * l.c.yeff)).powf(0.2);
         assert!((f - kn * d).abs() < 1e-13 * kn * d);
     }
 
@@ -480,7 +484,10 @@ mod tests {
         let out = l.compute(&c, &mut h, false);
         let fnorm = out.f.x;
         let ft = out.f.y;
-        assert!((ft.abs() - 0.5 * fnorm).abs() < 1e-12 * fnorm, "{ft} {fnorm}");
+        assert!(
+            (ft.abs() - 0.5 * fnorm).abs() < 1e-12 * fnorm,
+            "{ft} {fnorm}"
+        );
         // the spring was reset so that kt s alone is the cap
         let kt = 8.0 * l.c.geff * (0.5e-3 * 1e-6f64).sqrt();
         assert!((kt * h[1].abs() - 0.5 * fnorm).abs() < 1e-12 * fnorm);
@@ -522,6 +529,11 @@ mod tests {
         let r = 2e-3 - d;
         let a_sq = (4.0 * 1e-6 * r * r - r.powi(4)) / (4.0 * r * r);
         let a1 = std::f64::consts::PI * a_sq;
-        assert!(((f0 - f1) - 1e5 * a1).abs() < 1e-6 * 1e5 * a1, "{} {}", f0 - f1, 1e5 * a1);
+        assert!(
+            ((f0 - f1) - 1e5 * a1).abs() < 1e-6 * 1e5 * a1,
+            "{} {}",
+            f0 - f1,
+            1e5 * a1
+        );
     }
 }

@@ -109,12 +109,16 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
         "gravity" => Box::new(gravity::Gravity::parse(id, bit, sim, args)?),
         "move" => Box::new(move_fix::Move::parse(id, bit, sim, args)?),
         // LIGGGHTS syntax: `wall/gran model ...`
-        "wall/gran" if args.peek().is_some_and(|w| w.as_str() == "model") => {
-            Box::new(crate::liggghts::wall::LiggghtsWall::parse(id, bit, sim, args)?)
-        }
+        "wall/gran" if args.peek().is_some_and(|w| w.as_str() == "model") => Box::new(
+            crate::liggghts::wall::LiggghtsWall::parse(id, bit, sim, args)?,
+        ),
         "wall/gran" => Box::new(wall_gran::WallGran::parse(id, bit, sim, args)?),
-        "property/global" => Box::new(crate::liggghts::materials::PropertyGlobal::parse(id, sim, args)?),
-        "check/timestep/gran" => Box::new(crate::liggghts::timestep::CheckTimestepGran::parse(id, bit, args)?),
+        "property/global" => Box::new(crate::liggghts::materials::PropertyGlobal::parse(
+            id, sim, args,
+        )?),
+        "check/timestep/gran" => Box::new(crate::liggghts::timestep::CheckTimestepGran::parse(
+            id, bit, args,
+        )?),
         _ => return Err(unknown(head.style, "fix style", STYLES)),
     })
 }

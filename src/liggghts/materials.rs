@@ -11,7 +11,7 @@
 //! / `hard_particles yes`; characteristicVelocity >= 1e-2 in si.
 //! To add a property: read it in [`Materials::coeffs`] for the models that use it.
 
-use crate::contact::{LigCoeffs, LigModels, LigNormal, LigRolling, LigCohesion};
+use crate::contact::{LigCoeffs, LigCohesion, LigModels, LigNormal, LigRolling};
 use crate::error::{Error, Result};
 use crate::fix::Fix;
 use crate::input::words::{unknown, Args};
@@ -169,15 +169,11 @@ impl<'a> Materials<'a> {
     }
 
     fn find(&self, name: &str, shapes: &[Shape], caller: &str) -> Result<&'a PropertyGlobal> {
-        let p = self
-            .props
-            .iter()
-            .find(|p| p.name == name)
-            .ok_or_else(|| {
-                Error::new(format!(
-                    "{caller} needs 'fix ID all property/global {name} ...' (not defined)"
-                ))
-            })?;
+        let p = self.props.iter().find(|p| p.name == name).ok_or_else(|| {
+            Error::new(format!(
+                "{caller} needs 'fix ID all property/global {name} ...' (not defined)"
+            ))
+        })?;
         if !shapes.contains(&p.shape) {
             return Err(Error::new(format!(
                 "property/global {name} has the wrong style for {caller} (fix {})",
@@ -253,8 +249,7 @@ impl<'a> Materials<'a> {
     /// The coefficients the chosen models read, for types ti and tj (tj may be a wall type).
     pub fn coeffs(&self, m: &LigModels, ti: usize, tj: usize, caller: &str) -> Result<LigCoeffs> {
         let (e, nu) = self.elastic(caller)?;
-        let (yeff, geff) =
-            crate::contact::mix_moduli(e[ti - 1], nu[ti - 1], e[tj - 1], nu[tj - 1]);
+        let (yeff, geff) = crate::contact::mix_moduli(e[ti - 1], nu[ti - 1], e[tj - 1], nu[tj - 1]);
         let rest = self.per_pair("coefficientRestitution", caller, ti, tj)?;
         if rest <= 0.05 || rest > 1.0 {
             return Err(Error::new("0.05 < coefficientRestitution <= 1 required"));

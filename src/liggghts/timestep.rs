@@ -34,7 +34,10 @@ pub struct CheckTimestepGran {
 
 impl CheckTimestepGran {
     pub fn parse(id: String, group: u32, args: &mut Args) -> Result<Self> {
-        if args.peek().is_some_and(|w| w.as_str() == "check_every_time") {
+        if args
+            .peek()
+            .is_some_and(|w| w.as_str() == "check_every_time")
+        {
             args.next_word();
         }
         let nevery = args.i64("N")?;
@@ -148,7 +151,10 @@ impl Fix for CheckTimestepGran {
         }
         for p in problems {
             if self.error {
-                return Err(Error::new(format!("fix check/timestep/gran {}: {p}", self.id)));
+                return Err(Error::new(format!(
+                    "fix check/timestep/gran {}: {p}",
+                    self.id
+                )));
             }
             if self.warn {
                 sim.screen.line(&format!("WARNING: {p}"));

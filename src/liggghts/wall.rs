@@ -22,8 +22,16 @@ use crate::sim::Simulation;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Primitive {
-    Plane { dim: usize, pos: f64 },
-    Cylinder { axis: usize, radius: f64, c1: f64, c2: f64 },
+    Plane {
+        dim: usize,
+        pos: f64,
+    },
+    Cylinder {
+        axis: usize,
+        radius: f64,
+        c1: f64,
+        c2: f64,
+    },
 }
 
 const PRIMITIVES: &[&str] = &[
@@ -179,7 +187,9 @@ impl Fix for LiggghtsWall {
     }
     fn init(&mut self, sim: &mut Simulation) -> Result<()> {
         if self.wall_type > sim.atoms.ntypes {
-            return Err(self.wall_type_word.err("wall type is outside the atom types"));
+            return Err(self
+                .wall_type_word
+                .err("wall type is outside the atom types"));
         }
         let mat = Materials::gather(sim);
         let c = (1..=sim.atoms.ntypes)

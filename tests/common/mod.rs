@@ -126,6 +126,23 @@ pub fn lmp(deck: &Path, vars: &[(&str, &str)], dir: &Path, np: usize, tag: &str)
     run
 }
 
+/// Runs `liggghts -in deck -log dir/<tag>.log` in `dir` with `-var` pairs. Its screen output
+/// is captured, not switched off: LIGGGHTS 3.8.0 segfaults with `-screen none` once a mesh is
+/// loaded (REFERENCE-NOTES defect 5).
+pub fn liggghts(deck: &Path, vars: &[(&str, &str)], dir: &Path, tag: &str) -> Run {
+    let log = dir.join(format!("{tag}.log"));
+    let mut cmd = Command::new(require("liggghts"));
+    cmd.arg("-in")
+        .arg(deck)
+        .arg("-log")
+        .arg(&log)
+        .args(var_args(vars))
+        .env("OMP_NUM_THREADS", "1");
+    let run = run_command(cmd, &format!("liggghts ({tag})"), dir, log);
+    println!("liggghts {tag}: {:.2} s", run.elapsed.as_secs_f64());
+    run
+}
+
 /// Runs `csh-dem -in deck -log dir/<tag>.log` in `dir` with `-var` pairs.
 pub fn csh_dem(deck: &Path, vars: &[(&str, &str)], dir: &Path, tag: &str) -> Run {
     let log = dir.join(format!("{tag}.log"));
