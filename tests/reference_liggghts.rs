@@ -146,3 +146,49 @@ fn liggghts_wall_gran_primitive_planes_and_cylinder() {
         t,
     );
 }
+
+/// REFERENCE-NOTES defect 4: LIGGGHTS rejects youngsModulus > 1e9 Pa in si unless
+/// `hard_particles yes`; csh-dem does the same with the same advice.
+#[test]
+fn liggghts_and_csh_dem_both_reject_stiff_particles_without_hard_particles() {
+    let data = lig_deck("two_sphere.data");
+    let data = data.to_str().expect("utf-8 path");
+    let dir = out_dir("liggghts_hard_particles");
+    let vars = [
+        "-var", "hard", "no", "-var", "data", data, "-var", "dump", "x.dump",
+    ];
+    let which = |p: &str| {
+        std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())
+            .map(|d| d.join(p))
+            .find(|p| p.is_file())
+            .unwrap_or_else(|| panic!("`{p}` is not installed: run `bash scripts/test.sh`"))
+    };
+    for (name, exe) in [
+        ("liggghts", which("liggghts")),
+        ("csh-dem", env!("CARGO_BIN_EXE_csh-dem").into()),
+    ] {
+        let out = std::process::Command::new(exe)
+            .arg("-in")
+            .arg(lig_deck(SPHERES))
+            .args(["-log", "none"])
+            .args(vars)
+            .current_dir(&dir)
+            .output()
+            .expect("start");
+        let text = format!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        // LIGGGHTS exits with status 1 after ERROR; either way the message must be there
+        assert!(
+            text.contains("hard_particles yes"),
+            "{name} did not reject E > 1e9:\n{text}"
+        );
+        assert!(
+            !out.status.success() || name == "liggghts",
+            "{name} succeeded"
+        );
+        println!("{name}: rejected ({})", out.status);
+    }
+}

@@ -441,8 +441,9 @@ mod tests {
         let d = 1e-6;
         let out = l.compute(&head_on(d, 0.0), &mut [0.0; 3], false);
         let expect = 4.0 / 3.0 * l.c.yeff * (0.5e-3f64).sqrt() * d.powf(1.5);
+        // the overlap carries the round-off of 2e-3 - 1e-6 (~1e-13 of it)
         assert!(
-            (out.f.x - expect).abs() < 1e-13 * expect,
+            (out.f.x - expect).abs() < 1e-11 * expect,
             "{} {expect}",
             out.f.x
         );
@@ -472,7 +473,7 @@ mod tests {
         let f = l.compute(&head_on(d, 0.0), &mut [0.0; 3], false).f.x;
         let sr = (0.5e-3f64).sqrt();
         let kn = 16.0 / 15.0 * sr * l.c.yeff * (15.0 * 5e-6 / (16.0 * sr * l.c.yeff)).powf(0.2);
-        assert!((f - kn * d).abs() < 1e-13 * kn * d);
+        assert!((f - kn * d).abs() < 1e-11 * kn * d);
     }
 
     #[test]

@@ -127,8 +127,9 @@ pub struct GranPair {
 }
 
 impl GranPair {
-    pub fn parse(args: &mut Args, ntypes: usize, dimension: usize) -> Result<GranPair> {
-        let models = parse_models(args, dimension)?;
+    /// The dimension is set by [`resolve`](Self::resolve).
+    pub fn parse(args: &mut Args, ntypes: usize) -> Result<GranPair> {
+        let models = parse_models(args, 3)?;
         if let Some(w) = args.peek() {
             let mut known = SETTINGS.to_vec();
             known.extend_from_slice(&["tangential", "cohesion", "rolling_friction", "surface"]);

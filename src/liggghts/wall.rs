@@ -225,7 +225,7 @@ impl Fix for LiggghtsWall {
             let ri = a.radius[i];
             let dx = self.primitive.offset(a.x[i]);
             let h = &mut self.history[i * self.nhist..(i + 1) * self.nhist];
-            if !(dx.norm2() <= ri * ri) {
+            if dx.norm2() > ri * ri {
                 h.iter_mut().for_each(|s| *s = 0.0);
                 continue;
             }

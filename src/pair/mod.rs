@@ -172,7 +172,7 @@ impl Pair {
                 }
                 SubStyle::Zero { cutoff }
             }
-            "gran" => SubStyle::Liggghts(crate::liggghts::pair::GranPair::parse(args, ntypes, 3)?),
+            "gran" => SubStyle::Liggghts(crate::liggghts::pair::GranPair::parse(args, ntypes)?),
             "hybrid" | "hybrid/overlay" => return Err(w.err("hybrid styles cannot be nested")),
             _ => return Err(unknown(w, "pair style", STYLES)),
         })
