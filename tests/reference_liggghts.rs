@@ -61,7 +61,7 @@ fn cross_validate(tag: &str, file: &str, data: &str, extra: &[(&str, &str)], the
 }
 
 const SPHERES: &str = "two_sphere_oblique.in";
-const THERMO: &[&str] = &["KinEng", "c_rke", "f_ts[1]", "f_ts[2]"];
+const THERMO: &[&str] = &["KinEng", "c_rke", "f_ts[1]", "f_ts[2]", "f_ts[3]"];
 
 #[test]
 fn liggghts_hertz_history_epsd2_oblique_spinning_impact() {
