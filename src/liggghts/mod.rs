@@ -93,6 +93,26 @@ mod tests {
     }
 
     #[test]
+    fn compute_modify_dynamic_yes_is_accepted_and_no_is_an_error() {
+        run(&deck(
+            "",
+            PROPS,
+            HERTZ,
+            "compute_modify thermo_temp dynamic yes",
+        ))
+        .unwrap();
+        let e = err_of(&deck(
+            "",
+            PROPS,
+            HERTZ,
+            "compute_modify thermo_temp dynamic no",
+        ));
+        assert!(e.contains("dynamic yes"), "{e}");
+        let e = err_of(&deck("", PROPS, HERTZ, "compute_modify nosuch dynamic yes"));
+        assert!(e.contains("unknown compute"), "{e}");
+    }
+
+    #[test]
     fn sub_models_out_of_liggghts_order_are_an_error() {
         let e = err_of(&deck(
             "",
