@@ -147,6 +147,27 @@ fn liggghts_wall_gran_primitive_planes_and_cylinder() {
     );
 }
 
+/// `shear`: the floor slides along x, the tube spins about its axis (LIGGGHTS's rotating
+/// primitive cylinder), then slides along it.
+#[test]
+fn liggghts_wall_gran_primitive_shear_and_spin() {
+    let t = &["KinEng", "c_rke"];
+    cross_validate(
+        "wall_shear_spin",
+        "wall_primitive.in",
+        "wall_primitive.data",
+        &[("vfloor", "0.5"), ("tubeshear", "shear x 40.0")],
+        t,
+    );
+    cross_validate(
+        "wall_shear_axial",
+        "wall_primitive.in",
+        "wall_primitive.data",
+        &[("vfloor", "-0.3"), ("tubeshear", "shear z 0.2")],
+        t,
+    );
+}
+
 /// REFERENCE-NOTES defect 4: LIGGGHTS rejects youngsModulus > 1e9 Pa in si unless
 /// `hard_particles yes`; csh-dem does the same with the same advice.
 #[test]

@@ -7,7 +7,10 @@
 //! spheres inside or outside. The wall is flat for the contact law (R* = R_i, LIGGGHTS uses no
 //! curvature for primitives), m* = m_i, and its material is atom type N: the coefficients are
 //! those of the type pair (type of i, N) from fix property/global, resolved at each run start.
-//! `shear DIM V` moves a plane's surface at V along DIM (in its own plane).
+//! `shear DIM V` moves a plane's surface at V along DIM (in its own plane), a cylinder's along
+//! its axis when DIM is the axis, and otherwise spins the cylinder at V rad/time about its axis
+//! (surface velocity V e_axis x rdist, with LIGGGHTS's radial vector: for a ycylinder its x and
+//! z parts are swapped, as LIGGGHTS 3.8.0 computes them).
 //! `mesh` walls come with fix mesh/surface (not here yet): an error says so.
 //! To add a primitive: a `Primitive` variant, its parsing and its nearest point in `offset`.
 
@@ -85,6 +88,8 @@ pub struct LiggghtsWall {
     wall_type_word: Word,
     primitive: Primitive,
     vwall: Vec3,
+    /// `shear` of a cylinder about its own axis: spin rate.
+    spin: Option<f64>,
     /// One law per particle type against the wall material, resolved at init.
     laws: Vec<ContactModel>,
     nhist: usize,
@@ -142,6 +147,7 @@ impl LiggghtsWall {
             _ => return Err(unknown(pw, "primitive wall style", PRIMITIVES)),
         };
         let mut vwall = Vec3::ZERO;
+        let mut spin = None;
         while let Some(kw) = args.next_keyword() {
             match kw.as_str() {
                 "shear" => {
@@ -153,9 +159,8 @@ impl LiggghtsWall {
                         Primitive::Plane { .. } => {
                             return Err(dw.err("a plane cannot shear along its own normal"))
                         }
-                        Primitive::Cylinder { .. } => {
-                            return Err(kw.err("shear of a primitive cylinder is not supported"))
-                        }
+                        Primitive::Cylinder { axis, .. } if axis == d => vwall[d] = v,
+                        Primitive::Cylinder { .. } => spin = Some(v),
                     }
                 }
                 _ => return Err(unknown(kw, "fix wall/gran keyword", &["shear"])),
@@ -170,6 +175,7 @@ impl LiggghtsWall {
             wall_type_word: type_word,
             primitive,
             vwall,
+            spin,
             laws: Vec::new(),
             nhist,
             history: vec![0.0; nhist * sim.atoms.len()],
@@ -229,13 +235,28 @@ impl Fix for LiggghtsWall {
                 h.iter_mut().for_each(|s| *s = 0.0);
                 continue;
             }
+            let vj = match (self.spin, self.primitive) {
+                (Some(w), Primitive::Cylinder { axis, c1, c2, .. }) => {
+                    let x = a.x[i];
+                    let (p, q) = ((axis + 1) % 3, (axis + 2) % 3);
+                    let mut rdist = Vec3::ZERO;
+                    // LIGGGHTS's chooseCalcRadialDistance: y cylinders get x and z swapped
+                    let (sp, sq) = if axis == 1 { (0, 2) } else { (p, q) };
+                    rdist[sp] = x[p] - c1;
+                    rdist[sq] = x[q] - c2;
+                    let mut e = Vec3::ZERO;
+                    e[axis] = w;
+                    e.cross(rdist)
+                }
+                _ => self.vwall,
+            };
             let c = Contact {
                 dx,
                 ri,
                 rj: 0.0,
                 meff: a.rmass[i],
                 vi: a.v[i],
-                vj: self.vwall,
+                vj,
                 omegai: a.omega[i],
                 omegaj: Vec3::ZERO,
                 dt: sim.dt,
