@@ -92,6 +92,23 @@ mod tests {
         run(&deck("", PROPS, HERTZ, "run 2")).unwrap();
     }
 
+    /// `gran` as a sub-style of hybrid/overlay: the same force as alone (zero adds nothing).
+    #[test]
+    fn gran_under_hybrid_overlay_gives_the_same_force() {
+        let two = "create_atoms 1 single 1.9e-3 0 0\nset atom 2 diameter 2e-3 density 2500\nrun 0";
+        let alone = run(&deck("", PROPS, HERTZ, two)).unwrap();
+        let text = deck(
+            "",
+            PROPS,
+            &format!("hybrid/overlay {HERTZ} zero 0.004"),
+            &format!("pair_coeff * * zero\n{two}"),
+        )
+        .replace("pair_coeff * *\n", "pair_coeff * * gran\n");
+        let hybrid = run(&text).unwrap();
+        assert!(alone.atoms.f[0].x.abs() > 0.1);
+        assert_eq!(alone.atoms.f[0], hybrid.atoms.f[0]);
+    }
+
     #[test]
     fn compute_modify_dynamic_yes_is_accepted_and_no_is_an_error() {
         run(&deck(

@@ -130,7 +130,11 @@ impl GranPair {
     /// The dimension is set by [`resolve`](Self::resolve).
     pub fn parse(args: &mut Args, ntypes: usize) -> Result<GranPair> {
         let models = parse_models(args, 3)?;
-        if let Some(w) = args.peek() {
+        // under hybrid/overlay the next word may start the next sub-style
+        if let Some(w) = args
+            .peek()
+            .filter(|w| !crate::pair::STYLES.contains(&w.as_str()))
+        {
             let mut known = SETTINGS.to_vec();
             known.extend_from_slice(&["tangential", "cohesion", "rolling_friction", "surface"]);
             return Err(unknown(w, "pair gran keyword", &known));
