@@ -85,7 +85,7 @@ fn liggghts_hertz_sjkr2_no_tangential_damping_limit_force() {
         "hertz_sjkr2_td_off",
         SPHERES,
         "two_sphere.data",
-        &[("coh", "sjkr2"), ("td", "off"), ("lf", "on")],
+        &[("coh", "sjkr2"), ("td", "off"), ("opt", "limitForce on")],
         THERMO,
     );
 }
@@ -104,6 +104,18 @@ fn liggghts_hooke_cdt_and_no_history() {
         SPHERES,
         "two_sphere.data",
         &[("tang", "no_history"), ("roll", "off")],
+        THERMO,
+    );
+}
+
+/// hooke with `viscous on`: the restitution follows the Stokes number of the approach.
+#[test]
+fn liggghts_hooke_viscous_stokes_damping() {
+    cross_validate(
+        "hooke_viscous",
+        SPHERES,
+        "two_sphere.data",
+        &[("model", "hooke"), ("opt", "viscous on")],
         THERMO,
     );
 }

@@ -31,9 +31,11 @@ use crate::math::Vec3;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LigNormal {
     Hertz,
-    /// `ktToKnUser on`: kt = 2/7 kn.
+    /// `ktToKnUser on`: kt = 2/7 kn; `viscous on`: the restitution follows the Stokes number
+    /// (ln e = ln MaximumRestitution + CriticalStokes/St, St = m* vn/(6 pi mu R*^2)).
     Hooke {
         kt_to_kn: bool,
+        viscous: bool,
     },
 }
 
@@ -135,6 +137,10 @@ pub struct LigCoeffs {
     pub char_vel: f64,
     /// rollingStiffness (epsd3).
     pub rolling_stiffness: f64,
+    /// FluidViscosity, MaximumRestitution, CriticalStokes (hooke viscous).
+    pub fluid_viscosity: f64,
+    pub restitution_max: f64,
+    pub critical_stokes: f64,
 }
 
 impl LigCoeffs {
@@ -221,7 +227,7 @@ impl LiggghtsLaw {
                 };
                 (4.0 / 3.0 * k.yeff * sqrtval, st, gn, gt)
             }
-            LigNormal::Hooke { kt_to_kn } => {
+            LigNormal::Hooke { kt_to_kn, viscous } => {
                 let sqrtval = reff.sqrt();
                 let v = k.char_vel;
                 let kn = 16.0 / 15.0
@@ -229,7 +235,15 @@ impl LiggghtsLaw {
                     * k.yeff
                     * (15.0 * meff * v * v / (16.0 * sqrtval * k.yeff)).powf(0.2);
                 let kt = if kt_to_kn { kn * 0.285714286 } else { kn };
-                let l2 = k.log_e * k.log_e;
+                let log_e = if viscous {
+                    // LIGGGHTS as is: vn = 0 gives an infinite ln e (and a NaN damping)
+                    let stokes =
+                        meff * vn / (6.0 * std::f64::consts::PI * k.fluid_viscosity * reff * reff);
+                    k.restitution_max.ln() + k.critical_stokes / stokes
+                } else {
+                    k.log_e
+                };
+                let l2 = log_e * log_e;
                 let gn = (4.0 * meff * kn * l2 / (l2 + std::f64::consts::PI.powi(2))).sqrt();
                 (kn, kt, gn, if m.tangential_damping { gn } else { 0.0 })
             }
@@ -468,7 +482,10 @@ mod tests {
 
     #[test]
     fn hooke_stiffness_follows_characteristic_velocity() {
-        let l = law(LigNormal::Hooke { kt_to_kn: false });
+        let l = law(LigNormal::Hooke {
+            kt_to_kn: false,
+            viscous: false,
+        });
         let d = 1e-6;
         let f = l.compute(&head_on(d, 0.0), &mut [0.0; 3], false).f.x;
         let sr = (0.5e-3f64).sqrt();

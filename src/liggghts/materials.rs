@@ -250,17 +250,35 @@ impl<'a> Materials<'a> {
     pub fn coeffs(&self, m: &LigModels, ti: usize, tj: usize, caller: &str) -> Result<LigCoeffs> {
         let (e, nu) = self.elastic(caller)?;
         let (yeff, geff) = crate::contact::mix_moduli(e[ti - 1], nu[ti - 1], e[tj - 1], nu[tj - 1]);
-        let rest = self.per_pair("coefficientRestitution", caller, ti, tj)?;
-        if rest <= 0.05 || rest > 1.0 {
-            return Err(Error::new("0.05 < coefficientRestitution <= 1 required"));
-        }
         let mut c = LigCoeffs {
             yeff,
             geff,
-            log_e: rest.ln(),
             friction: self.per_pair("coefficientFriction", caller, ti, tj)?,
             ..Default::default()
         };
+        let viscous = matches!(m.normal, LigNormal::Hooke { viscous: true, .. });
+        if viscous {
+            // the restitution comes from the Stokes number instead of coefficientRestitution
+            let pos = |name: &str, what: &str| -> Result<f64> {
+                let v = self.per_pair(name, caller, ti, tj)?;
+                if v <= 0.0 {
+                    return Err(Error::new(format!("{what} > 0 required")));
+                }
+                Ok(v)
+            };
+            c.fluid_viscosity = pos("FluidViscosity", "coeffMu")?;
+            c.critical_stokes = pos("CriticalStokes", "CriticalStokes")?;
+            c.restitution_max = pos("MaximumRestitution", "MaximumRestitution")?;
+            if c.restitution_max > 1.0 {
+                return Err(Error::new("0 < MaximumRestitution <= 1 required"));
+            }
+        } else {
+            let rest = self.per_pair("coefficientRestitution", caller, ti, tj)?;
+            if rest <= 0.05 || rest > 1.0 {
+                return Err(Error::new("0.05 < coefficientRestitution <= 1 required"));
+            }
+            c.log_e = rest.ln();
+        }
         if let LigNormal::Hooke { .. } = m.normal {
             c.char_vel = self.scalar("characteristicVelocity", caller)?;
             if self.units == "si" && c.char_vel < 1e-2 {
@@ -278,6 +296,9 @@ impl<'a> Materials<'a> {
         }
         if m.rolling == LigRolling::Epsd3 {
             c.rolling_stiffness = self.scalar("rollingStiffness", caller)?;
+            if self.units == "si" && c.rolling_stiffness < 1.0 {
+                return Err(Error::new("rollingStiffness >= 1 required for SI units"));
+            }
         }
         if m.cohesion != LigCohesion::Off {
             c.cohesion_energy_density = self.per_pair("cohesionEnergyDensity", caller, ti, tj)?;

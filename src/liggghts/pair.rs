@@ -5,7 +5,7 @@
 //! The sub-model keywords come in LIGGGHTS's fixed order (model, tangential, cohesion,
 //! rolling_friction, surface); any other order is an error, as in LIGGGHTS. Settings are
 //! `keyword on|off`: tangential_damping (default on), limitForce, ktToKnUser (hooke),
-//! torsionTorque (rolling), tangential_reduce (cohesion).
+//! viscous (hooke), torsionTorque (rolling), tangential_reduce (cohesion).
 //! The coefficients of every type pair are resolved at each run start from fix property/global
 //! ([`GranPair::resolve`]); the same parser serves `fix wall/gran model ...`.
 //! To add a sub-model: a variant in `crate::contact::liggghts`, its name in the tables below.
@@ -24,6 +24,7 @@ const COHESIONS: &[&str] = &["off", "sjkr", "sjkr2"];
 const ROLLINGS: &[&str] = &["off", "cdt", "epsd", "epsd2", "epsd3"];
 const SETTINGS: &[&str] = &[
     "tangential_damping",
+    "viscous",
     "limitForce",
     "ktToKnUser",
     "torsionTorque",
@@ -43,7 +44,10 @@ pub fn parse_models(args: &mut Args, dimension: usize) -> Result<LigModels> {
     let nw = args.word("normal model")?;
     let normal = match nw.as_str() {
         "hertz" => LigNormal::Hertz,
-        "hooke" => LigNormal::Hooke { kt_to_kn: false },
+        "hooke" => LigNormal::Hooke {
+            kt_to_kn: false,
+            viscous: false,
+        },
         _ => return Err(unknown(nw, "normal model", NORMALS)),
     };
     let mut m = LigModels::new(normal, LigTangential::Off);
@@ -99,10 +103,17 @@ pub fn parse_models(args: &mut Args, dimension: usize) -> Result<LigModels> {
             "ktToKnUser" => {
                 let on = flag(args)?;
                 match &mut m.normal {
-                    LigNormal::Hooke { kt_to_kn } => *kt_to_kn = on,
+                    LigNormal::Hooke { kt_to_kn, .. } => *kt_to_kn = on,
                     LigNormal::Hertz => {
                         return Err(w.err("ktToKnUser is a setting of model hooke"))
                     }
+                }
+            }
+            "viscous" => {
+                let on = flag(args)?;
+                match &mut m.normal {
+                    LigNormal::Hooke { viscous, .. } => *viscous = on,
+                    LigNormal::Hertz => return Err(w.err("viscous is a setting of model hooke")),
                 }
             }
             "model" | "tangential" | "cohesion" | "rolling_friction" | "surface" => {
