@@ -8,6 +8,7 @@
 //!   the order normal, damping, limit_damping, Fncrit, tangential, rolling, twisting; with the
 //!   C-S-H extensions `contact_gap`, `*/static` friction and `rolling csh` (docs/contact-law.md).
 //! - `pair_style gran/hooke`, `gran/hooke/history`, `gran/hertz/history` (`classic.rs`).
+//! - LIGGGHTS 3.8.0 `pair_style gran model ...` (`liggghts.rs`; materials from fix property/global).
 //!
 //! History layout (doubles per contact, see [`HistoryLayout`]):
 //! `granular`: tangential 3 (+1: previous contact radius for `mindlin_rescale*`, or the sliding
@@ -34,6 +35,7 @@
 
 mod classic;
 mod granular;
+mod liggghts;
 pub mod models;
 mod parse;
 
@@ -45,6 +47,7 @@ mod lmp_tests;
 mod tests;
 
 pub use granular::{jkr_pulloff_overlap, reff};
+pub use liggghts::*;
 pub use models::*;
 
 use crate::math::Vec3;
@@ -145,6 +148,8 @@ pub struct ClassicLaw {
 pub enum Law {
     Granular(GranularLaw),
     Classic(ClassicLaw),
+    /// LIGGGHTS `pair_style gran` / `fix wall/gran model ...` (`liggghts.rs`).
+    Liggghts(LiggghtsLaw),
 }
 
 /// One contact law for one type pair (or one wall).
@@ -212,6 +217,7 @@ impl ContactModel {
                 ClassicStyle::Hooke => 0,
                 _ => 3,
             },
+            Law::Liggghts(l) => l.history_size(),
         }
     }
 
@@ -242,6 +248,7 @@ impl ContactModel {
         match &self.law {
             Law::Granular(g) => g.compute(c, history, false),
             Law::Classic(k) => k.compute(c, history),
+            Law::Liggghts(l) => l.compute(c, history, false),
         }
     }
 
@@ -256,6 +263,7 @@ impl ContactModel {
         match &self.law {
             Law::Granular(g) => g.compute(&w, history, true),
             Law::Classic(k) => k.compute(&w, history),
+            Law::Liggghts(l) => l.compute(&w, history, true),
         }
     }
 }

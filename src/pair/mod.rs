@@ -27,6 +27,7 @@ pub const STYLES: &[&str] = &[
     "table",
     "vdw/hamaker",
     "zero",
+    "gran",
 ];
 
 /// One pair style with its per-type-pair coefficients.
@@ -42,6 +43,8 @@ pub enum SubStyle {
     Table(table::TableSet),
     /// `vdw/hamaker cutoff` (extension): Hamaker van der Waals (src/pair/hamaker.rs).
     VdwHamaker(hamaker::Hamaker),
+    /// LIGGGHTS `gran model ...` (materials from fix property/global).
+    Liggghts(crate::liggghts::pair::GranPair),
 }
 
 /// A symmetric table over type pairs, 1-based.
@@ -180,6 +183,7 @@ impl Pair {
             }
             "table" => SubStyle::Table(table::TableSet::from_style(args, ntypes)?),
             "vdw/hamaker" => SubStyle::VdwHamaker(hamaker::Hamaker::from_style(args, ntypes)?),
+            "gran" => SubStyle::Liggghts(crate::liggghts::pair::GranPair::parse(args, ntypes)?),
             "hybrid" | "hybrid/overlay" => return Err(w.err("hybrid styles cannot be nested")),
             _ => return Err(unknown(w, "pair style", STYLES)),
         })
@@ -236,6 +240,7 @@ impl Pair {
                 SubStyle::Gran { .. } => {
                     args.done()?;
                 }
+                SubStyle::Liggghts(g) => g.coeff(&mut args)?,
                 SubStyle::Zero { .. } => {
                     // pair_coeff I J [cutoff]
                     if !args.is_empty() {
@@ -493,6 +498,7 @@ impl SubStyle {
             SubStyle::Zero { .. } => "zero",
             SubStyle::Table(_) => "table",
             SubStyle::VdwHamaker(_) => "vdw/hamaker",
+            SubStyle::Liggghts(_) => "gran",
         }
     }
     /// The pair energy of one pair (zero for styles without a potential).
@@ -550,6 +556,7 @@ impl SubStyle {
             }
             SubStyle::Gran { model, .. } => model.history_size(),
             SubStyle::Zero { .. } | SubStyle::Table(_) | SubStyle::VdwHamaker(_) => 0,
+            SubStyle::Liggghts(g) => g.history_size(),
         }
     }
     #[inline]
@@ -582,6 +589,7 @@ impl SubStyle {
                 None => ContactForce::APART,
             },
             SubStyle::VdwHamaker(h) => h.eval(ti, tj, c),
+            SubStyle::Liggghts(g) => g.eval(ti, tj, c, h),
         }
     }
     fn range(&self, ti: usize, tj: usize, ri: f64, rj: f64) -> f64 {
@@ -594,6 +602,7 @@ impl SubStyle {
             SubStyle::Zero { cutoff } => *cutoff,
             SubStyle::Table(set) => set.get(ti, tj).map(|t| t.cut).unwrap_or(0.0),
             SubStyle::VdwHamaker(h) => h.range(ti, tj, ri, rj),
+            SubStyle::Liggghts(g) => g.range(ri, rj),
         }
     }
 }
