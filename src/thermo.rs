@@ -507,8 +507,30 @@ fn format_value(sim: &Simulation, col: usize, w: &Word, v: f64) -> Result<String
     s.map_err(|e| Error::at(&w.span, format!("bad thermo format '{fmt}': {e}")))
 }
 
+/// LAMMPS: a fix read by thermo must update on every thermo step (`thermo N`, N a multiple of
+/// the fix's global frequency).
+fn check_fix_frequencies(sim: &Simulation) -> Result<()> {
+    let every = sim.thermo.every;
+    for w in &sim.thermo.keywords {
+        let Some(rest) = w.text.strip_prefix("f_") else {
+            continue;
+        };
+        let id = rest.split('[').next().unwrap_or("");
+        if let Some(f) = sim.fix(id) {
+            let freq = f.global_freq();
+            if every > 0 && every % freq != 0 {
+                return Err(w.err(format!(
+                    "thermo every {every} steps and fix '{id}' (computed every {freq} steps) are not computed at compatible times"
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Print the header and the first line of a run.
 pub fn header_and_first(sim: &mut Simulation) -> Result<()> {
+    check_fix_frequencies(sim)?;
     let mut h = String::new();
     for w in &sim.thermo.keywords {
         h.push_str(&header_name(&w.text));

@@ -11,7 +11,9 @@ use crate::sim::Simulation;
 use std::any::Any;
 
 pub mod addforce;
+pub mod ave_time;
 pub mod aveforce;
+pub mod fix_print;
 pub mod freeze;
 pub mod gravity;
 pub mod move_fix;
@@ -57,6 +59,11 @@ pub trait Fix: Send + Any {
     /// The group bit of a `fix freeze` (pair styles treat those particles as infinitely heavy).
     fn freeze_bit(&self) -> Option<u32> {
         None
+    }
+    /// Steps between updates of the global values (LAMMPS global_freq): readers must sample
+    /// on multiples of it.
+    fn global_freq(&self) -> i64 {
+        1
     }
     /// `fix_modify` keywords.
     fn modify(&mut self, args: &mut Args) -> Result<()> {
@@ -106,6 +113,8 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
         "aveforce" => Box::new(aveforce::AveForce::parse(id, bit, sim, args)?),
         "gravity" => Box::new(gravity::Gravity::parse(id, bit, sim, args)?),
         "move" => Box::new(move_fix::Move::parse(id, bit, sim, args)?),
+        "print" => Box::new(fix_print::FixPrint::parse(id, sim, args)?),
+        "ave/time" => Box::new(ave_time::AveTime::parse(id, sim, args)?),
         "wall/gran" => Box::new(wall_gran::WallGran::parse(id, bit, sim, args)?),
         _ => return Err(unknown(head.style, "fix style", STYLES)),
     })
