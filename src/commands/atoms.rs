@@ -652,7 +652,13 @@ pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         .collect();
     match op {
         Op::Set(vals) => {
-            let s = unit_scale(sim, box_units);
+            // LAMMPS scales constants by the lattice, never variable values.
+            let mut s = unit_scale(sim, box_units);
+            for d in 0..3 {
+                if vals[d].is_variable() {
+                    s[d] = 1.0;
+                }
+            }
             let ev = crate::fix::value::eval_xyz(&vals, sim)?;
             for &i in &sel {
                 for d in 0..3 {

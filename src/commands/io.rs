@@ -8,6 +8,9 @@ use crate::sim::Simulation;
 
 /// Per-atom values of a dump's c_/f_/v_ column.
 fn extra_column(sim: &Simulation, c: &ColumnRef) -> Result<Vec<f64>> {
+    if c.kind == crate::output::columns::RefKind::Local {
+        return crate::compute::local::reference(sim, c);
+    }
     sim.per_atom_reference(&c.word)
 }
 

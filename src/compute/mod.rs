@@ -7,6 +7,8 @@ use crate::input::words::{unknown, Args, Word};
 use crate::sim::Simulation;
 
 pub mod basic;
+pub mod local;
+pub mod local_single;
 pub mod reduce;
 
 pub trait Compute: Send + Sync {
@@ -35,6 +37,18 @@ pub trait Compute: Send + Sync {
             self.style()
         )))
     }
+    /// Local (per-pair) values: the vector (col None) or column col (1-based) of the array.
+    fn local(&self, _sim: &Simulation, _col: Option<usize>) -> Result<Vec<f64>> {
+        Err(Error::new(format!(
+            "compute {} ({}) has no local values",
+            self.id(),
+            self.style()
+        )))
+    }
+    /// Columns of the local array (0: no local output).
+    fn local_columns(&self) -> usize {
+        0
+    }
     /// True if the scalar is extensive (divided by atoms under thermo_modify norm yes).
     fn extensive(&self) -> bool {
         false
@@ -49,6 +63,8 @@ pub const STYLES: &[&str] = &[
     "com",
     "reduce",
     "property/atom",
+    "pair/local",
+    "property/local",
 ];
 
 /// `compute ID group style args...`.
@@ -67,9 +83,8 @@ pub fn create(
         }
         "reduce" => Box::new(reduce::Reduce::parse(id, group, sim, args)?),
         "property/atom" => Box::new(basic::PropertyAtom::parse(id, group, sim, args)?),
-        "pair/local" | "property/local" => {
-            return Err(style.err(format!("compute {} is not implemented yet", style.text)))
-        }
+        "pair/local" => Box::new(local::PairLocal::parse(id, group, args)?),
+        "property/local" => Box::new(local::PropertyLocal::parse(id, group, args)?),
         _ => return Err(unknown(style, "compute style", STYLES)),
     })
 }

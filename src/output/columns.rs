@@ -69,6 +69,8 @@ pub enum RefKind {
     Compute,
     Fix,
     Variable,
+    /// A local (per-pair) compute column of `dump local`.
+    Local,
 }
 
 /// A column whose values come from a compute, a fix or an atom-style variable.

@@ -628,7 +628,7 @@ dump c all custom 5 lc.txt id type x\ndump_modify c format float %.10g first yes
         assert!(e("dump d all custom 1 x.txt").contains("column"));
         assert!(e("dump d all custom 1 x.txt id bogus").contains("known:"));
         assert!(e("dump d nogroup custom 1 x.txt id").contains("no such group"));
-        assert!(e("dump d all atom 1 x.txt").contains("known: custom, vtk"));
+        assert!(e("dump d all atom 1 x.txt").contains("known: custom, local, vtk"));
         let mut d = Dump::parse(&cmd("dump d all custom 1 x.txt id x"), &groups).unwrap();
         let m = |d: &mut Dump, l: &str| {
             let c = cmd(l);

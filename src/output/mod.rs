@@ -1,6 +1,7 @@
 //! Output to files: `dump custom` text frames, VTK PolyData frames, and LAMMPS data files.
 //!
 //! - [`dump`]: `dump ID group custom N file cols...`, `dump_modify`, `write_dump`.
+//! - [`local`]: `dump ID group local N file index c_ID[N] ...`, per-pair rows.
 //! - [`vtk`]: `dump ID group vtk N file.vtp [cols...]`, one .vtp per frame plus a .pvd index.
 //! - [`data`]: `read_data` / `write_data` for atom_style sphere.
 //! - [`columns`]: the per-atom quantities both dump styles can write, by their LAMMPS names.
@@ -15,6 +16,7 @@
 pub mod columns;
 pub mod data;
 pub mod dump;
+pub mod local;
 pub mod vtk;
 
 use crate::atoms::Atoms;
@@ -47,11 +49,12 @@ pub fn no_extra(c: &ColumnRef) -> Result<Vec<f64>> {
 /// The group lookup a dump parser needs: group name -> mask bit(s).
 pub type GroupLookup<'a> = &'a dyn Fn(&Word) -> Result<u32>;
 
-pub const DUMP_STYLES: &[&str] = &["custom", "vtk"];
+pub const DUMP_STYLES: &[&str] = &["custom", "local", "vtk"];
 
 /// One `dump` command's writer.
 pub enum Dump {
     Custom(dump::DumpCustom),
+    Local(local::DumpLocal),
     Vtk(vtk::DumpVtk),
 }
 
@@ -64,6 +67,7 @@ impl Dump {
         let style = a.word("dump style")?;
         match style.text.as_str() {
             "custom" => Ok(Dump::Custom(dump::DumpCustom::parse(cmd, group)?)),
+            "local" => Ok(Dump::Local(local::DumpLocal::parse(cmd, group)?)),
             "vtk" => Ok(Dump::Vtk(vtk::DumpVtk::parse(cmd, group)?)),
             _ => Err(unknown(style, "dump style", DUMP_STYLES)),
         }
@@ -71,6 +75,7 @@ impl Dump {
     pub fn id(&self) -> &str {
         match self {
             Dump::Custom(d) => &d.id,
+            Dump::Local(d) => &d.id,
             Dump::Vtk(d) => &d.id,
         }
     }
@@ -78,6 +83,7 @@ impl Dump {
     pub fn modify(&mut self, a: &mut Args) -> Result<()> {
         match self {
             Dump::Custom(d) => d.modify(a),
+            Dump::Local(d) => d.modify(a),
             Dump::Vtk(d) => d.modify(a),
         }
     }
@@ -85,18 +91,21 @@ impl Dump {
     pub fn wants(&self, step: i64) -> bool {
         match self {
             Dump::Custom(d) => d.sched.wants(step),
+            Dump::Local(d) => d.sched.wants(step),
             Dump::Vtk(d) => d.sched.wants(step),
         }
     }
     pub fn every(&self) -> i64 {
         match self {
             Dump::Custom(d) => d.sched.every,
+            Dump::Local(d) => d.sched.every,
             Dump::Vtk(d) => d.sched.every,
         }
     }
     pub fn write(&mut self, frame: &Frame) -> Result<()> {
         match self {
             Dump::Custom(d) => d.write(frame),
+            Dump::Local(d) => d.write(frame),
             Dump::Vtk(d) => d.write(frame),
         }
     }
