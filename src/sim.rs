@@ -327,7 +327,8 @@ impl Simulation {
         }
         self.each_fix(|f, s| f.init(s))?;
         self.remap_and_check()?;
-        self.list.valid = false;
+        // Rebuild unconditionally but keep the list valid, so contact histories carry over
+        // into the new run by particle IDs (as lmp's fix neigh/history does).
         self.build_neighbors()?;
         self.compute_forces(true)?;
         self.each_fix(|f, s| f.setup(s))?;

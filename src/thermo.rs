@@ -18,6 +18,8 @@ pub struct Thermo {
     pub float_format: String,
     pub norm: bool,
     pub flush: bool,
+    /// `run ... start S`: the step `elaplong` counts from (lmp beginstep); None: the run's start.
+    pub begin: Option<i64>,
 }
 
 impl Default for Thermo {
@@ -35,6 +37,7 @@ impl Default for Thermo {
             float_format: "%12.8g".into(),
             norm: false,
             flush: false,
+            begin: None,
         }
     }
 }
@@ -231,7 +234,7 @@ pub fn keyword(sim: &Simulation, name: &str) -> Option<Result<f64>> {
     let v = match name {
         "step" => sim.step as f64,
         "elapsed" => (sim.step - sim.run_first) as f64,
-        "elaplong" => (sim.step - sim.run_first) as f64,
+        "elaplong" => (sim.step - sim.thermo.begin.unwrap_or(sim.run_first)) as f64,
         "dt" => sim.dt,
         "time" => sim.time(),
         "cpu" => {
@@ -394,7 +397,14 @@ fn validate_keyword(sim: &Simulation, w: &Word) -> Result<()> {
         }
         return Ok(());
     }
-    if t.starts_with("v_") {
+    if let Some(name) = t.strip_prefix("v_") {
+        // lmp looks variables up when thermo_style is given
+        let name = name.split('[').next().unwrap_or("");
+        if !sim.vars.is_defined(name) {
+            return Err(w.err(format!(
+                "thermo keyword '{t}' refers to an undefined variable '{name}' (define it before thermo_style)"
+            )));
+        }
         return Ok(());
     }
     Err(unknown(w, "thermo keyword", KEYWORDS))

@@ -431,7 +431,8 @@ pub fn set(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         sim.screen
             .line(&format!("  {count} settings made for {}", kw.text));
     }
-    sim.list.valid = false;
+    // The next run's setup rebuilds the list; indices are unchanged, so contact histories
+    // are kept by particle IDs (lmp keeps them across `set`).
     Ok(())
 }
 
@@ -600,6 +601,7 @@ pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         Set([ValueArg; 3]),
         Scale(f64),
         Zero(bool),
+        Ramp(usize, f64, f64, usize, f64, f64),
     }
     let op = match style.text.as_str() {
         "create" => {
@@ -616,7 +618,21 @@ pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         "set" => Op::Set(crate::fix::value::parse_xyz(&mut a, true)?),
         "scale" => Op::Scale(a.non_negative("temp")?),
         "zero" => Op::Zero(a.choice("linear or angular", &["linear", "angular"])?.text == "linear"),
-        _ => return Err(style.err("velocity ramp is not supported yet")),
+        _ => {
+            let vw = a.peek().cloned();
+            let vdim = match a.choice("vdim", &["vx", "vy", "vz"])?.text.as_str() {
+                "vx" => 0,
+                "vy" => 1,
+                _ => 2,
+            };
+            if vdim == 2 && sim.domain.dimension == 2 {
+                return Err(vw.unwrap().err("velocity ramp in z for a 2d simulation"));
+            }
+            let (vlo, vhi) = (a.f64("vlo")?, a.f64("vhi")?);
+            let cdim = dim_word(&mut a, "dim")?;
+            let (clo, chi) = (a.f64("clo")?, a.f64("chi")?);
+            Op::Ramp(vdim, vlo, vhi, cdim, clo, chi)
+        }
     };
     let mut box_units = false;
     let mut sum = false;
@@ -674,13 +690,31 @@ pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             }
         }
         Op::Zero(linear) => {
+            if sel.is_empty() {
+                return Err(style.err("cannot zero the momentum of an empty group"));
+            }
             if linear {
                 zero_momentum(sim, &sel);
             } else {
-                return Err(style.err("velocity zero angular is not supported yet"));
+                zero_rotation(sim, &sel).map_err(|e| e.or_at(&style.span))?;
             }
         }
         Op::Scale(t) => scale_to(sim, &sel, t)?,
+        Op::Ramp(vdim, vlo, vhi, cdim, clo, chi) => {
+            // LAMMPS scales both velocities and coordinates by the lattice (units lattice).
+            let s = unit_scale(sim, box_units);
+            let (vlo, vhi) = (s[vdim] * vlo, s[vdim] * vhi);
+            let (clo, chi) = (s[cdim] * clo, s[cdim] * chi);
+            for &i in &sel {
+                let f = ramp_fraction(sim.atoms.x[i][cdim], clo, chi);
+                let v = vlo + f * (vhi - vlo);
+                if sum {
+                    sim.atoms.v[i][vdim] += v;
+                } else {
+                    sim.atoms.v[i][vdim] = v;
+                }
+            }
+        }
         Op::Create(t, seed) => {
             if loop_mode != "all" {
                 return Err(
@@ -730,6 +764,94 @@ fn zero_momentum(sim: &mut Simulation, sel: &[usize]) {
     }
 }
 
+/// LAMMPS zero_rotation(): subtract omega x r, omega = I^-1 L of the group's point masses about
+/// its centre of mass (unwrapped positions).
+fn zero_rotation(sim: &mut Simulation, sel: &[usize]) -> Result<()> {
+    let a = &sim.atoms;
+    let d = &sim.domain;
+    let mut m = 0.0;
+    let mut cm = [0.0; 3];
+    for &i in sel {
+        let u = d.unwrap(a.x[i], a.image[i]);
+        let mi = a.rmass[i];
+        cm[0] += u.x * mi;
+        cm[1] += u.y * mi;
+        cm[2] += u.z * mi;
+        m += mi;
+    }
+    if m > 0.0 {
+        cm.iter_mut().for_each(|c| *c /= m);
+    }
+    let mut l = [0.0; 3];
+    let mut inertia = [[0.0; 3]; 3];
+    for &i in sel {
+        let u = d.unwrap(a.x[i], a.image[i]);
+        let (dx, dy, dz) = (u.x - cm[0], u.y - cm[1], u.z - cm[2]);
+        let (mi, v) = (a.rmass[i], a.v[i]);
+        l[0] += mi * (dy * v.z - dz * v.y);
+        l[1] += mi * (dz * v.x - dx * v.z);
+        l[2] += mi * (dx * v.y - dy * v.x);
+        inertia[0][0] += mi * (dy * dy + dz * dz);
+        inertia[1][1] += mi * (dx * dx + dz * dz);
+        inertia[2][2] += mi * (dx * dx + dy * dy);
+        inertia[0][1] -= mi * dx * dy;
+        inertia[1][2] -= mi * dy * dz;
+        inertia[0][2] -= mi * dx * dz;
+    }
+    inertia[1][0] = inertia[0][1];
+    inertia[2][1] = inertia[1][2];
+    inertia[2][0] = inertia[0][2];
+    let w = group_omega(&l, &inertia)?;
+    for &i in sel {
+        let u = d.unwrap(sim.atoms.x[i], sim.atoms.image[i]);
+        let (dx, dy, dz) = (u.x - cm[0], u.y - cm[1], u.z - cm[2]);
+        let v = &mut sim.atoms.v[i];
+        v.x -= w[1] * dz - w[2] * dy;
+        v.y -= w[2] * dx - w[0] * dz;
+        v.z -= w[0] * dy - w[1] * dx;
+    }
+    Ok(())
+}
+
+/// LAMMPS Group::omega for a regular inertia tensor (determinant > 1e-6): omega = I^-1 L by
+/// cofactors, in lmp's operation order.
+fn group_omega(l: &[f64; 3], i: &[[f64; 3]; 3]) -> Result<[f64; 3]> {
+    let det =
+        i[0][0] * i[1][1] * i[2][2] + i[0][1] * i[1][2] * i[2][0] + i[0][2] * i[1][0] * i[2][1]
+            - i[0][0] * i[1][2] * i[2][1]
+            - i[0][1] * i[1][0] * i[2][2]
+            - i[2][0] * i[1][1] * i[0][2];
+    if det <= 1.0e-6 {
+        return Err(Error::new(
+            "velocity zero angular: the group's inertia tensor has determinant <= 1e-6 (collinear \
+             group, or tiny SI masses); LAMMPS then uses a Jacobi eigen-solve that csh-dem lacks",
+        ));
+    }
+    let mut inv = [
+        [
+            i[1][1] * i[2][2] - i[1][2] * i[2][1],
+            -(i[0][1] * i[2][2] - i[0][2] * i[2][1]),
+            i[0][1] * i[1][2] - i[0][2] * i[1][1],
+        ],
+        [
+            -(i[1][0] * i[2][2] - i[1][2] * i[2][0]),
+            i[0][0] * i[2][2] - i[0][2] * i[2][0],
+            -(i[0][0] * i[1][2] - i[0][2] * i[1][0]),
+        ],
+        [
+            i[1][0] * i[2][1] - i[1][1] * i[2][0],
+            -(i[0][0] * i[2][1] - i[0][1] * i[2][0]),
+            i[0][0] * i[1][1] - i[0][1] * i[1][0],
+        ],
+    ];
+    for row in inv.iter_mut() {
+        for x in row.iter_mut() {
+            *x /= det;
+        }
+    }
+    Ok([0, 1, 2].map(|k| inv[k][0] * l[0] + inv[k][1] * l[1] + inv[k][2] * l[2]))
+}
+
 /// Rescale velocities of `sel` to temperature t (compute temp on the group).
 fn scale_to(sim: &mut Simulation, sel: &[usize], t: f64) -> Result<()> {
     let dim = sim.domain.dimension as f64;
@@ -751,18 +873,73 @@ fn scale_to(sim: &mut Simulation, sel: &[usize], t: f64) -> Result<()> {
     Ok(())
 }
 
+/// Read `x`, `y` or `z` as a dimension index.
+fn dim_word(a: &mut Args, what: &str) -> Result<usize> {
+    Ok(match a.choice(what, &["x", "y", "z"])?.text.as_str() {
+        "x" => 0,
+        "y" => 1,
+        _ => 2,
+    })
+}
+
+/// LAMMPS ramp fraction of coordinate c between lo and hi, clamped to [0, 1].
+/// max/min rather than clamp: like lmp's MAX/MIN a NaN (hi == lo) becomes 0, not NaN.
+#[inline]
+#[allow(clippy::manual_clamp)]
+fn ramp_fraction(c: f64, lo: f64, hi: f64) -> f64 {
+    ((c - lo) / (hi - lo)).max(0.0).min(1.0)
+}
+
+/// `displace_atoms group move|ramp|random|rotate args [units box|lattice]`, as LAMMPS:
+/// move dx dy dz; ramp ddim dlo dhi dim clo chi; random dx dy dz seed (RanPark reset on each
+/// particle's position, so the result does not depend on the order); rotate Px Py Pz Rx Ry Rz
+/// theta (degrees, right hand, about the axis through P; positions unwrapped first). Lengths
+/// are scaled by the lattice spacings unless `units box`; the rotation axis never is.
 pub fn displace_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     sim.require_box(&cmd.name)?;
     let mut a = cmd.args();
     let bit = sim.group_bit(a.word("group ID")?)?;
     let style = a.choice("style", &["move", "ramp", "random", "rotate"])?;
-    if style.text != "move" {
-        return Err(style.err(format!(
-            "displace_atoms {} is not supported yet",
-            style.text
-        )));
+    enum Op {
+        Move([ValueArg; 3]),
+        Ramp(usize, f64, f64, usize, f64, f64),
+        Random(Vec3, i32),
+        Rotate(Vec3, Vec3, f64),
     }
-    let d = crate::fix::value::parse_xyz(&mut a, false)?;
+    let op = match style.text.as_str() {
+        "move" => Op::Move(crate::fix::value::parse_xyz(&mut a, false)?),
+        "ramp" => {
+            let ddim = dim_word(&mut a, "ddim")?;
+            let (dlo, dhi) = (a.f64("dlo")?, a.f64("dhi")?);
+            let cdim = dim_word(&mut a, "dim")?;
+            let (clo, chi) = (a.f64("clo")?, a.f64("chi")?);
+            Op::Ramp(ddim, dlo, dhi, cdim, clo, chi)
+        }
+        "random" => {
+            let d = Vec3::new(a.f64("dx")?, a.f64("dy")?, a.f64("dz")?);
+            let sw = a.word("seed")?;
+            let seed = sw
+                .text
+                .parse::<i32>()
+                .ok()
+                .filter(|&s| s > 0)
+                .ok_or_else(|| sw.err("seed must be a positive integer"))?;
+            Op::Random(d, seed)
+        }
+        _ => {
+            let p = Vec3::new(a.f64("Px")?, a.f64("Py")?, a.f64("Pz")?);
+            let rw = a.peek().cloned();
+            let r = Vec3::new(a.f64("Rx")?, a.f64("Ry")?, a.f64("Rz")?);
+            let theta = a.f64("theta")?;
+            if r.x * r.x + r.y * r.y + r.z * r.z == 0.0 {
+                return Err(rw.unwrap().err("zero-length rotation axis"));
+            }
+            if sim.domain.dimension == 2 && (r.x != 0.0 || r.y != 0.0) {
+                return Err(rw.unwrap().err("a 2d rotation axis must be along z"));
+            }
+            Op::Rotate(p, r, theta)
+        }
+    };
     let mut box_units = false;
     while let Some(kw) = a.next_keyword() {
         match kw.text.as_str() {
@@ -771,22 +948,77 @@ pub fn displace_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         }
     }
     let s = unit_scale(sim, box_units);
-    let ev = crate::fix::value::eval_xyz(&d, sim)?;
-    for i in 0..sim.atoms.len() {
-        if sim.atoms.mask[i] & bit != 0 {
-            for k in 0..3 {
-                sim.atoms.x[i][k] += ev[k].get(i).unwrap() * s[k];
+    let n = sim.atoms.len();
+    let members: Vec<usize> = (0..n).filter(|&i| sim.atoms.mask[i] & bit != 0).collect();
+    match op {
+        Op::Move(d) => {
+            let ev = crate::fix::value::eval_xyz(&d, sim)?;
+            for &i in &members {
+                for k in 0..3 {
+                    sim.atoms.x[i][k] += ev[k].get(i).unwrap() * s[k];
+                }
+            }
+        }
+        Op::Ramp(ddim, dlo, dhi, cdim, clo, chi) => {
+            let (dlo, dhi) = (s[ddim] * dlo, s[ddim] * dhi);
+            let (clo, chi) = (s[cdim] * clo, s[cdim] * chi);
+            for &i in &members {
+                let f = ramp_fraction(sim.atoms.x[i][cdim], clo, chi);
+                sim.atoms.x[i][ddim] += dlo + f * (dhi - dlo);
+            }
+        }
+        Op::Random(d, seed) => {
+            let d = Vec3::new(s[0] * d.x, s[1] * d.y, s[2] * d.z);
+            let mut rng = crate::random::RanPark::new(1);
+            for &i in &members {
+                rng.reset_coord(seed, sim.atoms.x[i]);
+                let x = &mut sim.atoms.x[i];
+                x.x += d.x * 2.0 * (rng.uniform() - 0.5);
+                x.y += d.y * 2.0 * (rng.uniform() - 0.5);
+                x.z += d.z * 2.0 * (rng.uniform() - 0.5);
+            }
+        }
+        Op::Rotate(p, r, theta) => {
+            let p = Vec3::new(s[0] * p.x, s[1] * p.y, s[2] * p.z);
+            let len = (r.x * r.x + r.y * r.y + r.z * r.z).sqrt();
+            let u = Vec3::new(r.x / len, r.y / len, r.z / len);
+            let angle = std::f64::consts::PI / 180.0 * theta;
+            let (cosine, sine) = (angle.cos(), angle.sin());
+            let dim3 = sim.domain.dimension == 3;
+            for &i in &members {
+                let x = sim.domain.unwrap(sim.atoms.x[i], sim.atoms.image[i]);
+                sim.atoms.image[i] = [0; 3];
+                let d = x - p;
+                let ddotr = d.x * u.x + d.y * u.y + d.z * u.z;
+                let c = Vec3::new(ddotr * u.x, ddotr * u.y, ddotr * u.z);
+                let av = Vec3::new(d.x - c.x, d.y - c.y, d.z - c.z);
+                let b = Vec3::new(
+                    u.y * av.z - u.z * av.y,
+                    u.z * av.x - u.x * av.z,
+                    u.x * av.y - u.y * av.x,
+                );
+                let disp = Vec3::new(
+                    av.x * cosine + b.x * sine,
+                    av.y * cosine + b.y * sine,
+                    av.z * cosine + b.z * sine,
+                );
+                let mut nx = Vec3::new(p.x + c.x + disp.x, p.y + c.y + disp.y, x.z);
+                if dim3 {
+                    nx.z = p.z + c.z + disp.z;
+                }
+                sim.atoms.x[i] = nx;
             }
         }
     }
-    for i in 0..sim.atoms.len() {
+    for i in 0..n {
         let mut x = sim.atoms.x[i];
         let mut img = sim.atoms.image[i];
         sim.domain.remap(&mut x, &mut img);
         sim.atoms.x[i] = x;
         sim.atoms.image[i] = img;
     }
-    sim.list.valid = false;
+    // No invalidation: particle indices are unchanged and every run's setup rebuilds the
+    // list, carrying contact histories over by IDs as lmp does.
     Ok(())
 }
 

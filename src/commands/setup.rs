@@ -256,6 +256,14 @@ pub fn reset_timestep(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     Ok(())
 }
 
+/// `run N [upto] [start S] [stop T] [pre yes|no] [post yes|no] [every M c1 c2 ... | NULL]`.
+///
+/// `every M`: the run is done in chunks of M steps (the last may be shorter), each a full
+/// LAMMPS run with its own setup (thermo header and first line), and after each chunk the
+/// quoted commands run, substituted at that time (`NULL`: none). `pre no` is accepted only
+/// without `every` (a single run always sets up), because lmp's reduced setup between chunks
+/// keeps a stale virial that we do not imitate. `post` only changes lmp's timing summary.
+/// `start`/`stop` set the run bounds that `elaplong` measures from (lmp beginstep/endstep).
 pub fn run(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let mut a = cmd.args();
     let nw = a.peek().cloned();
@@ -264,27 +272,106 @@ pub fn run(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         return Err(nw.unwrap().err("run length must not be negative"));
     }
     let mut upto = false;
+    let mut start = None;
+    let mut stop = None;
+    let mut pre = true;
+    let mut every: Option<(i64, Vec<crate::input::words::Word>)> = None;
+    const KEYWORDS: &[&str] = &["upto", "start", "stop", "pre", "post", "every"];
     while let Some(kw) = a.next_keyword() {
         match kw.text.as_str() {
             "upto" => upto = true,
-            "pre" | "post" => {
-                a.yes_no(&kw.text)?;
+            "pre" => {
+                if !a.yes_no("pre")? {
+                    pre = false;
+                }
             }
-            "start" | "stop" => {
-                a.i64(&kw.text)?;
+            "post" => {
+                a.yes_no("post")?;
             }
-            _ => {
-                return Err(unknown(
-                    kw,
-                    "run keyword",
-                    &["upto", "pre", "post", "start", "stop"],
-                ))
+            "start" => start = Some((a.i64("start")?, kw)),
+            "stop" => stop = Some((a.i64("stop")?, kw)),
+            "every" => {
+                let mw = a.peek().cloned();
+                let m = a.i64("every M")?;
+                if m <= 0 {
+                    return Err(mw.unwrap().err("run every M must be > 0"));
+                }
+                let cmds = a.rest();
+                if cmds.is_empty() {
+                    return Err(a.missing("commands after 'every M' (or NULL)"));
+                }
+                let cmds = if cmds.len() == 1 && cmds[0].text == "NULL" {
+                    Vec::new()
+                } else {
+                    cmds.to_vec()
+                };
+                every = Some((m, cmds));
             }
+            _ => return Err(unknown(kw, "run keyword", KEYWORDS)),
         }
     }
     sim.require_box(&cmd.name)?;
+    let first = sim.step;
+    let last = if upto { n } else { first + n };
+    if upto && n < first {
+        return Err(nw
+            .unwrap()
+            .err(format!("run upto {n} is before the current step {first}")));
+    }
+    if let Some((s, w)) = start {
+        if s > first {
+            return Err(w.err(format!(
+                "run start {s} is after the start of the run ({first})"
+            )));
+        }
+    }
+    if let Some((t, w)) = stop {
+        if t < last {
+            return Err(w.err(format!(
+                "run stop {t} is before the end of the run ({last})"
+            )));
+        }
+    }
+    if !pre && every.is_some() {
+        return Err(cmd.name.err(
+            "run ... pre no every M is not supported: drop 'pre no' (every chunk then sets up as lmp's default pre yes does)",
+        ));
+    }
+    sim.thermo.begin = start.map(|(s, _)| s);
     if sim.check_only {
         return Ok(());
     }
-    sim.run(n, upto)
+    let r = match every {
+        None => sim.run(last - first, false),
+        Some((m, cmds)) => run_every(sim, last, m, &cmds),
+    };
+    sim.thermo.begin = None;
+    r
+}
+
+/// The chunks of `run N every M cmds...` up to step `last`.
+fn run_every(
+    sim: &mut Simulation,
+    last: i64,
+    m: i64,
+    cmds: &[crate::input::words::Word],
+) -> Result<()> {
+    let mut iter = 0;
+    while sim.step < last || iter == 0 {
+        let nleft = last - sim.step;
+        let chunk = nleft.min(m);
+        sim.run(chunk, false)?;
+        for c in cmds {
+            let exit = crate::input::script::run_str(sim, &c.span.file, &c.text)
+                .map_err(|e| e.or_at(&c.span))?;
+            if let crate::input::script::Exit::Quit(_) = exit {
+                return Err(c.err("quit inside run every commands is not supported"));
+            }
+        }
+        iter += 1;
+        if nleft <= chunk {
+            break;
+        }
+    }
+    Ok(())
 }
