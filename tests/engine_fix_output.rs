@@ -18,7 +18,7 @@ fn output_lines(log: &std::path::Path) -> Vec<String> {
         if line.starts_with("Step ") {
             in_thermo = true;
             out.push(line.trim_end().to_string());
-        } else if line.starts_with("again ") {
+        } else if line.starts_with("again ") || line.starts_with("V ") {
             out.push(line.to_string());
         } else if in_thermo && line.starts_with(' ') {
             out.push(line.trim_end().to_string());
@@ -43,5 +43,6 @@ fn fix_print_and_ave_time_files_match_lmp_byte_for_byte() {
     let a = output_lines(&l.log);
     let b = output_lines(&c.log);
     assert!(a.iter().filter(|l| l.starts_with("again")).count() == 3);
+    assert!(a.iter().filter(|l| l.starts_with("V ")).count() == 5);
     assert_eq!(b, a, "thermo rows / fix print lines differ from lmp");
 }

@@ -14,6 +14,8 @@ mod styles;
 
 pub use io::write_frame;
 
+/// Names for errors and `-h`; `echo` and `log` are run by `crate::driver` (they change the
+/// outputs the script driver writes to), the others by `execute`.
 pub const COMMANDS: &[&str] = &[
     "atom_modify",
     "atom_style",
@@ -28,10 +30,12 @@ pub const COMMANDS: &[&str] = &[
     "displace_atoms",
     "dump",
     "dump_modify",
+    "echo",
     "fix",
     "fix_modify",
     "group",
     "lattice",
+    "log",
     "mass",
     "neigh_modify",
     "neighbor",

@@ -187,3 +187,43 @@ impl Fix for FixPrint {
         self
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(line: &str) -> Result<FixPrint> {
+        let mut sim = Simulation::new(crate::screen::Screen::new(None, false));
+        sim.check_only = true; // no files
+        let cmd = crate::input::lexer::lex_all("t", line).unwrap().remove(0);
+        let mut a = cmd.args();
+        FixPrint::parse("p".into(), &sim, &mut a)
+    }
+
+    #[test]
+    fn interval_must_be_positive_or_a_variable() {
+        assert!(parse("x 0 \"t\"").err().unwrap().msg.contains("positive"));
+        assert!(parse("x abc \"t\"").err().unwrap().msg.contains("positive"));
+        let f = parse("x v_n \"t\" screen no title T").unwrap();
+        assert!(f.every.is_none() && f.every_var.is_some() && !f.screen);
+        assert!(parse("x 5").err().unwrap().msg.contains("text"));
+        assert!(parse("x 5 \"t\" bogus 1")
+            .err()
+            .unwrap()
+            .msg
+            .contains("known"));
+    }
+
+    #[test]
+    fn first_print_is_the_next_multiple_of_n() {
+        let mut sim = Simulation::new(crate::screen::Screen::new(None, false));
+        let mut f = parse("x 5 \"t\"").unwrap();
+        sim.step = 7;
+        f.init(&mut sim).unwrap();
+        assert_eq!(f.next, 10);
+        sim.step = 10;
+        f.init(&mut sim).unwrap();
+        assert_eq!(f.next, 10);
+        assert_eq!(f.schedule(&sim).unwrap(), 15);
+    }
+}
