@@ -318,14 +318,15 @@ pub fn run(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             .unwrap()
             .err(format!("run upto {n} is before the current step {first}")));
     }
-    if let Some((s, w)) = start {
+    // In check mode the step does not advance, so bounds against it cannot be checked.
+    if let Some((s, w)) = start.filter(|_| !sim.check_only) {
         if s > first {
             return Err(w.err(format!(
                 "run start {s} is after the start of the run ({first})"
             )));
         }
     }
-    if let Some((t, w)) = stop {
+    if let Some((t, w)) = stop.filter(|_| !sim.check_only) {
         if t < last {
             return Err(w.err(format!(
                 "run stop {t} is before the end of the run ({last})"
