@@ -18,6 +18,8 @@ pub struct Thermo {
     pub float_format: String,
     pub norm: bool,
     pub flush: bool,
+    /// `run ... start S`: the step `elaplong` counts from (lmp beginstep); None: the run's start.
+    pub begin: Option<i64>,
 }
 
 impl Default for Thermo {
@@ -35,6 +37,7 @@ impl Default for Thermo {
             float_format: "%12.8g".into(),
             norm: false,
             flush: false,
+            begin: None,
         }
     }
 }
@@ -231,7 +234,7 @@ pub fn keyword(sim: &Simulation, name: &str) -> Option<Result<f64>> {
     let v = match name {
         "step" => sim.step as f64,
         "elapsed" => (sim.step - sim.run_first) as f64,
-        "elaplong" => (sim.step - sim.run_first) as f64,
+        "elaplong" => (sim.step - sim.thermo.begin.unwrap_or(sim.run_first)) as f64,
         "dt" => sim.dt,
         "time" => sim.time(),
         "cpu" => {
@@ -394,7 +397,14 @@ fn validate_keyword(sim: &Simulation, w: &Word) -> Result<()> {
         }
         return Ok(());
     }
-    if t.starts_with("v_") {
+    if let Some(name) = t.strip_prefix("v_") {
+        // lmp looks variables up when thermo_style is given
+        let name = name.split('[').next().unwrap_or("");
+        if !sim.vars.is_defined(name) {
+            return Err(w.err(format!(
+                "thermo keyword '{t}' refers to an undefined variable '{name}' (define it before thermo_style)"
+            )));
+        }
         return Ok(());
     }
     Err(unknown(w, "thermo keyword", KEYWORDS))
@@ -507,8 +517,30 @@ fn format_value(sim: &Simulation, col: usize, w: &Word, v: f64) -> Result<String
     s.map_err(|e| Error::at(&w.span, format!("bad thermo format '{fmt}': {e}")))
 }
 
+/// LAMMPS: a fix read by thermo must update on every thermo step (`thermo N`, N a multiple of
+/// the fix's global frequency).
+fn check_fix_frequencies(sim: &Simulation) -> Result<()> {
+    let every = sim.thermo.every;
+    for w in &sim.thermo.keywords {
+        let Some(rest) = w.text.strip_prefix("f_") else {
+            continue;
+        };
+        let id = rest.split('[').next().unwrap_or("");
+        if let Some(f) = sim.fix(id) {
+            let freq = f.global_freq();
+            if every > 0 && every % freq != 0 {
+                return Err(w.err(format!(
+                    "thermo every {every} steps and fix '{id}' (computed every {freq} steps) are not computed at compatible times"
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Print the header and the first line of a run.
 pub fn header_and_first(sim: &mut Simulation) -> Result<()> {
+    check_fix_frequencies(sim)?;
     let mut h = String::new();
     for w in &sim.thermo.keywords {
         h.push_str(&header_name(&w.text));

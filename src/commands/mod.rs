@@ -15,6 +15,8 @@ mod styles;
 
 pub use io::write_frame;
 
+/// Names for errors and `-h`; `echo` and `log` are run by `crate::driver` (they change the
+/// outputs the script driver writes to), the others by `execute`.
 pub const COMMANDS: &[&str] = &[
     "analyze",
     "atom_modify",
@@ -31,11 +33,13 @@ pub const COMMANDS: &[&str] = &[
     "displace_atoms",
     "dump",
     "dump_modify",
+    "echo",
     "fix",
     "fix_modify",
     "group",
     "hard_particles",
     "lattice",
+    "log",
     "mass",
     "neigh_modify",
     "neighbor",
