@@ -9,6 +9,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod atoms;
+pub mod berkovich;
 pub mod cli;
 pub mod commands;
 pub mod compute;

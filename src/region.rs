@@ -19,6 +19,7 @@
 //! To add a shape: a `Shape` variant, its parser arm in `Region::parse`, `inside`, `extent`,
 //! and (if walls may use it) its arms in `surface_interior` / `surface_exterior`.
 
+use crate::berkovich::{Berkovich, Feature};
 use crate::domain::Domain;
 use crate::error::{Error, Result};
 use crate::input::words::{parse_f64, unknown, Args, Word};
@@ -28,7 +29,7 @@ use crate::math::Vec3;
 /// LAMMPS replaces `INF` by this magnitude (region_block.cpp, region_cylinder.cpp, ...).
 pub const BIG: f64 = 1.0e20;
 
-pub const STYLES: [&str; 8] = [
+pub const STYLES: [&str; 9] = [
     "block",
     "sphere",
     "cylinder",
@@ -37,6 +38,7 @@ pub const STYLES: [&str; 8] = [
     "prism",
     "union",
     "intersect",
+    "berkovich",
 ];
 
 #[derive(Clone, Debug)]
@@ -83,6 +85,12 @@ pub enum Shape {
     },
     Union(Vec<Region>),
     Intersect(Vec<Region>),
+    /// Extension: the blunted Berkovich pyramid (`crate::berkovich`), lowest point at `tip`,
+    /// pointing down -z.
+    Berkovich {
+        tip: Vec3,
+        geom: Berkovich,
+    },
 }
 
 /// `rotate v_theta Px Py Pz Rx Ry Rz`.
@@ -124,8 +132,42 @@ pub struct SurfaceContact {
     /// curvature (radii are reported 0, as LAMMPS treats edges as flat).
     pub on_edge: bool,
     /// Face index as LAMMPS numbers them (block: xlo xhi ylo yhi zlo zhi = 0..5; cylinder
-    /// and cone: lo cap 0, hi cap 1, mantle 2).
+    /// and cone: lo cap 0, hi cap 1, mantle 2; union/intersect: 16 (k + 1) + the iwall of
+    /// sub-region k).
     pub iwall: usize,
+    /// Velocity of the (moving) surface at the contact point, LAMMPS `velocity_contact`:
+    /// the finite-difference region velocity plus omega x (xs - rotation point).
+    pub vwall: Vec3,
+}
+
+impl SurfaceContact {
+    /// Radius of the sphere with the same mean curvature as the surface at the contact
+    /// (0 flat, > 0 convex, < 0 concave): 2 / (1/R1 + 1/R2). Sphere R, cylinder 2R (LAMMPS's
+    /// convention for cylinders), cone mantle 2 rho/cos(beta). This is what the contact law
+    /// receives as the partner radius.
+    pub fn equivalent_radius(&self) -> f64 {
+        let k: f64 = self
+            .radii
+            .iter()
+            .map(|&r| if r == 0.0 { 0.0 } else { 1.0 / r })
+            .sum();
+        if k == 0.0 {
+            0.0
+        } else {
+            2.0 / k
+        }
+    }
+}
+
+/// Region velocity state (LAMMPS `set_velocity`): backward differences of the displacement
+/// and angle between consecutive steps, zero on step 0.
+#[derive(Clone, Debug, Default)]
+struct Velocity {
+    step: Option<i64>,
+    prev: [f64; 4],
+    v: Vec3,
+    omega: Vec3,
+    rpoint: Vec3,
 }
 
 #[derive(Clone, Debug)]
@@ -143,6 +185,7 @@ pub struct Region {
     theta: f64,
     sin_theta: f64,
     cos_theta: f64,
+    velocity: Velocity,
 }
 
 /// A length argument: number (scaled), or `INF` / `EDGE` (unscaled).
@@ -221,6 +264,7 @@ impl Region {
             "cone" => 7,
             "plane" => 6,
             "prism" => 9,
+            "berkovich" => 4,
             "union" | "intersect" => {
                 let nw = args.peek().cloned();
                 let n = args.usize("number of sub-regions")?;
@@ -250,14 +294,37 @@ impl Region {
             theta: 0.0,
             sin_theta: 0.0,
             cos_theta: 1.0,
+            velocity: Velocity::default(),
         };
         let mut lattice_units = true;
         let mut rotate_words: Option<(&Word, [f64; 3], Vec3)> = None;
         let mut dynamic_word: Option<&Word> = None;
         let mut open_words: Vec<(&Word, usize)> = Vec::new();
-        const KEYWORDS: [&str; 5] = ["side", "units", "move", "rotate", "open"];
+        const KEYWORDS: [&str; 7] = [
+            "side", "units", "move", "rotate", "open", "angle", "azimuth",
+        ];
+        let mut face_angle = crate::berkovich::FACE_ANGLE_DEG;
+        let mut azimuth = 0.0;
         while let Some(kw) = args.next_keyword() {
             match kw.as_str() {
+                "angle" | "azimuth" if sw.as_str() == "berkovich" => {
+                    let w = args.peek().cloned();
+                    let v = args.f64(if kw.as_str() == "angle" {
+                        "berkovich face angle [degrees]"
+                    } else {
+                        "berkovich azimuth [degrees]"
+                    })?;
+                    if kw.as_str() == "angle" {
+                        if !(v > 0.0 && v < 90.0) {
+                            return Err(w
+                                .unwrap()
+                                .err("berkovich face angle must lie between 0 and 90 degrees"));
+                        }
+                        face_angle = v;
+                    } else {
+                        azimuth = v;
+                    }
+                }
                 "side" => region.interior = args.choice("side", &["in", "out"])?.as_str() == "in",
                 "units" => {
                     lattice_units = args.choice("units", &["lattice", "box"])?.as_str() == "lattice"
@@ -398,6 +465,17 @@ impl Region {
                 Shape::Plane {
                     point: p,
                     normal: n / len,
+                }
+            }
+            "berkovich" => {
+                let tip = Vec3::new(number(w[0], s.x)?, number(w[1], s.y)?, number(w[2], s.z)?);
+                let r = number(w[3], s.x)?;
+                if !(r > 0.0) {
+                    return Err(w[3].err("region berkovich tip radius must be positive"));
+                }
+                Shape::Berkovich {
+                    tip,
+                    geom: Berkovich::new(r, face_angle.to_radians(), azimuth.to_radians()),
                 }
             }
             "prism" => {
@@ -601,7 +679,7 @@ impl Region {
                 lo,
                 hi,
             } => Some(axial_box(*axis, *c1, *c2, radlo.max(*radhi), *lo, *hi)),
-            Shape::Plane { .. } => None,
+            Shape::Plane { .. } | Shape::Berkovich { .. } => None,
             Shape::Prism { lo, hi, tilt, .. } => {
                 let (xy, xz, yz) = (tilt[0], tilt[1], tilt[2]);
                 Some((
@@ -633,12 +711,24 @@ impl Region {
         }
     }
 
-    /// True if `surface` is implemented for this region's shape.
+    /// True if `surface` is implemented for this region's shape (all but prism; a union or
+    /// intersect if all its members have it).
     pub fn has_surface(&self) -> bool {
-        !matches!(
-            self.shape,
-            Shape::Prism { .. } | Shape::Union(_) | Shape::Intersect(_)
-        )
+        match &self.shape {
+            Shape::Prism { .. } => false,
+            Shape::Union(v) | Shape::Intersect(v) => v.iter().all(|r| r.has_surface()),
+            _ => true,
+        }
+    }
+
+    /// Most contacts one particle can have at once (LAMMPS `tmax`).
+    pub fn max_contacts(&self) -> usize {
+        match &self.shape {
+            Shape::Block { .. } => 6,
+            Shape::Cylinder { .. } | Shape::Cone { .. } => 3,
+            Shape::Union(v) | Shape::Intersect(v) => v.iter().map(|r| r.max_contacts()).sum(),
+            _ => 1,
+        }
     }
 
     /// Contacts of a particle at x with the region's surface closer than `cutoff` (LAMMPS
@@ -646,11 +736,44 @@ impl Region {
     /// of a point inside it (several at once near edges); `side out` regions give the one
     /// nearest point of the shape's outer surface for a point outside it. For an open
     /// region both kinds are tried, skipping open faces. Motion is honoured: the contact's
-    /// delta is recomputed from the moved surface point. `out` is cleared first; nothing
-    /// is allocated once it has capacity. Prism, union and intersect are not supported
-    /// (`has_surface` is false): they yield no contacts.
+    /// delta is recomputed from the moved surface point, and `vwall` is the surface velocity
+    /// there (see [`Region::update_motion`]). Union/intersect (as LAMMPS): the members'
+    /// contacts whose surface point lies outside every other member (union) or inside every
+    /// other member (intersect). `out` is cleared first; nothing is allocated once it has
+    /// capacity. Prism yields no contacts (`has_surface` is false).
     pub fn surface(&self, x: Vec3, cutoff: f64, out: &mut Vec<SurfaceContact>) {
         out.clear();
+        self.append_surface(x, cutoff, self.interior, out);
+    }
+
+    fn append_surface(&self, x: Vec3, cutoff: f64, interior: bool, out: &mut Vec<SurfaceContact>) {
+        if let Shape::Union(subs) | Shape::Intersect(subs) = &self.shape {
+            let union = matches!(self.shape, Shape::Union(_));
+            for (k, sub) in subs.iter().enumerate() {
+                let start = out.len();
+                // the exterior of the combination uses the members' other side (LAMMPS flips
+                // each member's interior flag)
+                let side = if interior { sub.interior } else { !sub.interior };
+                sub.append_surface(x, cutoff, side, out);
+                let mut j = start;
+                while j < out.len() {
+                    let xs = x - out[j].delta;
+                    let keep = subs
+                        .iter()
+                        .enumerate()
+                        .filter(|&(m, _)| m != k)
+                        .all(|(_, o)| o.contains(xs) != union);
+                    if keep {
+                        out[j].iwall += 16 * (k + 1);
+                        j += 1;
+                    } else {
+                        out.swap_remove(j);
+                    }
+                }
+            }
+            return;
+        }
+        let start = out.len();
         let dynamic = self.is_dynamic();
         let xl = if dynamic {
             self.inverse_transform(x)
@@ -658,7 +781,7 @@ impl Region {
             x
         };
         if !self.is_open() {
-            if self.interior {
+            if interior {
                 self.surface_interior(xl, cutoff, out);
             } else {
                 self.surface_exterior(xl, cutoff, out);
@@ -668,10 +791,115 @@ impl Region {
             self.surface_interior(xl, cutoff, out);
         }
         if self.rotation.is_some() {
-            for c in out.iter_mut() {
+            for c in out[start..].iter_mut() {
                 let xs = self.forward_transform(xl - c.delta);
                 c.delta = x - xs;
             }
+        }
+        if dynamic {
+            for c in out[start..].iter_mut() {
+                c.vwall = self.surface_velocity(x - c.delta);
+            }
+        }
+    }
+
+    /// Velocity of the region's surface at point xs (box frame), LAMMPS `velocity_contact`.
+    pub fn surface_velocity(&self, xs: Vec3) -> Vec3 {
+        let v = &self.velocity;
+        let mut vw = if self.move_vars.iter().any(|m| m.is_some()) {
+            v.v
+        } else {
+            Vec3::ZERO
+        };
+        if self.rotation.is_some() {
+            vw += v.omega.cross(xs - v.rpoint);
+        }
+        vw
+    }
+
+    /// LAMMPS `prematch` + `set_velocity` for step `step`: evaluate the motion variables
+    /// with `eval` (NULL components are 0), move the region, and update its velocity as the
+    /// backward difference to the previous call (zero on step 0; the first call differences
+    /// against zero displacement, as LAMMPS's reset `prev`). Repeated calls within one step
+    /// only re-evaluate the motion. Members of a union/intersect are updated too.
+    pub fn update_motion(
+        &mut self,
+        eval: &dyn Fn(&str) -> Result<f64>,
+        step: i64,
+        dt: f64,
+    ) -> Result<()> {
+        for sub in self.sub_regions_mut() {
+            sub.update_motion(eval, step, dt)?;
+        }
+        if !self.is_dynamic() {
+            return Ok(());
+        }
+        let mut d = Vec3::ZERO;
+        for k in 0..3 {
+            if let Some(name) = &self.move_vars[k] {
+                d[k] = eval(name)?;
+            }
+        }
+        let angle = match &self.rotation {
+            Some(r) => eval(&r.variable)?,
+            None => 0.0,
+        };
+        self.set_motion(d, angle);
+        if self.velocity.step == Some(step) {
+            return Ok(());
+        }
+        let vel = &mut self.velocity;
+        vel.step = Some(step);
+        let first = step > 0;
+        vel.v = if first {
+            Vec3::new(d.x - vel.prev[0], d.y - vel.prev[1], d.z - vel.prev[2]) / dt
+        } else {
+            Vec3::ZERO
+        };
+        vel.prev[0] = d.x;
+        vel.prev[1] = d.y;
+        vel.prev[2] = d.z;
+        if let Some(r) = &self.rotation {
+            vel.rpoint = r.point + d;
+            vel.omega = if first {
+                r.axis * ((angle - vel.prev[3]) / dt)
+            } else {
+                Vec3::ZERO
+            };
+            vel.prev[3] = angle;
+        }
+        Ok(())
+    }
+
+    /// The point the torque on a wall made of this region is taken about: the shape's anchor
+    /// (block centre, sphere centre, cylinder/cone axis point at `lo`, plane point, Berkovich
+    /// lowest tip point; the origin for union/intersect/prism), carried by the region's
+    /// current motion.
+    pub fn reference_point(&self) -> Vec3 {
+        let anchor = match &self.shape {
+            Shape::Block { lo, hi } => (*lo + *hi) * 0.5,
+            Shape::Sphere { center, .. } => *center,
+            Shape::Cylinder {
+                axis, c1, c2, lo, ..
+            }
+            | Shape::Cone {
+                axis, c1, c2, lo, ..
+            } => {
+                let (p1, p2) = perp(*axis);
+                let mut p = Vec3::ZERO;
+                p[p1] = *c1;
+                p[p2] = *c2;
+                p[*axis] = *lo;
+                p
+            }
+            Shape::Plane { point, .. } => *point,
+            Shape::Berkovich { tip, .. } => *tip,
+            _ => Vec3::ZERO,
+        };
+        if self.is_dynamic() {
+            self.forward_transform(anchor)
+        } else {
+            anchor
         }
     }
 
@@ -683,6 +911,7 @@ impl Region {
             radii: [0.0, 0.0],
             on_edge: false,
             iwall,
+            vwall: Vec3::ZERO,
         };
         match &self.shape {
             Shape::Block { lo, hi } => {
@@ -714,6 +943,7 @@ impl Region {
                         radii: [-radius, -radius],
                         on_edge: false,
                         iwall: 0,
+                        vwall: Vec3::ZERO,
                     });
                 }
             }
@@ -739,6 +969,7 @@ impl Region {
                             radii: [rc, 0.0],
                             on_edge: rim,
                             iwall: 2,
+                            vwall: Vec3::ZERO,
                         });
                     }
                 }
@@ -755,6 +986,11 @@ impl Region {
                 let dot = (x - *point).dot(*normal);
                 if dot < cutoff && dot >= 0.0 {
                     out.push(flat(dot, *normal * dot, 0));
+                }
+            }
+            Shape::Berkovich { tip, geom } => {
+                if let Some(c) = berkovich_contact(geom, x - *tip, cutoff, true) {
+                    out.push(c);
                 }
             }
             Shape::Prism { .. } | Shape::Union(_) | Shape::Intersect(_) => {}
@@ -797,6 +1033,7 @@ impl Region {
                             radii: [0.0, 0.0],
                             on_edge: edge,
                             iwall: face,
+                            vwall: Vec3::ZERO,
                         });
                     }
                 }
@@ -815,6 +1052,7 @@ impl Region {
                         radii: [*radius, *radius],
                         on_edge: false,
                         iwall: 0,
+                        vwall: Vec3::ZERO,
                     });
                 }
             }
@@ -871,6 +1109,7 @@ impl Region {
                             radii: [rc, 0.0],
                             on_edge: edge,
                             iwall,
+                            vwall: Vec3::ZERO,
                         });
                     }
                 }
@@ -884,12 +1123,63 @@ impl Region {
                         radii: [0.0, 0.0],
                         on_edge: false,
                         iwall: 0,
+                        vwall: Vec3::ZERO,
                     });
+                }
+            }
+            Shape::Berkovich { tip, geom } => {
+                if let Some(c) = berkovich_contact(geom, x - *tip, cutoff, false) {
+                    out.push(c);
                 }
             }
             Shape::Prism { .. } | Shape::Union(_) | Shape::Intersect(_) => {}
         }
     }
+}
+
+/// Contact of a particle centred at x (indenter frame) with the blunted Berkovich surface,
+/// from outside (`interior` false) or inside. The curvature is the blend of
+/// [`Berkovich::curvature`] over the patch half-width a = sqrt(cutoff * overlap), reported as
+/// an equivalent sphere (both radii 1/kappa; negative from inside).
+fn berkovich_contact(g: &Berkovich, x: Vec3, cutoff: f64, interior: bool) -> Option<SurfaceContact> {
+    let c = g.closest(x);
+    if c.feature == Feature::Inside || c.dist == 0.0 {
+        return None;
+    }
+    let gap = if interior {
+        g.radius - c.dist
+    } else {
+        c.dist - g.radius
+    };
+    if gap < 0.0 || gap >= cutoff {
+        return None;
+    }
+    let n = (x - c.point) / c.dist;
+    let s = c.point + n * g.radius;
+    let a = (cutoff * (cutoff - gap)).sqrt().max(1e-9 * cutoff);
+    let kappa = g.curvature(s, a);
+    let rc = if kappa > 0.0 {
+        if interior {
+            -1.0 / kappa
+        } else {
+            1.0 / kappa
+        }
+    } else {
+        0.0
+    };
+    let iwall = match c.feature {
+        Feature::Face(k) => k,
+        Feature::Edge(k) => 3 + k,
+        _ => 6,
+    };
+    Some(SurfaceContact {
+        r: gap,
+        delta: x - s,
+        radii: [rc, rc],
+        on_edge: false,
+        iwall,
+        vwall: Vec3::ZERO,
+    })
 }
 
 impl Shape {
@@ -952,6 +1242,7 @@ impl Shape {
             }
             Shape::Union(subs) => subs.iter().any(|s| s.contains(x)),
             Shape::Intersect(subs) => subs.iter().all(|s| s.contains(x)),
+            Shape::Berkovich { tip, geom } => geom.distance(x - *tip) <= 0.0,
         }
     }
 }
@@ -1081,7 +1372,7 @@ fn max3(a: Vec3, b: Vec3) -> Vec3 {
 /// An error for a region used where a surface is needed but not implemented.
 pub fn no_surface_error(w: &Word) -> Error {
     w.err(
-        "surface contacts are implemented for block, sphere, cylinder, cone and plane regions only",
+        "surface contacts are implemented for block, sphere, cylinder, cone, plane, berkovich, union and intersect regions (not prism)",
     )
 }
 

@@ -167,7 +167,6 @@ fix w3 c wall/gran hertz/history 4e10 NULL 1e3 NULL 0.5 1 zcylinder 1.832e-8 she
 }
 
 #[test]
-#[ignore = "zcylinder curvature (Reff) for granular laws is not in ContactModel::compute_wall yet"]
 fn zcylinder_granular_matches_lmp() {
     let walls = "fix w1 all wall/gran granular hertz/material ${Ew} 0.5 0.25 tangential mindlin \
 ${ktw} 0.9 0.5 zcylinder 1.832e-8 shear x 2\nfix w2 all wall/gran hertz/history 4e10 NULL 1e3 \

@@ -19,7 +19,9 @@ pub mod nve_sphere;
 pub mod setforce;
 pub mod value;
 pub mod viscous;
+pub mod wall_contact;
 pub mod wall_gran;
+pub mod wall_region;
 
 pub trait Fix: Send + Any {
     fn id(&self) -> &str;
@@ -83,6 +85,7 @@ pub const STYLES: &[&str] = &[
     "print",
     "ave/time",
     "wall/gran",
+    "wall/gran/region",
 ];
 
 /// Common head of every fix command: `fix ID group style ...`.
@@ -107,6 +110,7 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
         "gravity" => Box::new(gravity::Gravity::parse(id, bit, sim, args)?),
         "move" => Box::new(move_fix::Move::parse(id, bit, sim, args)?),
         "wall/gran" => Box::new(wall_gran::WallGran::parse(id, bit, sim, args)?),
+        "wall/gran/region" => Box::new(wall_region::WallGranRegion::parse(id, bit, sim, args)?),
         _ => return Err(unknown(head.style, "fix style", STYLES)),
     })
 }

@@ -8,15 +8,18 @@
 //! `zcylinder R` (a cylinder about the z axis, particles inside). The contact history is per
 //! particle (one wall contact at a time: the nearer plane), zeroed when the particle leaves.
 //!
-//! `zcylinder`: LAMMPS uses the effective radius of a sphere in a concave wall, R 2Rc/(2Rc - R).
-//! For `hertz/history` we get it exactly by scaling the coefficients by sqrt(Reff/R);
-//! `compute_wall` has no curvature input, so `granular` laws in a cylinder use a flat wall (R):
-//! a known difference from lmp (about sqrt(Reff/R) - 1 in the force).
+//! `zcylinder`: a concave wall of equivalent radius -2Rc (LAMMPS's mean-curvature
+//! convention), so Reff = R 2Rc/(2Rc - R); see `wall_contact` for how the law receives it.
+//!
+//! Extension: the force and torque the particles exert on the wall are the global vector
+//! f_ID[1..6] (fx fy fz tx ty tz), the torque taken about the box origin (moved with the
+//! wall when it wiggles along its normal).
 //! To add a wall style: add a `Wall` variant, its parsing in `parse_wall` and its nearest point
 //! in `Wall::offset`.
 
 use super::Fix;
-use crate::contact::{ClassicLaw, ClassicStyle, Contact, ContactModel, Law};
+use super::wall_contact::{wall_force, WallLoad};
+use crate::contact::{Contact, ContactModel};
 use crate::error::Result;
 use crate::input::words::{unknown, Args, Word};
 use crate::math::Vec3;
@@ -66,6 +69,8 @@ pub struct WallGran {
     /// `contacts` keyword: per-atom [touching, fx, fy, fz, px, py, pz, radius].
     contacts: Option<Vec<[f64; 8]>>,
     setup: bool,
+    /// Force and torque on the wall at the last force computation.
+    load: WallLoad,
 }
 
 fn axis(w: &Word) -> Result<usize> {
@@ -113,22 +118,24 @@ fn parse_wall<'a>(args: &mut Args<'a>) -> Result<(Wall, &'a Word)> {
     Ok((wall, w))
 }
 
+/// The contact law words of fix wall/gran and wall/gran/region: `granular <pair_coeff words>`
+/// or `hooke|hooke/history|hertz/history kn kt gamman gammat xmu dampflag [limit_damping]`.
+pub(super) fn parse_law(args: &mut Args) -> Result<ContactModel> {
+    let law = args.word("wall/gran interaction style")?;
+    match law.as_str() {
+        "granular" => ContactModel::parse_granular(args),
+        "hooke" | "hooke/history" | "hertz/history" => ContactModel::parse_gran(law.as_str(), args),
+        _ => Err(unknown(
+            law,
+            "wall/gran interaction style",
+            &["hooke", "hooke/history", "hertz/history", "granular"],
+        )),
+    }
+}
+
 impl WallGran {
     pub fn parse(id: String, group: u32, sim: &Simulation, args: &mut Args) -> Result<Self> {
-        let law = args.word("wall/gran interaction style")?;
-        let model = match law.as_str() {
-            "granular" => ContactModel::parse_granular(args)?,
-            "hooke" | "hooke/history" | "hertz/history" => {
-                ContactModel::parse_gran(law.as_str(), args)?
-            }
-            _ => {
-                return Err(unknown(
-                    law,
-                    "wall/gran interaction style",
-                    &["hooke", "hooke/history", "hertz/history", "granular"],
-                ))
-            }
-        };
+        let model = parse_law(args)?;
         let (wall, wall_word) = parse_wall(args)?;
         let mut motion = Motion::Fixed;
         let mut contacts = false;
@@ -200,6 +207,7 @@ impl WallGran {
             history: vec![0.0; nhist * sim.atoms.len()],
             contacts: contacts.then(Vec::new),
             setup: false,
+            load: WallLoad::default(),
         })
     }
 
@@ -227,6 +235,17 @@ impl WallGran {
     }
 }
 
+impl WallGran {
+    /// Torque reference: the box origin, carried along by a wiggle of the wall's position.
+    fn reference_point(&self, shift: f64) -> Vec3 {
+        let mut p = Vec3::ZERO;
+        if let Wall::Plane { dim, .. } = self.wall {
+            p[dim] = shift;
+        }
+        p
+    }
+}
+
 impl Fix for WallGran {
     fn id(&self) -> &str {
         &self.id
@@ -250,6 +269,8 @@ impl Fix for WallGran {
             c.resize(n, [0.0; 8]);
         }
         let (shift, vwall) = self.kinematics(sim);
+        let reference = self.reference_point(shift);
+        let mut load = WallLoad::default();
         let a = &mut sim.atoms;
         for i in 0..n {
             if a.mask[i] & self.group == 0 {
@@ -304,35 +325,31 @@ impl Fix for WallGran {
                 dt: sim.dt,
                 history_update: !self.setup,
             };
-            let cf = match (self.wall, &self.model.law) {
-                (Wall::ZCylinder { radius }, Law::Classic(k))
-                    if k.style == ClassicStyle::HertzHistory =>
-                {
-                    // concave wall, Reff = R 2Rc/(2Rc - R) as LAMMPS: every Hertz coefficient
-                    // scales with sqrt(Reff/R), which is exact for this law
-                    let s = (2.0 * radius / (2.0 * radius - ri)).sqrt();
-                    let curved = ContactModel {
-                        law: Law::Classic(ClassicLaw {
-                            kn: k.kn * s,
-                            kt: k.kt * s,
-                            gamman: k.gamman * s,
-                            gammat: k.gammat * s,
-                            ..k.clone()
-                        }),
-                        cutoff: None,
-                    };
-                    curved.compute_wall(&c, h)
-                }
-                _ => self.model.compute_wall(&c, h),
+            // LAMMPS: a cylinder is concave with rwall = -2 Rc (mean curvature), 0 far away
+            let rwall = match self.wall {
+                Wall::ZCylinder { radius } => -2.0 * radius,
+                Wall::Plane { .. } => 0.0,
             };
+            let cf = wall_force(&self.model, &c, rwall, h);
             a.f[i] += cf.f;
             a.torque[i] += cf.torque_i;
+            if cf.touching {
+                load.add(x, reference, cf.f, cf.torque_i);
+            }
             if let Some(store) = &mut self.contacts {
                 let p = x - dx;
                 store[i] = [1.0, cf.f.x, cf.f.y, cf.f.z, p.x, p.y, p.z, ri];
             }
         }
+        self.load = load;
         Ok(())
+    }
+    /// f_ID[1..6]: force and torque the particles exert on the wall (extension).
+    fn value(&self, index: &[usize]) -> Option<f64> {
+        match index {
+            [i] => self.load.component(*i),
+            _ => None,
+        }
     }
     fn per_atom(&self, sim: &Simulation, col: Option<usize>) -> Option<Vec<f64>> {
         let store = self.contacts.as_ref()?;
