@@ -130,11 +130,18 @@ fn material_vars() -> (Vec<(&'static str, String)>, Vec<(&'static str, String)>)
 }
 
 fn check(name: &str, walls: &str) -> (f64, f64, f64) {
+    check_upto(name, walls, i64::MAX)
+}
+
+/// As `check`, comparing the frames up to step `last` only.
+fn check_upto(name: &str, walls: &str, last: i64) -> (f64, f64, f64) {
     let dir = scratch(name);
     let p = deck(&dir, walls);
     let (ov, lv) = material_vars();
-    let ours = run(env!("CARGO_BIN_EXE_csh-dem"), &p, &dir, &ov);
-    let lmp = run("lmp", &p, &dir, &lv);
+    let mut ours = run(env!("CARGO_BIN_EXE_csh-dem"), &p, &dir, &ov);
+    let mut lmp = run("lmp", &p, &dir, &lv);
+    ours.retain(|k, _| k.0 <= last);
+    lmp.retain(|k, _| k.0 <= last);
     let r = compare(&ours, &lmp);
     eprintln!(
         "{name}: force diff/max {:e}, torque diff/max {:e}, max force {:e}",
@@ -168,9 +175,14 @@ fix w3 c wall/gran hertz/history 4e10 NULL 1e3 NULL 0.5 1 zcylinder 1.832e-8 she
 
 #[test]
 fn zcylinder_granular_matches_lmp() {
+    // radius 1.95e-8: particle 3 starts 34 % into the wall (with 1.832e-8 it starts 81 % in and
+    // leaves at 1.3 km/s, faster than lmp's neighbor skin allows: lmp then misses a pair
+    // contact at step 543 that csh-dem sees). Particle 3 then slides in the rotating cylinder
+    // and the rounding difference (1e-16 at step 1) grows about 10x per 100 steps (measured:
+    // 2.6e-10 by step 745, 1.3e-6 by step 1435), so the comparison stops at step 800.
     let walls = "fix w1 all wall/gran granular hertz/material ${Ew} 0.5 0.25 tangential mindlin \
-${ktw} 0.9 0.5 zcylinder 1.832e-8 shear x 2\nfix w2 all wall/gran hertz/history 4e10 NULL 1e3 \
+${ktw} 0.9 0.5 zcylinder 1.95e-8 shear x 2\nfix w2 all wall/gran hertz/history 4e10 NULL 1e3 \
 NULL 0.5 1 zplane 0 2e-8";
-    let (f, t, _) = check("zcylinder_granular", walls);
+    let (f, t, _) = check_upto("zcylinder_granular", walls, 800);
     assert!(f < 1e-9 && t < 1e-9, "force {f:e}, torque {t:e}");
 }
