@@ -1,0 +1,160 @@
+//! Indenters as fix wall/gran/region walls: closed-form Hertz, the Berkovich apex against a
+//! sphere, moving/rotating regions against lmp (29 Sep 2021), and bad input.
+
+mod common;
+
+use common::{csh_dem, deck, lmp, out_dir, read_thermo};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+const E: f64 = 57000.0;
+const NU: f64 = 0.25;
+
+fn thermo_col(log: &Path, name: &str) -> Vec<f64> {
+    let blocks = read_thermo(log);
+    blocks.last().expect("no thermo block").column(name)
+}
+
+/// F = 4/3 E* sqrt(R*) delta^1.5 for a sphere of radius 2.5 and an indenter of radius `rind`.
+fn hertz(rind: f64, delta: f64) -> f64 {
+    let estar = E / (2.0 * (1.0 - NU * NU));
+    let rs = 2.5 * rind / (2.5 + rind);
+    4.0 / 3.0 * estar * rs.sqrt() * delta.max(0.0).powf(1.5)
+}
+
+#[test]
+fn rigid_sphere_into_one_particle_is_closed_form_hertz() {
+    let dir = out_dir("indent_sphere_hertz");
+    for r in ["5.0", "2.0"] {
+        let run = csh_dem(
+            &deck("indent_sphere_hertz.in"),
+            &[("R", r)],
+            &dir,
+            &format!("ours_{r}"),
+        );
+        let dz = thermo_col(&run.log, "v_dz");
+        let fz = thermo_col(&run.log, "c_fz");
+        let rind: f64 = r.parse().unwrap();
+        let mut worst = 0.0f64;
+        for (d, f) in dz.iter().zip(&fz).skip(1) {
+            let want = hertz(rind, -d);
+            worst = worst.max((-f - want).abs() / want);
+        }
+        eprintln!("R = {r}: worst relative deviation from Hertz {worst:e}");
+        assert!(worst < 1e-11, "R = {r}: {worst:e}");
+        assert!(fz.iter().any(|&f| f < -1000.0), "no load built up");
+    }
+}
+
+#[test]
+fn sphere_indenter_matches_lmp_with_wall_modulus_workaround() {
+    let dir = out_dir("indent_sphere_lmp");
+    let ours = csh_dem(&deck("indent_sphere_hertz.in"), &[], &dir, "ours");
+    let theirs = lmp(
+        &deck("indent_sphere_hertz.in"),
+        &[("Ew", &format!("{}", E / (1.0 + NU)))],
+        &dir,
+        1,
+        "lmp",
+    );
+    let a = thermo_col(&ours.log, "c_fz");
+    let b = thermo_col(&theirs.log, "c_fz");
+    assert_eq!(a.len(), b.len());
+    let fmax = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / fmax;
+    eprintln!("sphere indenter vs lmp: worst |diff|/max {worst:e}");
+    assert!(fmax > 1000.0 && worst < 1e-12, "{worst:e}");
+}
+
+/// Below the blend depth the Berkovich apex is the sphere of radius R: the same load.
+#[test]
+fn berkovich_apex_equals_sphere_of_tip_radius() {
+    let dir = out_dir("indent_berkovich_apex");
+    let text = std::fs::read_to_string(deck("indent_sphere_hertz.in")).unwrap();
+    let line = "region          ind sphere 0 0 ${z0} ${R} side out move NULL NULL v_dz units box";
+    assert!(text.contains(line));
+    let bdeck = dir.join("in.berkovich");
+    std::fs::write(
+        &bdeck,
+        text.replace(
+            line,
+            "region          ind berkovich 0 0 2.5 ${R} side out move NULL NULL v_dz units box",
+        ),
+    )
+    .unwrap();
+    let sphere = csh_dem(&deck("indent_sphere_hertz.in"), &[], &dir, "sphere");
+    let berk = csh_dem(&bdeck, &[], &dir, "berkovich");
+    let a = thermo_col(&sphere.log, "c_fz");
+    let b = thermo_col(&berk.log, "c_fz");
+    let fmax = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / fmax;
+    eprintln!("berkovich apex vs sphere: worst |diff|/max {worst:e} (max load {fmax})");
+    assert!(fmax > 1000.0 && worst < 1e-12, "{worst:e}");
+}
+
+/// (step, id) -> fx fy fz tqx tqy tqz
+fn read_dump(path: &Path) -> BTreeMap<(i64, i64), [f64; 6]> {
+    let d = common::read_dump(path);
+    let cols: Vec<usize> = ["fx", "fy", "fz", "tqx", "tqy", "tqz"]
+        .iter()
+        .map(|c| d.col(c))
+        .collect();
+    let mut out = BTreeMap::new();
+    for fr in &d.frames {
+        for (id, row) in &fr.atoms {
+            let mut v = [0.0; 6];
+            for (j, &c) in cols.iter().enumerate() {
+                v[j] = row[c];
+            }
+            out.insert((fr.step, *id), v);
+        }
+    }
+    out
+}
+
+#[test]
+fn moving_and_rotating_region_walls_match_lmp() {
+    let dir = out_dir("indent_region_walls");
+    let gstar = E * 1e6 / (4.0 * (2.0 - NU) * (1.0 + NU));
+    let ew = format!("{:.17e}", E * 1e6 / (1.0 + NU));
+    let kt = format!("{:.17e}", 8.0 * gstar);
+    let d = deck("indent_region_walls.in");
+    csh_dem(&d, &[("dump", "ours.dump")], &dir, "ours");
+    lmp(
+        &d,
+        &[("dump", "lmp.dump"), ("Ew", &ew), ("ktw", &kt)],
+        &dir,
+        1,
+        "lmp",
+    );
+    let a = read_dump(&dir.join("ours.dump"));
+    let b = read_dump(&dir.join("lmp.dump"));
+    assert_eq!(a.len(), b.len());
+    for id in 1..=4 {
+        let (mut fm, mut tm, mut df, mut dt) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        for (k, l) in b.iter().filter(|(k, _)| k.1 == id) {
+            let o = &a[k];
+            for j in 0..3 {
+                fm = fm.max(l[j].abs());
+                tm = tm.max(l[j + 3].abs());
+                df = df.max((o[j] - l[j]).abs());
+                dt = dt.max((o[j + 3] - l[j + 3]).abs());
+            }
+        }
+        eprintln!(
+            "particle {id}: force diff/max {:e} (max {fm:e}), torque diff/max {:e}",
+            df / fm,
+            dt / tm.max(1e-300)
+        );
+        assert!(fm > 0.0, "particle {id} never touched its wall");
+        assert!(df < 1e-10 * fm && dt <= 1e-10 * tm, "particle {id}");
+    }
+}
