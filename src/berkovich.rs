@@ -200,6 +200,77 @@ impl Berkovich {
     }
 }
 
+impl Berkovich {
+    /// Triangulated blunted surface from the tip (origin) up to height `height` above it
+    /// (open at the top), outward-facing: the apex sphere patch split into `segments`^2
+    /// triangles, each edge cylinder into `segments` x `rows` quads and each face into `rows`
+    /// strips, with shared vertices along every seam (no cracks). R = 0 gives the sharp
+    /// pyramid (degenerate triangles are dropped).
+    pub fn mesh(&self, height: f64, segments: usize, rows: usize) -> Vec<[Vec3; 3]> {
+        let (ns, nr) = (segments.max(1), rows.max(1));
+        let r = self.radius;
+        let a = self.apex;
+        let arc = |n1: Vec3, n2: Vec3, j: usize| {
+            let v = n1 * ((ns - j) as f64) + n2 * (j as f64);
+            v / v.norm()
+        };
+        // parameter along an edge where the surface point A + t e + R n reaches the top
+        let tmax = |e: Vec3, n: Vec3| ((height - a.z - r * n.z) / e.z).max(0.0);
+        let mut tris: Vec<[Vec3; 3]> = Vec::new();
+        let mut push = |t: [Vec3; 3], out: Vec3| {
+            let n = (t[1] - t[0]).cross(t[2] - t[0]);
+            if n.norm() <= 1e-14 * (1.0 + height * height) {
+                return;
+            }
+            tris.push(if n.dot(out) < 0.0 { [t[0], t[2], t[1]] } else { t });
+        };
+        let nm = self.normals;
+        // apex: spherical triangle n0 n1 n2, barycentric grid
+        let bary = |i: usize, j: usize| {
+            let k = ns - i - j;
+            let v = nm[0] * (i as f64) + nm[1] * (j as f64) + nm[2] * (k as f64);
+            v / v.norm()
+        };
+        for i in 0..ns {
+            for j in 0..(ns - i) {
+                let (p, q, s) = (bary(i, j), bary(i + 1, j), bary(i, j + 1));
+                push([a + p * r, a + q * r, a + s * r], p + q + s);
+                if i + j + 1 < ns {
+                    let t = bary(i + 1, j + 1);
+                    push([a + q * r, a + t * r, a + s * r], q + t + s);
+                }
+            }
+        }
+        for k in 0..3 {
+            let e = self.edges[k];
+            let (n1, n2) = (nm[k], nm[(k + 1) % 3]);
+            // edge k cylinder: rows along e, segments around
+            let pt = |i: usize, j: usize| {
+                let n = arc(n1, n2, j);
+                a + e * (tmax(e, n) * i as f64 / nr as f64) + n * r
+            };
+            for i in 0..nr {
+                for j in 0..ns {
+                    let out = arc(n1, n2, j) + arc(n1, n2, j + 1);
+                    push([pt(i, j), pt(i + 1, j), pt(i + 1, j + 1)], out);
+                    push([pt(i, j), pt(i + 1, j + 1), pt(i, j + 1)], out);
+                }
+            }
+        }
+        for f in 0..3 {
+            // face f lies between edge f-1 (shared with face f-1) and edge f
+            let n = nm[f];
+            let (e1, e2) = (self.edges[(f + 2) % 3], self.edges[f]);
+            let side = |e: Vec3, i: usize| a + e * (tmax(e, n) * i as f64 / nr as f64) + n * r;
+            for i in 0..nr {
+                push([side(e1, i), side(e1, i + 1), side(e2, i + 1)], n);
+                push([side(e1, i), side(e2, i + 1), side(e2, i)], n);
+            }
+        }
+        tris
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -325,5 +396,36 @@ mod tests {
         assert_eq!(c.feature, Feature::Edge(0));
         let s = c.point + (x - c.point) / c.dist * b.radius;
         assert!((b.curvature(s, 0.3) - 0.5 / b.radius).abs() < 1e-12);
+    }
+
+    #[test]
+    fn mesh_vertices_lie_on_the_surface_and_face_outward() {
+        let b = tip();
+        let tris = b.mesh(30.0, 8, 12);
+        assert_eq!(tris.len(), 64 + 3 * 2 * 8 * 12 + 3 * (2 * 12 - 1));
+        for t in &tris {
+            for v in t {
+                assert!(b.distance(*v).abs() < 1e-9, "{v:?} off the surface");
+                assert!(v.z <= 30.0 + 1e-9);
+            }
+            let c = (t[0] + t[1] + t[2]) / 3.0;
+            let n = crate::mesh::stl::normal(t);
+            assert!(n.dot(b.normal(c).unwrap()) > 0.5, "inward triangle at {c:?}");
+        }
+    }
+
+    /// Sharp pyramid (R = 0): the section at height h is exactly 24.50 h^2.
+    #[test]
+    fn sharp_mesh_section_is_24_5_h2() {
+        let b = Berkovich::new(0.0, FACE_ANGLE_DEG.to_radians(), 0.0);
+        let m = crate::mesh::stl::Mesh {
+            name: "sharp".into(),
+            triangles: b.mesh(30.0, 4, 10),
+        };
+        for h in [3.3, 10.0, 25.0] {
+            let area = m.section_area(h);
+            assert!((area / (b.projected_area(h)) - 1.0).abs() < 1e-9, "h {h}: {area}");
+            assert!((area / (24.5 * h * h) - 1.0).abs() < 3e-4);
+        }
     }
 }

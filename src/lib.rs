@@ -23,6 +23,7 @@ pub mod group_fn;
 pub mod input;
 pub mod lattice;
 pub mod math;
+pub mod mesh;
 pub mod neighbor;
 pub mod output;
 pub mod pair;
