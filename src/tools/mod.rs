@@ -7,6 +7,8 @@
 
 use crate::error::{Error, Result};
 
+pub mod berkovich;
+
 /// A subcommand: its name, a one-line description, and its entry point (arguments after the name).
 pub struct Subcommand {
     pub name: &'static str,
@@ -15,7 +17,11 @@ pub struct Subcommand {
 }
 
 /// Every subcommand, in the order `csh-dem -h` lists them.
-pub const SUBCOMMANDS: &[Subcommand] = &[];
+pub const SUBCOMMANDS: &[Subcommand] = &[Subcommand {
+    name: "berkovich",
+    about: "write the blunted Berkovich indenter as an STL mesh",
+    main: berkovich::main,
+}];
 
 /// Look a subcommand up by name.
 pub fn find(name: &str) -> Option<&'static Subcommand> {
