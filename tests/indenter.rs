@@ -158,3 +158,71 @@ fn moving_and_rotating_region_walls_match_lmp() {
         assert!(df < 1e-10 * fm && dt <= 1e-10 * tm, "particle {id}");
     }
 }
+
+/// Run csh-dem on deck text that must fail; returns its stderr.
+fn fails(name: &str, text: &str) -> String {
+    let dir = out_dir(name);
+    let p = dir.join("in.bad");
+    std::fs::write(&p, text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_csh-dem"))
+        .current_dir(&dir)
+        .args(["-in", "in.bad", "-log", "none"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success(), "{name}: the deck should fail");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+const HEAD: &str = "units nano\natom_style sphere\nboundary f f f\n\
+region box block -20 20 -20 20 -20 20 units box\ncreate_box 1 box\n\
+create_atoms 1 single 0 0 0 units box\nset atom 1 diameter 5\nset atom 1 density 2.604e-3\n\
+pair_style granular\npair_coeff * * hertz/material 57000 0 0.25 tangential linear_history 0 0 0\n\
+timestep 0.0005\n";
+const LAW: &str = "hertz/history 1000 NULL 0 NULL 0.5 0";
+
+#[test]
+fn bad_indenter_input_gives_clear_errors() {
+    let cases: [(&str, String, &[&str]); 6] = [
+        (
+            "unknown_region",
+            format!("fix w all wall/gran/region {LAW} region nosuch\n"),
+            &["unknown region 'nosuch'"],
+        ),
+        (
+            "missing_region_id",
+            format!("fix w all wall/gran/region {LAW} region\n"),
+            &["region ID"],
+        ),
+        (
+            "missing_region_keyword",
+            format!("region s sphere 0 0 9 5 side out units box\nfix w all wall/gran/region {LAW} s\n"),
+            &["region"],
+        ),
+        (
+            "prism_has_no_surface",
+            format!(
+                "region p prism -5 5 -5 5 3 9 0 0 0 units box\nfix w all wall/gran/region {LAW} region p\n"
+            ),
+            &["not prism"],
+        ),
+        (
+            "berkovich_bad_radius",
+            "region t berkovich 0 0 3 -5 side out units box\n".to_string(),
+            &["tip radius must be positive"],
+        ),
+        (
+            "indenter_starts_inside",
+            format!(
+                "region t berkovich 0 0 -1 5 side out units box\n\
+fix w all wall/gran/region {LAW} region t\nrun 1\n"
+            ),
+            &["start with their centre inside the indenter", "region t"],
+        ),
+    ];
+    for (name, body, wants) in cases {
+        let err = fails(name, &format!("{HEAD}{body}"));
+        for w in wants {
+            assert!(err.contains(w), "{name}: '{w}' not in:\n{err}");
+        }
+    }
+}

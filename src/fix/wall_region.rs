@@ -132,6 +132,35 @@ impl WallGranRegion {
     }
 }
 
+impl WallGranRegion {
+    /// A `side out` region is an indenter: a group particle whose centre starts inside its
+    /// solid would be ignored for the whole run (LAMMPS ignores it silently), so it is an error.
+    fn check_start(&mut self, sim: &Simulation) -> Result<()> {
+        self.region
+            .update_motion(&|name| sim.eval_equal_variable(name), sim.step, sim.dt)?;
+        let a = &sim.atoms;
+        let inside: Vec<usize> = (0..a.len())
+            .filter(|&i| a.mask[i] & self.group != 0 && !self.region.contains(a.x[i]))
+            .collect();
+        if let Some(&i) = inside.first() {
+            let x = a.x[i];
+            return Err(crate::error::Error::new(format!(
+                "fix {} wall/gran/region: {} particle(s) start with their centre inside the \
+                 indenter (region {}, side out), e.g. atom {} at ({}, {}, {}); the wall would \
+                 ignore them. Start the indenter clear of the specimen",
+                self.id,
+                inside.len(),
+                self.region.name,
+                a.tag[i],
+                x.x,
+                x.y,
+                x.z
+            )));
+        }
+        Ok(())
+    }
+}
+
 impl Fix for WallGranRegion {
     fn id(&self) -> &str {
         &self.id
@@ -140,6 +169,9 @@ impl Fix for WallGranRegion {
         "wall/gran/region"
     }
     fn setup(&mut self, sim: &mut Simulation) -> Result<()> {
+        if !self.region.interior {
+            self.check_start(sim)?;
+        }
         self.setup = true;
         let r = self.post_force(sim);
         self.setup = false;

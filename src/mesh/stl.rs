@@ -205,7 +205,7 @@ fn read_ascii(bytes: &[u8], what: &str) -> Result<Mesh> {
         .enumerate()
         .flat_map(|(l, line)| line.split_whitespace().map(move |t| (l + 1, t)));
     let mut last_line = 1;
-    let mut expect = |toks: &mut dyn Iterator<Item = (usize, &str)>, word: &str| -> Result<usize> {
+    let expect = |toks: &mut dyn Iterator<Item = (usize, &str)>, word: &str| -> Result<usize> {
         match toks.next() {
             Some((l, t)) if t == word => Ok(l),
             Some((l, t)) => Err(Error::new(format!(
