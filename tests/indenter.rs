@@ -226,3 +226,46 @@ fix w all wall/gran/region {LAW} region t\nrun 1\n"
         }
     }
 }
+
+/// Flat punch on a 576-sphere fcc block (reference/indent_flat_punch.in), csh-dem against lmp
+/// with the wall workaround of REFERENCE-NOTES defect 1. Measured: the loading branch agrees to
+/// 1e-14 of the peak load (the same floating-point path); after the turnaround, during the
+/// block's rebound, a pair-contact event at step ~2147 in the specimen's interior makes the
+/// curves part at the 1e-5 level (7.8e-5 of the peak load at worst). Tolerances: loading 1e-9
+/// of the peak (rounding growth, 5 orders of margin), unloading 1e-3 of the peak (a chaotic
+/// multi-contact system: REFERENCE-NOTES expects statistical agreement, here it stays 13x
+/// inside).
+#[test]
+fn flat_punch_on_fcc_block_matches_lmp() {
+    let dir = out_dir("indent_flat_punch");
+    let d = deck("indent_flat_punch.in");
+    let gstar = E / (4.0 * (2.0 - NU) * (1.0 + NU));
+    let ew = format!("{}", E / (1.0 + NU));
+    let kt = format!("{:.15e}", 8.0 * gstar);
+    let ours = csh_dem(&d, &[], &dir, "ours");
+    let theirs = lmp(&d, &[("Ew", &ew), ("ktw", &kt)], &dir, 1, "lmp");
+    let depth = thermo_col(&ours.log, "v_depthnow");
+    let a = thermo_col(&ours.log, "v_load");
+    let b = thermo_col(&theirs.log, "v_load");
+    let na = thermo_col(&ours.log, "c_nc");
+    let nb = thermo_col(&theirs.log, "c_nc");
+    assert_eq!(a.len(), b.len());
+    let pmax = b.iter().fold(0.0f64, |m, v| m.max(*v));
+    let turn = depth
+        .iter()
+        .enumerate()
+        .fold(0, |k, (i, d)| if *d > depth[k] { i } else { k });
+    let worst = |r: std::ops::Range<usize>| {
+        r.map(|i| (a[i] - b[i]).abs()).fold(0.0f64, f64::max) / pmax
+    };
+    let (load, unload) = (worst(0..turn + 1), worst(turn + 1..a.len()));
+    eprintln!(
+        "flat punch: peak load {pmax:.1} pN at depth {:.3} nm; loading |diff|/peak {load:e}, \
+         unloading {unload:e}",
+        depth[turn]
+    );
+    assert!(pmax > 5e4, "the punch barely loaded the block ({pmax})");
+    assert!(load < 1e-9, "loading branch {load:e}");
+    assert!(unload < 1e-3, "unloading branch {unload:e}");
+    assert_eq!(na[..=turn], nb[..=turn], "contact counts differ while loading");
+}
