@@ -222,7 +222,11 @@ impl Berkovich {
             if n.norm() <= 1e-14 * (1.0 + height * height) {
                 return;
             }
-            tris.push(if n.dot(out) < 0.0 { [t[0], t[2], t[1]] } else { t });
+            tris.push(if n.dot(out) < 0.0 {
+                [t[0], t[2], t[1]]
+            } else {
+                t
+            });
         };
         let nm = self.normals;
         // apex: spherical triangle n0 n1 n2, barycentric grid
@@ -341,7 +345,10 @@ mod tests {
                 .map(|p| (x - *p).norm())
                 .fold(f64::INFINITY, f64::min)
                 - b.radius;
-            assert!(brute >= exact - 1e-9, "sampled point nearer than exact at {x:?}");
+            assert!(
+                brute >= exact - 1e-9,
+                "sampled point nearer than exact at {x:?}"
+            );
             worst = worst.max(brute - exact);
         }
         // grid spacing 0.1 along edges: the sampled minimum overshoots by < spacing^2/... small
@@ -368,7 +375,10 @@ mod tests {
             seen.insert(format!("{:?}", c.feature).chars().next().unwrap());
             if let Some((ps, pk, _)) = prev {
                 assert!((s - ps).norm() < 1e-2, "surface point jumps at {x:?}");
-                assert!((k - pk).abs() < 1e-3, "curvature jumps {pk} -> {k} at {x:?}");
+                assert!(
+                    (k - pk).abs() < 1e-3,
+                    "curvature jumps {pk} -> {k} at {x:?}"
+                );
             }
             prev = Some((s, k, c.feature));
         }
@@ -410,7 +420,10 @@ mod tests {
             }
             let c = (t[0] + t[1] + t[2]) / 3.0;
             let n = crate::mesh::stl::normal(t);
-            assert!(n.dot(b.normal(c).unwrap()) > 0.5, "inward triangle at {c:?}");
+            assert!(
+                n.dot(b.normal(c).unwrap()) > 0.5,
+                "inward triangle at {c:?}"
+            );
         }
     }
 
@@ -424,7 +437,10 @@ mod tests {
         };
         for h in [3.3, 10.0, 25.0] {
             let area = m.section_area(h);
-            assert!((area / (b.projected_area(h)) - 1.0).abs() < 1e-9, "h {h}: {area}");
+            assert!(
+                (area / (b.projected_area(h)) - 1.0).abs() < 1e-9,
+                "h {h}: {area}"
+            );
             assert!((area / (24.5 * h * h) - 1.0).abs() < 3e-4);
         }
     }

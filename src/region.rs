@@ -753,7 +753,11 @@ impl Region {
                 let start = out.len();
                 // the exterior of the combination uses the members' other side (LAMMPS flips
                 // each member's interior flag)
-                let side = if interior { sub.interior } else { !sub.interior };
+                let side = if interior {
+                    sub.interior
+                } else {
+                    !sub.interior
+                };
                 sub.append_surface(x, cutoff, side, out);
                 let mut j = start;
                 while j < out.len() {
@@ -1141,7 +1145,12 @@ impl Region {
 /// from outside (`interior` false) or inside. The curvature is the blend of
 /// [`Berkovich::curvature`] over the patch half-width a = sqrt(cutoff * overlap), reported as
 /// an equivalent sphere (both radii 1/kappa; negative from inside).
-fn berkovich_contact(g: &Berkovich, x: Vec3, cutoff: f64, interior: bool) -> Option<SurfaceContact> {
+fn berkovich_contact(
+    g: &Berkovich,
+    x: Vec3,
+    cutoff: f64,
+    interior: bool,
+) -> Option<SurfaceContact> {
     let c = g.closest(x);
     if c.feature == Feature::Inside || c.dist == 0.0 {
         return None;

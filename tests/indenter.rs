@@ -255,9 +255,8 @@ fn flat_punch_on_fcc_block_matches_lmp() {
         .iter()
         .enumerate()
         .fold(0, |k, (i, d)| if *d > depth[k] { i } else { k });
-    let worst = |r: std::ops::Range<usize>| {
-        r.map(|i| (a[i] - b[i]).abs()).fold(0.0f64, f64::max) / pmax
-    };
+    let worst =
+        |r: std::ops::Range<usize>| r.map(|i| (a[i] - b[i]).abs()).fold(0.0f64, f64::max) / pmax;
     let (load, unload) = (worst(0..turn + 1), worst(turn + 1..a.len()));
     eprintln!(
         "flat punch: peak load {pmax:.1} pN at depth {:.3} nm; loading |diff|/peak {load:e}, \
@@ -267,5 +266,9 @@ fn flat_punch_on_fcc_block_matches_lmp() {
     assert!(pmax > 5e4, "the punch barely loaded the block ({pmax})");
     assert!(load < 1e-9, "loading branch {load:e}");
     assert!(unload < 1e-3, "unloading branch {unload:e}");
-    assert_eq!(na[..=turn], nb[..=turn], "contact counts differ while loading");
+    assert_eq!(
+        na[..=turn],
+        nb[..=turn],
+        "contact counts differ while loading"
+    );
 }

@@ -225,10 +225,97 @@ rolling sds 600 10 0.1",
     fn wall_load_balances_angular_momentum() {
         let mut w = WallLoad::default();
         let f = Vec3::new(1.0, 2.0, 3.0);
-        w.add(Vec3::new(1.0, 0.0, 0.0), Vec3::ZERO, f, Vec3::new(0.0, 0.0, 1.0));
+        w.add(
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::ZERO,
+            f,
+            Vec3::new(0.0, 0.0, 1.0),
+        );
         assert_eq!(w.force, -f);
-        assert_eq!(w.torque, -(Vec3::new(0.0, 0.0, 1.0) + Vec3::new(0.0, -3.0, 2.0)));
+        assert_eq!(
+            w.torque,
+            -(Vec3::new(0.0, 0.0, 1.0) + Vec3::new(0.0, -3.0, 2.0))
+        );
         assert_eq!(w.component(3), Some(-3.0));
         assert_eq!(w.component(7), None);
+    }
+
+    fn region(line: &str) -> crate::region::Region {
+        let mut it = line
+            .split_whitespace()
+            .map(|t| Word::new(t, Span::synthetic("test")));
+        let cmd = Command {
+            name: Word::new("region", Span::synthetic("test")),
+            args: it.by_ref().collect(),
+        };
+        crate::region::Region::parse(&mut cmd.args(), None, None, &|_| None).unwrap()
+    }
+
+    /// z force on a particle swept around the Berkovich at fixed height: continuous across
+    /// the face/edge zones with the blended curvature; the per-zone curvature (negative
+    /// control) jumps at every seam.
+    #[test]
+    fn berkovich_force_is_continuous_across_zones() {
+        use crate::berkovich::{Berkovich, Feature, FACE_ANGLE_DEG};
+        let r = region("t berkovich 0 0 0 5 side out units box");
+        let geom = Berkovich::new(5.0, FACE_ANGLE_DEG.to_radians(), 0.0);
+        let m = model("granular hertz/material 57000 0 0.25 tangential linear_nohistory 0 0");
+        let mut buf = Vec::new();
+        let n = 40000;
+        let (mut prev, mut prev_pz): (Option<f64>, Option<f64>) = (None, None);
+        let (mut jump, mut jump_pz, mut fmax) = (0.0f64, 0.0f64, 0.0f64);
+        let mut features = std::collections::BTreeSet::new();
+        for i in 0..=n {
+            let phi = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
+            // on the level curve 0.2 nm into the surface, 3 nm above the sharp apex
+            let u = Vec3::new(phi.cos(), phi.sin(), 0.0);
+            let (mut lo, mut hi) = (0.0, 100.0);
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                if geom.distance(Vec3::new(0.0, 0.0, 8.0) + u * mid) < 2.3 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let x = Vec3::new(0.0, 0.0, 8.0) + u * lo;
+            r.surface(x, 2.5, &mut buf);
+            assert_eq!(buf.len(), 1, "one contact at {x:?}");
+            let sc = buf[0];
+            let mut c = contact(1.0);
+            c.dx = sc.delta;
+            c.vi = Vec3::ZERO;
+            c.omegai = Vec3::ZERO;
+            let f = wall_force(&m, &c, sc.equivalent_radius(), &mut []).f.z;
+            // per-zone curvature
+            let cl = geom.closest(x);
+            features.insert(format!("{:?}", cl.feature).chars().next());
+            let rz = match cl.feature {
+                Feature::Edge(_) => 10.0,
+                Feature::Apex => 5.0,
+                _ => 0.0,
+            };
+            let fz = wall_force(&m, &c, rz, &mut []).f.z;
+            fmax = fmax.max(f.abs());
+            if let (Some(p), Some(q)) = (prev, prev_pz) {
+                jump = jump.max((f - p).abs());
+                jump_pz = jump_pz.max((fz - q).abs());
+            }
+            prev = Some(f);
+            prev_pz = Some(fz);
+        }
+        assert!(features.len() >= 2, "the path must cross faces and edges");
+        eprintln!(
+            "max step change: blended {:e}, per-zone {:e} of max force {fmax}",
+            jump / fmax,
+            jump_pz / fmax
+        );
+        assert!(fmax > 100.0);
+        assert!(
+            jump < 2e-3 * fmax,
+            "blended force jumps by {:e}",
+            jump / fmax
+        );
+        assert!(jump_pz > 2e-2 * fmax, "the negative control should jump");
     }
 }

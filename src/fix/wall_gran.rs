@@ -17,8 +17,8 @@
 //! To add a wall style: add a `Wall` variant, its parsing in `parse_wall` and its nearest point
 //! in `Wall::offset`.
 
-use super::Fix;
 use super::wall_contact::{wall_force, WallLoad};
+use super::Fix;
 use crate::contact::{Contact, ContactModel};
 use crate::error::Result;
 use crate::input::words::{unknown, Args, Word};

@@ -140,7 +140,9 @@ pub fn read(bytes: &[u8], what: &str) -> Result<Mesh> {
         }
     }
     let head = &bytes[..bytes.len().min(512)];
-    let text_like = head.iter().all(|&b| b == b'\t' || b == b'\n' || b == b'\r' || (32..127).contains(&b));
+    let text_like = head
+        .iter()
+        .all(|&b| b == b'\t' || b == b'\n' || b == b'\r' || (32..127).contains(&b));
     let starts_solid = std::str::from_utf8(head)
         .map(|s| s.trim_start().starts_with("solid"))
         .unwrap_or(false);
@@ -174,7 +176,8 @@ pub fn read(bytes: &[u8], what: &str) -> Result<Mesh> {
 
 fn read_binary(bytes: &[u8], what: &str) -> Result<Mesh> {
     let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
-    let f = |o: usize| f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]) as f64;
+    let f =
+        |o: usize| f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]) as f64;
     let mut triangles = Vec::with_capacity(n);
     for k in 0..n {
         let o = 84 + 50 * k + 12;
@@ -339,7 +342,10 @@ mod tests {
         let mut b = Vec::new();
         m.write_binary(&mut b).unwrap();
         let e = read(&b[..b.len() - 7], "b.stl").unwrap_err().to_string();
-        assert!(e.contains("truncated binary STL") && e.contains("triangle 4"), "{e}");
+        assert!(
+            e.contains("truncated binary STL") && e.contains("triangle 4"),
+            "{e}"
+        );
         let mut a = Vec::new();
         m.write_ascii(&mut a).unwrap();
         let text = String::from_utf8(a).unwrap();
@@ -348,7 +354,10 @@ mod tests {
         assert!(e.contains("truncated ASCII STL"), "{e}");
         let bad = text.replacen("vertex 1.0", "vertex x1.0", 1);
         let e = read(bad.as_bytes(), "a.stl").unwrap_err().to_string();
-        assert!(e.contains("a.stl:") && e.contains("not a finite number"), "{e}");
+        assert!(
+            e.contains("a.stl:") && e.contains("not a finite number"),
+            "{e}"
+        );
         let e = read(b"hello", "h.stl").unwrap_err().to_string();
         assert!(e.contains("not an STL file"), "{e}");
     }
@@ -359,10 +368,30 @@ mod tests {
         let c = |x: f64, y: f64, z: f64| Vec3::new(x, y, z);
         let quad = |a: Vec3, b: Vec3, cc: Vec3, d: Vec3| [[a, b, cc], [a, cc, d]];
         let mut tris = Vec::new();
-        tris.extend(quad(c(0., 0., 0.), c(1., 0., 0.), c(1., 0., 1.), c(0., 0., 1.)));
-        tris.extend(quad(c(1., 0., 0.), c(1., 1., 0.), c(1., 1., 1.), c(1., 0., 1.)));
-        tris.extend(quad(c(1., 1., 0.), c(0., 1., 0.), c(0., 1., 1.), c(1., 1., 1.)));
-        tris.extend(quad(c(0., 1., 0.), c(0., 0., 0.), c(0., 0., 1.), c(0., 1., 1.)));
+        tris.extend(quad(
+            c(0., 0., 0.),
+            c(1., 0., 0.),
+            c(1., 0., 1.),
+            c(0., 0., 1.),
+        ));
+        tris.extend(quad(
+            c(1., 0., 0.),
+            c(1., 1., 0.),
+            c(1., 1., 1.),
+            c(1., 0., 1.),
+        ));
+        tris.extend(quad(
+            c(1., 1., 0.),
+            c(0., 1., 0.),
+            c(0., 1., 1.),
+            c(1., 1., 1.),
+        ));
+        tris.extend(quad(
+            c(0., 1., 0.),
+            c(0., 0., 0.),
+            c(0., 0., 1.),
+            c(0., 1., 1.),
+        ));
         let m = Mesh {
             name: "tube".into(),
             triangles: tris,

@@ -103,7 +103,11 @@ mod tests {
     use crate::mesh::stl;
 
     fn args(extra: &[&str], out: &std::path::Path) -> Args {
-        let mut v = vec!["csh-dem berkovich".to_string(), "-o".into(), out.display().to_string()];
+        let mut v = vec![
+            "csh-dem berkovich".to_string(),
+            "-o".into(),
+            out.display().to_string(),
+        ];
         v.extend(extra.iter().map(|s| s.to_string()));
         Args::try_parse_from(v).unwrap()
     }
@@ -118,17 +122,19 @@ mod tests {
                 extra.push("--binary");
             }
             let a = args(&extra, &p);
-            main(&[
-                "-o".into(),
-                p.display().to_string(),
-                "--segments".into(),
-                "4".into(),
-                "--rows".into(),
-                "6".into(),
-            ]
-            .into_iter()
-            .chain(bin.then(|| "--binary".to_string()))
-            .collect::<Vec<_>>())
+            main(
+                &[
+                    "-o".into(),
+                    p.display().to_string(),
+                    "--segments".into(),
+                    "4".into(),
+                    "--rows".into(),
+                    "6".into(),
+                ]
+                .into_iter()
+                .chain(bin.then(|| "--binary".to_string()))
+                .collect::<Vec<_>>(),
+            )
             .unwrap();
             let m = stl::read_file(&p).unwrap();
             let want = build(&a).unwrap();
@@ -148,7 +154,10 @@ mod tests {
     #[test]
     fn projected_area_tends_to_24_5_h2() {
         let dir = tempfile::tempdir().unwrap();
-        let a = args(&["--height", "40", "--segments", "16", "--rows", "40"], &dir.path().join("x.stl"));
+        let a = args(
+            &["--height", "40", "--segments", "16", "--rows", "40"],
+            &dir.path().join("x.stl"),
+        );
         let m = build(&a).unwrap();
         let theta = FACE_ANGLE_DEG.to_radians();
         let h0 = 5.0 * (1.0 / theta.sin() - 1.0);
@@ -160,7 +169,10 @@ mod tests {
             eprintln!("h {h}: area {area:.4}, /24.5h^2 = {ratio:.5}, offset-face bound {upper:.5}");
             // measured: 1.202 1.101 1.050 1.033 against bounds 1.212 1.104 1.051 1.034
             assert!(ratio < upper && ratio > 1.0, "h {h}: {ratio}");
-            assert!((ratio - 1.0).abs() < prev, "no convergence to the ideal area");
+            assert!(
+                (ratio - 1.0).abs() < prev,
+                "no convergence to the ideal area"
+            );
             prev = (ratio - 1.0).abs();
         }
         assert!(prev < 0.035);
@@ -179,7 +191,9 @@ mod tests {
             let e = build(&args(&[bad], &p)).unwrap_err().to_string();
             assert!(e.contains(flag), "{e}");
         }
-        let e = main(&["--radius".into(), "2".into()]).unwrap_err().to_string();
+        let e = main(&["--radius".into(), "2".into()])
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("--output"), "{e}");
     }
 }
