@@ -272,3 +272,57 @@ fn flat_punch_on_fcc_block_matches_lmp() {
         "contact counts differ while loading"
     );
 }
+
+#[test]
+fn union_and_intersect_walls_match_lmp() {
+    let dir = out_dir("indent_union_intersect");
+    let d = deck("indent_union_intersect.in");
+    csh_dem(&d, &[("dump", "ours.dump")], &dir, "ours");
+    lmp(&d, &[("dump", "lmp.dump")], &dir, 1, "lmp");
+    let a = read_dump(&dir.join("ours.dump"));
+    let b = read_dump(&dir.join("lmp.dump"));
+    assert_eq!(a.len(), b.len());
+    for id in [2, 3] {
+        let (mut fm, mut df) = (0.0f64, 0.0f64);
+        for (k, l) in b.iter().filter(|(k, _)| k.1 == id) {
+            for j in 0..6 {
+                fm = fm.max(l[j].abs());
+                df = df.max((a[k][j] - l[j]).abs());
+            }
+        }
+        eprintln!(
+            "union/intersect particle {id}: diff/max {:e} (max {fm:e})",
+            df / fm
+        );
+        assert!(fm > 0.0 && df < 1e-12 * fm, "particle {id}");
+    }
+}
+
+/// Union of two spheres from outside, touching both at step 0 (setup force, no history):
+/// the load is the two Hertz contacts (hertz/history: F = kn delta sqrt(delta R*), R* = r R/(r+R))
+/// projected on z. lmp 2021 gives NaN here.
+#[test]
+fn union_of_spheres_from_outside_is_two_hertz_contacts() {
+    let dir = out_dir("indent_union_out");
+    let text = std::fs::read_to_string(deck("indent_union_intersect.in")).unwrap();
+    let p = dir.join("in.uout");
+    std::fs::write(
+        &p,
+        text.replace(
+            "timestep        1e-12",
+            "timestep        1e-12\nthermo_style custom step f_w1[1] f_w1[3]\nthermo_modify format float %20.15g\nthermo 1",
+        ),
+    )
+    .unwrap();
+    let run = csh_dem(&p, &[("uout", "1"), ("steps", "0")], &dir, "ours");
+    let fz = thermo_col(&run.log, "f_w1[3]")[0];
+    let fx = thermo_col(&run.log, "f_w1[1]")[0];
+    let (r, rs) = (2.5e-9f64, 5e-9f64);
+    let dist = (3e-9f64.powi(2) + 6.7e-9f64.powi(2)).sqrt();
+    let delta = r + rs - dist;
+    let rstar = r * rs / (r + rs);
+    let want = 2.0 * 4e10 * delta * (delta * rstar).sqrt() * (6.7e-9 / dist);
+    eprintln!("union from outside: load {fz:e}, closed form {want:e}");
+    assert!((fz - want).abs() < 1e-12 * want, "{fz} vs {want}");
+    assert!(fx.abs() < 1e-12 * want);
+}
