@@ -470,7 +470,7 @@ impl Region {
             "berkovich" => {
                 let tip = Vec3::new(number(w[0], s.x)?, number(w[1], s.y)?, number(w[2], s.z)?);
                 let r = number(w[3], s.x)?;
-                if !(r > 0.0) {
+                if r.is_nan() || r <= 0.0 {
                     return Err(w[3].err("region berkovich tip radius must be positive"));
                 }
                 Shape::Berkovich {

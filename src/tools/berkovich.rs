@@ -68,7 +68,7 @@ pub fn build(a: &Args) -> Result<Mesh> {
     let mut triangles = g.mesh(a.height, a.segments, a.rows);
     for t in triangles.iter_mut() {
         for v in t.iter_mut() {
-            *v = *v * a.scale;
+            *v *= a.scale;
         }
     }
     Ok(Mesh {
