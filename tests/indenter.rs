@@ -326,3 +326,65 @@ fn union_of_spheres_from_outside_is_two_hertz_contacts() {
     assert!((fz - want).abs() < 1e-12 * want, "{fz} vs {want}");
     assert!(fx.abs() < 1e-12 * want);
 }
+
+/// inputs/in.indent.draft on a small fcc block written by write_data: it runs with fixed and
+/// with periodic sides, and its curve file goes down to the requested depth and back with the
+/// load building up under the tip.
+#[test]
+fn indentation_draft_deck_runs_on_a_data_file() {
+    let dir = out_dir("indent_draft");
+    let mk = dir.join("in.mkfcc");
+    std::fs::write(
+        &mk,
+        "units nano\natom_style sphere\natom_modify map array\nboundary f f f\n\
+region box block -5 47 -5 47 -5 60 units box\ncreate_box 1 box\n\
+lattice fcc $(sqrt(2)*5)\nregion spec block 0 6 0 6 0 4 units lattice\n\
+create_atoms 1 region spec\nset atom * diameter 5\nset atom * density 2.604e-3\n\
+write_data fcc.data\n",
+    )
+    .unwrap();
+    csh_dem(&mk, &[], &dir, "mkfcc");
+    let draft = common::root().join("inputs").join("in.indent.draft");
+    for periodic in ["0", "1"] {
+        let curve = format!("curve{periodic}.txt");
+        csh_dem(
+            &draft,
+            &[
+                ("data", "fcc.data"),
+                ("depth", "0.6"),
+                ("every", "100"),
+                ("periodic", periodic),
+                ("curve", &curve),
+            ],
+            &dir,
+            &format!("draft{periodic}"),
+        );
+        let text = std::fs::read_to_string(dir.join(&curve)).unwrap();
+        let rows: Vec<Vec<f64>> = text
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect())
+            .collect();
+        assert!(text.starts_with("# step depth"), "{text}");
+        let dmax = rows.iter().map(|r| r[1]).fold(f64::MIN, f64::max);
+        let at_max = rows.iter().find(|r| r[1] == dmax).unwrap();
+        assert!((dmax - 0.6).abs() < 1e-9, "max depth {dmax}");
+        assert!(
+            (rows[0][1] + 0.5).abs() < 1e-12 && rows[0][2] == 0.0,
+            "{:?}",
+            rows[0]
+        );
+        assert!(
+            (rows.last().unwrap()[1] + 0.5).abs() < 1e-9,
+            "not retracted"
+        );
+        assert!(
+            at_max[2] > 1000.0 && at_max[3] >= 1.0,
+            "no load at max depth: {at_max:?}"
+        );
+        eprintln!(
+            "draft (periodic {periodic}): load {} pN at depth {dmax} nm",
+            at_max[2]
+        );
+    }
+}

@@ -318,4 +318,40 @@ rolling sds 600 10 0.1",
         );
         assert!(jump_pz > 2e-2 * fmax, "the negative control should jump");
     }
+
+    /// A cone indenter (side out) touching a sphere on its mantle: the wall is convex with
+    /// the circumferential radius rho/cos(beta) and no curvature along the generator, so the
+    /// equivalent radius is 2 rho/cos(beta) and the force closed-form Hertz with it. (lmp 2021
+    /// uses -2 rho, concave: REFERENCE-NOTES defect 2.)
+    #[test]
+    fn cone_mantle_from_outside_is_convex_hertz() {
+        // cone about z: radius 1 at z = 0 up to 9 at z = 20 (half-angle atan(0.4))
+        let r = region("c cone z 0 0 1 9 0 20 side out units box");
+        let (t, beta) = (0.4f64, 0.4f64.atan());
+        // a particle beside the mantle at height 10 (local radius 5), 0.1 into it
+        let rho_c = 5.0;
+        let normal = Vec3::new(beta.cos(), 0.0, -beta.sin());
+        let xs = Vec3::new(rho_c, 0.0, 10.0);
+        let delta = 0.1;
+        let x = xs + normal * (2.5 - delta);
+        let mut buf = Vec::new();
+        r.surface(x, 2.5, &mut buf);
+        assert_eq!(buf.len(), 1);
+        let sc = buf[0];
+        assert!((x - sc.delta - xs).norm() < 1e-12, "contact point");
+        let req = 2.0 * rho_c * (1.0 + t * t).sqrt();
+        assert!((sc.equivalent_radius() - req).abs() < 1e-12 * req);
+        let m = model("granular hertz/material 57000 0 0.25 tangential linear_nohistory 0 0");
+        let mut c = contact(1.0);
+        c.dx = sc.delta;
+        let f = wall_force(&m, &c, sc.equivalent_radius(), &mut []);
+        let estar = 57000.0 / (2.0 * (1.0 - 0.0625));
+        let rs = 2.5 * req / (2.5 + req);
+        let want = 4.0 / 3.0 * estar * rs.sqrt() * delta.powf(1.5);
+        assert!(
+            (f.f.dot(normal) - want).abs() < 1e-9 * want,
+            "{} vs {want}",
+            f.f.dot(normal)
+        );
+    }
 }
