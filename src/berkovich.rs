@@ -151,6 +151,22 @@ impl Berkovich {
         best
     }
 
+    /// Lower bound of the distance from x to the sharp pyramid: the distance to the farthest
+    /// of its three face half-spaces (cheap early rejection).
+    #[inline]
+    pub fn distance_bound(&self, x: Vec3) -> f64 {
+        let d = x - self.apex;
+        d.dot(self.normals[0])
+            .max(d.dot(self.normals[1]))
+            .max(d.dot(self.normals[2]))
+    }
+
+    /// Is x inside the blunted solid (surface included)?
+    #[inline]
+    pub fn contains(&self, x: Vec3) -> bool {
+        self.distance_bound(x) <= self.radius && self.distance(x) <= 0.0
+    }
+
     /// Signed distance from x to the blunted surface (negative inside it).
     pub fn distance(&self, x: Vec3) -> f64 {
         let c = self.closest(x);

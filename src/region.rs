@@ -1008,6 +1008,16 @@ impl Region {
                 if (0..3).all(|d| x[d] > lo[d] && x[d] < hi[d]) {
                     return;
                 }
+                // far from the box: nothing within cutoff (the clamped point is the nearest)
+                let far2: f64 = (0..3)
+                    .map(|d| {
+                        let e = x[d] - x[d].clamp(lo[d], hi[d]);
+                        e * e
+                    })
+                    .sum();
+                if far2 >= cutoff * cutoff {
+                    return;
+                }
                 // Nearest point over the closed faces, each a rectangle.
                 let mut best: Option<(f64, Vec3, bool, usize)> = None;
                 for (face, &is_open) in open.iter().enumerate() {
@@ -1151,6 +1161,9 @@ fn berkovich_contact(
     cutoff: f64,
     interior: bool,
 ) -> Option<SurfaceContact> {
+    if !interior && g.distance_bound(x) >= g.radius + cutoff {
+        return None;
+    }
     let c = g.closest(x);
     if c.feature == Feature::Inside || c.dist == 0.0 {
         return None;
@@ -1251,7 +1264,7 @@ impl Shape {
             }
             Shape::Union(subs) => subs.iter().any(|s| s.contains(x)),
             Shape::Intersect(subs) => subs.iter().all(|s| s.contains(x)),
-            Shape::Berkovich { tip, geom } => geom.distance(x - *tip) <= 0.0,
+            Shape::Berkovich { tip, geom } => geom.contains(x - *tip),
         }
     }
 }
