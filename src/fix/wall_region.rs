@@ -45,6 +45,8 @@ pub struct WallGranRegion {
     history: Vec<f64>,
     contacts: Option<Vec<[f64; 8]>>,
     setup: bool,
+    /// The start-inside check ran (first run only).
+    checked: bool,
     load: WallLoad,
     /// Scratch buffers (reused: no allocation per step).
     found: Vec<SurfaceContact>,
@@ -85,6 +87,7 @@ impl WallGranRegion {
             history: Vec::new(),
             contacts: contacts.then(Vec::new),
             setup: false,
+            checked: false,
             load: WallLoad::default(),
             found: Vec::new(),
             scratch: Vec::new(),
@@ -134,7 +137,8 @@ impl WallGranRegion {
 
 impl WallGranRegion {
     /// A `side out` region is an indenter: a group particle whose centre starts inside its
-    /// solid would be ignored for the whole run (LAMMPS ignores it silently), so it is an error.
+    /// solid (at the first run after the fix is defined) would be ignored by the wall (LAMMPS
+    /// ignores it silently), so it is an error.
     fn check_start(&mut self, sim: &Simulation) -> Result<()> {
         self.region
             .update_motion(&|name| sim.eval_equal_variable(name), sim.step, sim.dt)?;
@@ -169,8 +173,11 @@ impl Fix for WallGranRegion {
         "wall/gran/region"
     }
     fn setup(&mut self, sim: &mut Simulation) -> Result<()> {
-        if !self.region.interior {
+        // only the first run after the fix is defined: later runs of a chunked deck continue
+        // an indentation in which a particle may legitimately be overrun
+        if !self.region.interior && !self.checked {
             self.check_start(sim)?;
+            self.checked = true;
         }
         self.setup = true;
         let r = self.post_force(sim);
