@@ -10,6 +10,7 @@
 
 pub mod analysis;
 pub mod atoms;
+pub mod berkovich;
 pub mod cli;
 pub mod cohesion;
 pub mod commands;
@@ -25,6 +26,7 @@ pub mod input;
 pub mod lattice;
 pub mod liggghts;
 pub mod math;
+pub mod mesh;
 pub mod neighbor;
 pub mod output;
 pub mod pair;

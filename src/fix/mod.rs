@@ -21,7 +21,9 @@ pub mod nve_sphere;
 pub mod setforce;
 pub mod value;
 pub mod viscous;
+pub mod wall_contact;
 pub mod wall_gran;
+pub mod wall_region;
 
 pub trait Fix: Send + Any {
     fn id(&self) -> &str;
@@ -90,6 +92,7 @@ pub const STYLES: &[&str] = &[
     "print",
     "ave/time",
     "wall/gran",
+    "wall/gran/region",
     "property/global",
     "check/timestep/gran",
 ];
@@ -122,6 +125,7 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
             crate::liggghts::wall::LiggghtsWall::parse(id, bit, sim, args)?,
         ),
         "wall/gran" => Box::new(wall_gran::WallGran::parse(id, bit, sim, args)?),
+        "wall/gran/region" => Box::new(wall_region::WallGranRegion::parse(id, bit, sim, args)?),
         "property/global" => Box::new(crate::liggghts::materials::PropertyGlobal::parse(
             id, sim, args,
         )?),

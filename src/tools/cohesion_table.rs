@@ -279,6 +279,9 @@ fn write_figure10(fig: &Figure10, dir: &Path, cmdline: &str) -> Result<()> {
         peak / 1000.0,
         gpeak
     );
-    println!("wrote {}, figure10.svg and figure10.png", csv_path.display());
+    println!(
+        "wrote {}, figure10.svg and figure10.png",
+        csv_path.display()
+    );
     Ok(())
 }

@@ -8,6 +8,7 @@
 use crate::error::{Error, Result};
 
 pub mod analyze;
+pub mod berkovich;
 pub mod cohesion_table;
 
 /// A subcommand: its name, a one-line description, and its entry point (arguments after the name).
@@ -18,16 +19,23 @@ pub struct Subcommand {
 }
 
 /// Every subcommand, in the order `csh-dem -h` lists them.
-pub const SUBCOMMANDS: &[Subcommand] = &[Subcommand {
-    name: "cohesion-table",
-    about: "write the report's net cohesion (vdW + ionic) as a LAMMPS table file; --figure10",
-    main: cohesion_table::main,
-},
-Subcommand {
-    name: "analyze",
-    about: "Oliver-Pharr M and H, pop-ins and a plot from a load-depth curve file",
-    main: analyze::main,
-}];
+pub const SUBCOMMANDS: &[Subcommand] = &[
+    Subcommand {
+        name: "cohesion-table",
+        about: "write the report's net cohesion (vdW + ionic) as a LAMMPS table file; --figure10",
+        main: cohesion_table::main,
+    },
+    Subcommand {
+        name: "analyze",
+        about: "Oliver-Pharr M and H, pop-ins and a plot from a load-depth curve file",
+        main: analyze::main,
+    },
+    Subcommand {
+        name: "berkovich",
+        about: "write the blunted Berkovich indenter as an STL mesh",
+        main: berkovich::main,
+    },
+];
 
 /// Look a subcommand up by name.
 pub fn find(name: &str) -> Option<&'static Subcommand> {
