@@ -49,6 +49,9 @@ fn scaled(model: &ContactModel, s: f64) -> ContactModel {
                 }
             }
         }
+        // LIGGGHTS primitive walls are flat or convex cylinders seen from inside as LIGGGHTS
+        // treats them (flat), so its law is left unscaled.
+        Law::Liggghts(_) => {}
     }
     m
 }
