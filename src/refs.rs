@@ -153,6 +153,11 @@ impl Simulation {
 }
 
 impl ExprContext for Simulation {
+    fn run_clock(&self) -> Option<(i64, i64, i64, f64)> {
+        let begin = self.thermo.begin.unwrap_or(self.run_first);
+        let end = self.thermo.end.unwrap_or(self.run_last);
+        Some((self.step, begin, end, self.dt))
+    }
     fn thermo_keyword(&self, name: &str) -> Option<Result<f64>> {
         crate::thermo::keyword(self, name)
     }

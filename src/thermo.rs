@@ -20,6 +20,8 @@ pub struct Thermo {
     pub flush: bool,
     /// `run ... start S`: the step `elaplong` counts from (lmp beginstep); None: the run's start.
     pub begin: Option<i64>,
+    /// `run ... stop S`: the step `ramp()` ends at (lmp endstep); None: the run's last step.
+    pub end: Option<i64>,
 }
 
 impl Default for Thermo {
@@ -38,6 +40,7 @@ impl Default for Thermo {
             norm: false,
             flush: false,
             begin: None,
+            end: None,
         }
     }
 }

@@ -339,6 +339,7 @@ pub fn run(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         ));
     }
     sim.thermo.begin = start.map(|(s, _)| s);
+    sim.thermo.end = stop.map(|(s, _)| s);
     if sim.check_only {
         return Ok(());
     }

@@ -42,6 +42,11 @@ pub trait ExprContext {
     fn fix_atom_vector(&self, id: &str, col: Option<usize>) -> Option<Result<Vec<f64>>>;
     /// An atom-style variable's values, or None if the variable is not atom-style.
     fn variable_atom_vector(&self, name: &str) -> Option<Result<Vec<f64>>>;
+    /// The run clock for the time functions `ramp`, `vdisplace`, `swiggle`, `cwiggle`:
+    /// (current step, first step, last step, dt); None outside a simulation.
+    fn run_clock(&self) -> Option<(i64, i64, i64, f64)> {
+        None
+    }
 }
 
 /// Bare names that are per-atom vectors (LAMMPS "atom vectors").
@@ -51,24 +56,36 @@ pub const ATOM_VECTORS: &[&str] = &[
 
 /// Math functions, LAMMPS 2021 plus `min`, `max`, `ternary` (extensions: LAMMPS 2021 rejects them).
 pub const MATH: &[&str] = &[
-    "sqrt", "exp", "ln", "log", "abs", "sin", "cos", "tan", "asin", "acos", "atan", "atan2",
-    "ceil", "floor", "round", "min", "max", "ternary",
-];
-
-/// LAMMPS math functions that need a random generator or run bookkeeping: not supported.
-const MATH_UNSUPPORTED: &[&str] = &[
-    "random",
-    "normal",
+    "sqrt",
+    "exp",
+    "ln",
+    "log",
+    "abs",
+    "sin",
+    "cos",
+    "tan",
+    "asin",
+    "acos",
+    "atan",
+    "atan2",
+    "ceil",
+    "floor",
+    "round",
+    "min",
+    "max",
+    "ternary",
     "ramp",
-    "stagger",
-    "logfreq",
-    "logfreq2",
-    "logfreq3",
-    "stride",
-    "stride2",
     "vdisplace",
     "swiggle",
     "cwiggle",
+];
+
+/// Math functions of the run clock (LAMMPS's ramp, vdisplace, swiggle, cwiggle).
+const TIME_FUNCS: &[&str] = &["ramp", "vdisplace", "swiggle", "cwiggle"];
+
+/// LAMMPS math functions that need a random generator or run bookkeeping: not supported.
+const MATH_UNSUPPORTED: &[&str] = &[
+    "random", "normal", "stagger", "logfreq", "logfreq2", "logfreq3", "stride", "stride2",
 ];
 
 /// Group functions, forwarded to [`ExprContext::group_function`].
@@ -256,7 +273,11 @@ impl Expr {
                 for (k, a) in args.iter().enumerate() {
                     v[k] = self.scalar(a, ctx)?;
                 }
-                apply_math(f, &v[..args.len()]).map_err(|m| self.err(*at, m))?
+                if TIME_FUNCS.contains(f) {
+                    time_function(f, &v, ctx).map_err(|m| self.err(*at, m))?
+                } else {
+                    apply_math(f, &v[..args.len()]).map_err(|m| self.err(*at, m))?
+                }
             }
             Node::AtomVector(name, at) => {
                 return Err(self.err(
@@ -318,7 +339,7 @@ impl Expr {
                     .iter()
                     .map(|a| self.atom(a, ctx))
                     .collect::<Result<Vec<_>>>()?;
-                math_atom(f, vals, ctx.natoms()).map_err(|m| self.err(*at, m))?
+                math_atom(f, vals, ctx.natoms(), ctx).map_err(|m| self.err(*at, m))?
             }
             Node::AtomVector(name, at) => match ctx.atom_vector(name) {
                 Some(v) => Val::V(v),
@@ -417,10 +438,41 @@ fn binop(op: BinOp, x: f64, y: f64) -> std::result::Result<f64, String> {
 
 fn math_arity(f: &str) -> usize {
     match f {
-        "atan2" | "min" | "max" => 2,
-        "ternary" => 3,
+        "atan2" | "min" | "max" | "ramp" | "vdisplace" => 2,
+        "ternary" | "swiggle" | "cwiggle" => 3,
         _ => 1,
     }
+}
+
+/// LAMMPS's time functions, from the step count since the run began (delta) and dt:
+/// ramp(x,y) = x + (y-x) delta/(end-begin); vdisplace(x,y) = x + y dt delta;
+/// swiggle(x,y,T) = x + y sin(2 pi dt delta/T); cwiggle(x,y,T) = x + y (1 - cos(2 pi dt delta/T)).
+fn time_function(f: &str, a: &[f64], ctx: &dyn ExprContext) -> std::result::Result<f64, String> {
+    let Some((step, begin, end, dt)) = ctx.run_clock() else {
+        return Err(format!(
+            "cannot use {f}() in variable formula outside a simulation"
+        ));
+    };
+    let delta = (step - begin) as f64;
+    Ok(match f {
+        "ramp" => {
+            let span = (end - begin) as f64;
+            let frac = if span > 0.0 { delta / span } else { 0.0 };
+            a[0] + (a[1] - a[0]) * frac
+        }
+        "vdisplace" => a[0] + a[1] * dt * delta,
+        _ => {
+            if a[2] == 0.0 {
+                return Err(format!("invalid {f}() period of 0 in variable formula"));
+            }
+            let w = 2.0 * std::f64::consts::PI * dt * delta / a[2];
+            if f == "swiggle" {
+                a[0] + a[1] * w.sin()
+            } else {
+                a[0] + a[1] * (1.0 - w.cos())
+            }
+        }
+    })
 }
 
 fn apply_math(f: &str, a: &[f64]) -> std::result::Result<f64, String> {
@@ -524,13 +576,20 @@ fn map2(a: Val, b: Val, f: impl Fn(f64, f64) -> R<f64>) -> R<Val> {
     })
 }
 
-fn math_atom(f: &str, vals: Vec<Val>, n: usize) -> R<Val> {
+fn math_atom(f: &str, vals: Vec<Val>, n: usize, ctx: &dyn ExprContext) -> R<Val> {
+    let eval = |a: &[f64]| {
+        if TIME_FUNCS.contains(&f) {
+            time_function(f, a, ctx)
+        } else {
+            apply_math(f, a)
+        }
+    };
     if vals.iter().all(|v| matches!(v, Val::S(_))) {
         let a: Vec<f64> = vals
             .iter()
             .map(|v| if let Val::S(x) = v { *x } else { 0.0 })
             .collect();
-        return Ok(Val::S(apply_math(f, &a)?));
+        return Ok(Val::S(eval(&a)?));
     }
     let mut out = vec![0.0; n];
     let mut a = [0.0; 3];
@@ -543,7 +602,7 @@ fn math_atom(f: &str, vals: Vec<Val>, n: usize) -> R<Val> {
                     .ok_or("per-atom vector shorter than the number of atoms")?,
             };
         }
-        *o = apply_math(f, &a[..vals.len()])?;
+        *o = eval(&a[..vals.len()])?;
     }
     Ok(Val::V(out))
 }
