@@ -24,6 +24,7 @@ pub mod lattice;
 pub mod math;
 pub mod neighbor;
 pub mod output;
+pub mod pack;
 pub mod pair;
 pub mod printf;
 pub mod random;

@@ -7,6 +7,8 @@
 
 use crate::error::{Error, Result};
 
+pub mod pack;
+
 /// A subcommand: its name, a one-line description, and its entry point (arguments after the name).
 pub struct Subcommand {
     pub name: &'static str,
@@ -15,7 +17,11 @@ pub struct Subcommand {
 }
 
 /// Every subcommand, in the order `csh-dem -h` lists them.
-pub const SUBCOMMANDS: &[Subcommand] = &[];
+pub const SUBCOMMANDS: &[Subcommand] = &[Subcommand {
+    name: "pack",
+    about: "generate a sphere packing (fcc, hcp, random at a ratio, growth) as a LAMMPS data file",
+    main: pack::main,
+}];
 
 /// Look a subcommand up by name.
 pub fn find(name: &str) -> Option<&'static Subcommand> {
