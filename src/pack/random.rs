@@ -25,7 +25,7 @@ use crate::math::Vec3;
 use rayon::prelude::*;
 
 /// Highest target accepted for one size (random close packing; above it the minimiser jams).
-pub const MAX_RATIO_MONO: f64 = 0.645;
+pub const MAX_RATIO_MONO: f64 = 0.642;
 /// With a size spread the limit rises; this is the accepted cap for any distribution.
 pub const MAX_RATIO_POLY: f64 = 0.66;
 const START_RATIO: f64 = 0.30;

@@ -40,7 +40,7 @@ pub struct Args {
     #[arg(long, num_args = 3, value_names = ["BX", "BY", "BZ"], default_values = ["p", "p", "f"])]
     boundary: Vec<String>,
     /// Largest overlap the random method may leave at rest [mean diameters]
-    #[arg(long, default_value_t = 5e-3)]
+    #[arg(long, default_value_t = 1e-2)]
     overlap_tol: f64,
     /// Contact tolerance for the coordination number (relative to (d_i+d_j)/2)
     #[arg(long, default_value_t = 1e-2)]
