@@ -54,6 +54,10 @@ pub struct Args {
     /// Skip the coordination and g(r) tables (the ratio is always measured)
     #[arg(long)]
     no_tables: bool,
+    /// Measure an existing data file (ratio, contacts, g(r)) instead of generating; --boundary
+    /// says which sides are periodic, tables go beside the file
+    #[arg(long, value_name = "DATA")]
+    measure: Option<String>,
     /// Progress on stderr
     #[arg(long, short)]
     verbose: bool,
@@ -65,10 +69,7 @@ pub fn sidecar(out: &str, what: &str) -> String {
     format!("{stem}.{what}.csv")
 }
 
-pub fn spec_from(a: &Args) -> Result<Spec> {
-    if a.r#box.len() != 3 {
-        return Err(Error::new("pack: --box needs three lengths: X Y Z"));
-    }
+fn spec_periodic(a: &Args) -> Result<[bool; 3]> {
     let mut periodic = [false; 3];
     for (k, b) in a.boundary.iter().enumerate() {
         periodic[k] = match b.as_str() {
@@ -81,6 +82,14 @@ pub fn spec_from(a: &Args) -> Result<Spec> {
             }
         };
     }
+    Ok(periodic)
+}
+
+pub fn spec_from(a: &Args) -> Result<Spec> {
+    if a.r#box.len() != 3 {
+        return Err(Error::new("pack: --box needs three lengths: X Y Z"));
+    }
+    let periodic = spec_periodic(a)?;
     if !(a.density.is_finite() && a.density > 0.0) {
         return Err(Error::new(format!(
             "pack: --density must be positive, got {}",
@@ -111,6 +120,20 @@ pub fn main(argv: &[String]) -> Result<()> {
     let Some(a) = crate::tools::parse_args::<Args>("pack", argv)? else {
         return Ok(());
     };
+    if let Some(file) = &a.measure {
+        let periodic = spec_periodic(&a)?;
+        let d = crate::output::data::read(file)?;
+        let p = pack::Packing {
+            lo: d.lo,
+            hi: d.hi,
+            periodic,
+            x: d.atoms.iter().map(|r| r.x).collect(),
+            d: d.atoms.iter().map(|r| r.diameter).collect(),
+        };
+        println!("pack: measuring {file}: {} spheres", p.x.len());
+        let dm = p.d.iter().sum::<f64>() / p.d.len().max(1) as f64;
+        return report(&a, &p, file, dm);
+    }
     let spec = spec_from(&a)?;
     let t0 = Instant::now();
     let (p, stats) = pack::generate(&spec)?;
@@ -131,11 +154,6 @@ pub fn main(argv: &[String]) -> Result<()> {
     if let Some(dump) = &a.dump {
         write::dump(dump, &p)?;
     }
-    let box_v = spec.len.x * spec.len.y * spec.len.z;
-    let solid: f64 =
-        p.d.iter()
-            .map(|d| std::f64::consts::PI / 6.0 * d * d * d)
-            .sum();
     println!(
         "pack: {} spheres, method {}, seed {}",
         p.x.len(),
@@ -148,8 +166,28 @@ pub fn main(argv: &[String]) -> Result<()> {
             st.steps, st.stages, st.neighbour_builds, st.max_overlap
         );
     }
-    println!("pack: ratio over the whole box {:.4}", solid / box_v);
-    match measure::ratio(&p) {
+    report(&a, &p, &a.out, spec.sizes.mean())?;
+    println!(
+        "pack: wrote {} in {:.2} s (generation {:.2} s)",
+        a.out,
+        t0.elapsed().as_secs_f64(),
+        t_gen
+    );
+    Ok(())
+}
+
+/// Print the ratios and contact numbers of `p`, and write the tables beside `file`.
+fn report(a: &Args, p: &pack::Packing, file: &str, dm: f64) -> Result<()> {
+    let len = p.hi - p.lo;
+    let solid: f64 =
+        p.d.iter()
+            .map(|d| std::f64::consts::PI / 6.0 * d * d * d)
+            .sum();
+    println!(
+        "pack: ratio over the whole box {:.4}",
+        solid / (len.x * len.y * len.z)
+    );
+    match measure::ratio(p) {
         Some((phi, lo, hi)) => println!(
             "pack: ratio in the interior [{:.3} {:.3}] x [{:.3} {:.3}] x [{:.3} {:.3}] (walled sides shrunk by one diameter, exact sphere-box volumes): {:.4}{}",
             lo.x, hi.x, lo.y, hi.y, lo.z, hi.z, phi,
@@ -158,21 +196,14 @@ pub fn main(argv: &[String]) -> Result<()> {
         None => println!("pack: the box is too thin for an interior ratio"),
     }
     if !a.no_tables {
-        let c = measure::coordination(&p, a.contact_tol);
-        write::coordination_csv(&sidecar(&a.out, "coord"), &c)?;
+        let c = measure::coordination(p, a.contact_tol);
+        write::coordination_csv(&sidecar(file, "coord"), &c)?;
         println!(
             "pack: contacts (gap < {} of the contact distance) of {} interior spheres: mean {:.3}, {:.3} without the {} rattlers (< 4 contacts)",
             a.contact_tol, c.spheres, c.mean, c.mean_no_rattlers, c.rattlers
         );
-        let dm = spec.sizes.mean();
-        let g = measure::rdf(&p, 3.0 * dm, 0.02 * dm);
-        write::rdf_csv(&sidecar(&a.out, "gr"), &g, dm)?;
+        let g = measure::rdf(p, 3.0 * dm, 0.02 * dm);
+        write::rdf_csv(&sidecar(file, "gr"), &g, dm)?;
     }
-    println!(
-        "pack: wrote {} in {:.2} s (generation {:.2} s)",
-        a.out,
-        t0.elapsed().as_secs_f64(),
-        t_gen
-    );
     Ok(())
 }
