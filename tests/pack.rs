@@ -118,6 +118,19 @@ fn fcc_and_hcp_are_at_0_7405_in_the_interior() {
             assert!((phi - pack::CLOSE_PACKED).abs() < 1e-12, "{phi}");
         }
         assert!(min_gap(&p) > -1e-12);
+        // a periodic box that is not whole periods is cut down to them: no seam gap
+        let s = spec(m, [60.0, 60.0, 30.0], [true, true, false], None);
+        let (p, _) = pack::generate(&s).unwrap();
+        assert!(p.hi.x <= 60.0 && p.hi.x > 60.0 - 9.0 && p.hi.z == 30.0);
+        assert!(min_gap(&p) > -1e-12);
+        let c = measure::coordination(&p, 1e-6);
+        println!(
+            "{m:?} 60x60x30 p p f: box {:?} interior {:?}",
+            p.hi,
+            measure::ratio(&p).unwrap().0
+        );
+        assert!((measure::ratio(&p).unwrap().0 - pack::CLOSE_PACKED).abs() < 0.03);
+        assert_eq!(c.histogram.len() - 1, 12);
         // walled: 12 contacts inside, ratio near 0.7405 in a box cut one diameter from the walls
         let s = spec(m, [40.0, 40.0, 40.0], [false; 3], None);
         let (p, _) = pack::generate(&s).unwrap();

@@ -8,6 +8,23 @@
 
 use crate::math::Vec3;
 
+/// The box a lattice fills without a seam: on periodic sides the length is cut down to whole
+/// lattice periods (fcc sqrt(2) d per axis; hcp d, sqrt(3) d, 2 sqrt(2/3) d), on walled sides kept.
+pub fn seamless_len(hcp: bool, len: Vec3, periodic: [bool; 3], d: f64) -> Vec3 {
+    let period = if hcp {
+        [d, d * 3f64.sqrt(), 2.0 * d * (2.0f64 / 3.0).sqrt()]
+    } else {
+        [std::f64::consts::SQRT_2 * d; 3]
+    };
+    let mut out = len;
+    for k in 0..3 {
+        if periodic[k] {
+            out[k] = (len[k] / period[k] + 1e-9).floor().max(1.0) * period[k];
+        }
+    }
+    out
+}
+
 /// fcc sites: cubic cells of side sqrt(2) d with the 4-site basis.
 pub fn fcc(lo: Vec3, len: Vec3, periodic: [bool; 3], d: f64) -> Vec<Vec3> {
     let a = std::f64::consts::SQRT_2 * d;

@@ -172,16 +172,24 @@ impl Spec {
 pub fn generate(spec: &Spec) -> Result<(Packing, Option<random::Stats>)> {
     spec.validate()?;
     let lo = Vec3::ZERO;
-    let hi = spec.len;
+    let mut hi = spec.len;
     let mut rng = rng::Rng::new(spec.seed);
     let mut stats = None;
     let (x, d) = match spec.method {
         Method::Fcc | Method::Hcp => {
             let d = spec.sizes.mean();
+            // periodic sides shrink to whole lattice periods, so there is no seam gap
+            hi = lattice::seamless_len(spec.method == Method::Hcp, spec.len, spec.periodic, d);
+            if hi != spec.len {
+                eprintln!(
+                    "pack: periodic sides cut to whole lattice periods: box {} {} {}",
+                    hi.x, hi.y, hi.z
+                );
+            }
             let x = if spec.method == Method::Fcc {
-                lattice::fcc(lo, spec.len, spec.periodic, d)
+                lattice::fcc(lo, hi, spec.periodic, d)
             } else {
-                lattice::hcp(lo, spec.len, spec.periodic, d)
+                lattice::hcp(lo, hi, spec.periodic, d)
             };
             let n = x.len();
             (x, vec![d; n])
