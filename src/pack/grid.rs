@@ -126,9 +126,21 @@ impl Grid {
 pub fn wrap(p: &mut Vec3, lo: Vec3, len: Vec3, periodic: [bool; 3]) {
     for k in 0..3 {
         if periodic[k] {
-            let t = (p[k] - lo[k]).rem_euclid(len[k]);
-            // rem_euclid can round up to len itself
-            p[k] = lo[k] + if t >= len[k] { 0.0 } else { t };
+            let mut t = p[k] - lo[k];
+            // one period off is the common case: avoid the libm fmod
+            if t < 0.0 {
+                t += len[k];
+            } else if t >= len[k] {
+                t -= len[k];
+            }
+            if !(0.0..len[k]).contains(&t) {
+                t = t.rem_euclid(len[k]);
+                // rem_euclid can round up to len itself
+                if t >= len[k] {
+                    t = 0.0;
+                }
+            }
+            p[k] = lo[k] + t;
         }
     }
 }

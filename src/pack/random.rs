@@ -105,10 +105,17 @@ fn build_neighbours(x: &[Vec3], lo: Vec3, len: Vec3, cut: f64) -> Neighbours {
     }
 }
 
-#[inline]
+/// Minimum image of a separation of two wrapped positions (|s| < L on each axis), without a
+/// libm `round` call: this is the innermost operation of the packer.
+#[inline(always)]
 fn min_image(mut s: Vec3, len: Vec3) -> Vec3 {
     for k in 0..3 {
-        s[k] -= len[k] * (s[k] / len[k]).round();
+        let h = 0.5 * len[k];
+        if s[k] > h {
+            s[k] -= len[k];
+        } else if s[k] < -h {
+            s[k] += len[k];
+        }
     }
     s
 }
