@@ -29,6 +29,7 @@ pub mod math;
 pub mod mesh;
 pub mod neighbor;
 pub mod output;
+pub mod pack;
 pub mod pair;
 pub mod plot;
 pub mod printf;

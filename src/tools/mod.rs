@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 pub mod analyze;
 pub mod berkovich;
 pub mod cohesion_table;
+pub mod pack;
 
 /// A subcommand: its name, a one-line description, and its entry point (arguments after the name).
 pub struct Subcommand {
@@ -21,19 +22,25 @@ pub struct Subcommand {
 /// Every subcommand, in the order `csh-dem -h` lists them.
 pub const SUBCOMMANDS: &[Subcommand] = &[
     Subcommand {
+        name: "pack",
+        about:
+            "generate a sphere packing (fcc, hcp, random at a ratio, growth) as a LAMMPS data file",
+        main: pack::main,
+    },
+    Subcommand {
         name: "cohesion-table",
         about: "write the report's net cohesion (vdW + ionic) as a LAMMPS table file; --figure10",
         main: cohesion_table::main,
     },
     Subcommand {
-        name: "analyze",
-        about: "Oliver-Pharr M and H, pop-ins and a plot from a load-depth curve file",
-        main: analyze::main,
-    },
-    Subcommand {
         name: "berkovich",
         about: "write the blunted Berkovich indenter as an STL mesh",
         main: berkovich::main,
+    },
+    Subcommand {
+        name: "analyze",
+        about: "Oliver-Pharr M and H, pop-ins and a plot from a load-depth curve file",
+        main: analyze::main,
     },
 ];
 
