@@ -24,6 +24,9 @@ pub fn set_echo(sim: &mut Simulation, style: &str) -> Result<()> {
 }
 
 impl Executor for Simulation {
+    fn check_only(&self) -> bool {
+        self.check_only
+    }
     fn execute(&mut self, cmd: &Command) -> Result<()> {
         match cmd.name.text.as_str() {
             "log" => {

@@ -327,64 +327,88 @@ fn union_of_spheres_from_outside_is_two_hertz_contacts() {
     assert!(fx.abs() < 1e-12 * want);
 }
 
-/// inputs/in.indent.draft on a small fcc block written by write_data: it runs with fixed and
-/// with periodic sides, and its curve file goes down to the requested depth and back with the
-/// load building up under the tip.
+/// The main job, inputs/in.indent, on a small fcc block written by write_data: the tip
+/// approaches, touches (depth 0 = first contact, with a small load), loads to the requested
+/// depth with the load building up under the tip, retracts to its start, and the analysis
+/// prints M and H. A depth beyond half the specimen is refused before any curve is written.
 #[test]
-fn indentation_draft_deck_runs_on_a_data_file() {
-    let dir = out_dir("indent_draft");
+fn main_indentation_deck_runs_on_a_data_file() {
+    let dir = out_dir("indent_main");
     let mk = dir.join("in.mkfcc");
     std::fs::write(
         &mk,
-        "units nano\natom_style sphere\natom_modify map array\nboundary f f f\n\
-region box block -5 47 -5 47 -5 60 units box\ncreate_box 1 box\n\
-lattice fcc $(sqrt(2)*5)\nregion spec block 0 6 0 6 0 4 units lattice\n\
-create_atoms 1 region spec\nset atom * diameter 5\nset atom * density 2.604e-3\n\
+        "units nano\natom_style sphere\natom_modify map array\nboundary p p f\n\
+region box block 0 $(5*sqrt(2)*5.45) 0 $(5*sqrt(2)*5.45) -5 40 units box\ncreate_box 1 box\n\
+lattice fcc $(sqrt(2)*5.45)\nregion spec block 0 5 0 5 0 4 units lattice\n\
+create_atoms 1 region spec\nset atom * diameter 5.45\nset atom * density 2.604e-3\n\
 write_data fcc.data\n",
     )
     .unwrap();
     csh_dem(&mk, &[], &dir, "mkfcc");
-    let draft = common::root().join("inputs").join("in.indent.draft");
-    for periodic in ["0", "1"] {
-        let curve = format!("curve{periodic}.txt");
-        csh_dem(
-            &draft,
-            &[
-                ("data", "fcc.data"),
-                ("depth", "0.6"),
-                ("every", "100"),
-                ("periodic", periodic),
-                ("curve", &curve),
-            ],
-            &dir,
-            &format!("draft{periodic}"),
-        );
-        let text = std::fs::read_to_string(dir.join(&curve)).unwrap();
-        let rows: Vec<Vec<f64>> = text
-            .lines()
-            .filter(|l| !l.starts_with('#'))
-            .map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect())
-            .collect();
-        assert!(text.starts_with("# step depth"), "{text}");
-        let dmax = rows.iter().map(|r| r[1]).fold(f64::MIN, f64::max);
-        let at_max = rows.iter().find(|r| r[1] == dmax).unwrap();
-        assert!((dmax - 0.6).abs() < 1e-9, "max depth {dmax}");
-        assert!(
-            (rows[0][1] + 0.5).abs() < 1e-12 && rows[0][2] == 0.0,
-            "{:?}",
-            rows[0]
-        );
-        assert!(
-            (rows.last().unwrap()[1] + 0.5).abs() < 1e-9,
-            "not retracted"
-        );
-        assert!(
-            at_max[2] > 1000.0 && at_max[3] >= 1.0,
-            "no load at max depth: {at_max:?}"
-        );
-        eprintln!(
-            "draft (periodic {periodic}): load {} pN at depth {dmax} nm",
-            at_max[2]
-        );
-    }
+    let deck = common::root().join("inputs").join("in.indent");
+    let table = common::root().join("inputs").join("cohesion-0.19nN.table");
+    let table = table.to_str().unwrap();
+    let run = csh_dem(
+        &deck,
+        &[
+            ("data", "fcc.data"),
+            ("cohesion", table),
+            ("depth", "1.0"),
+            ("settle", "200"),
+            ("every", "20"),
+        ],
+        &dir,
+        "main",
+    );
+    let text = std::fs::read_to_string(dir.join("indent.curve")).unwrap();
+    assert!(text.starts_with("# step depth load contacts ke"), "{text}");
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect())
+        .collect();
+    // fix print writes on multiples of `every` (20 steps = 0.01 nm of travel)
+    assert!(
+        (0.0..0.01).contains(&rows[0][1]) && rows[0][3] >= 1.0,
+        "starts at first contact: {:?}",
+        rows[0]
+    );
+    let dmax = rows.iter().map(|r| r[1]).fold(f64::MIN, f64::max);
+    assert!((dmax - 1.0).abs() <= 0.01, "max depth {dmax}");
+    let at_max = rows.iter().find(|r| r[1] == dmax).unwrap();
+    assert!(at_max[2] > 1000.0, "no load at max depth: {at_max:?}");
+    assert!(
+        rows.last().unwrap()[1] < 0.0 && rows.last().unwrap()[2] == 0.0,
+        "not retracted"
+    );
+    let log = std::fs::read_to_string(&run.log).unwrap();
+    let line = log
+        .lines()
+        .find(|l| l.starts_with("main job: M = "))
+        .unwrap_or_else(|| panic!("no M and H in the log:\n{log}"));
+    let num = |key: &str| -> f64 {
+        let rest = &line[line.find(key).unwrap() + key.len()..];
+        rest.split_whitespace().next().unwrap().parse().unwrap()
+    };
+    let (m, h) = (num("M = "), num("H = "));
+    eprintln!("{line}");
+    assert!(m > 0.0 && h > 0.0 && m > h, "M {m} GPa, H {h} GPa");
+
+    // a depth beyond half the specimen: refused, nothing written
+    let bad = dir.join("bad");
+    std::fs::create_dir_all(&bad).unwrap();
+    std::fs::copy(dir.join("fcc.data"), bad.join("fcc.data")).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_csh-dem"))
+        .args(["-in", deck.to_str().unwrap(), "-log", "none"])
+        .args(["-var", "data", "fcc.data", "-var", "cohesion", table])
+        .args(["-var", "depth", "100", "-var", "settle", "10"])
+        .current_dir(&bad)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        !out.status.success() && stdout.contains("at most half"),
+        "{stdout}"
+    );
+    assert!(!bad.join("indent.curve").exists());
 }

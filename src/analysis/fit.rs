@@ -146,12 +146,15 @@ pub fn power_law(h: &[f64], p: &[f64]) -> Result<PowerLaw, FitError> {
     if p.iter().filter(|&&v| v > 0.0).count() < 3 {
         return Err(FitError::NoPositiveLoad);
     }
-    // Stage 1: profile over h_p = hlo - span t, t from 1e-6 to 1e3.
+    // Stage 1: profile over h_p = hlo - span t, t from 1e-6 to 1e3. A residual depth below
+    // the surface (h_p >= 0 when the fitted depths are positive) keeps a strongly curved branch
+    // from degenerating into an exponential (h_p -> -inf, m -> inf, b -> 0).
+    let hp_min = if hlo > 0.0 { 0.0 } else { f64::NEG_INFINITY };
     let mut best: Option<(f64, f64, f64, f64)> = None;
     let steps = 400;
     for k in 0..=steps {
         let t = 10f64.powf(-6.0 + 9.0 * k as f64 / steps as f64);
-        let hp = hlo - span * t;
+        let hp = (hlo - span * t).max(hp_min);
         if let Some((lnb, m)) = log_regression(h, p, hp) {
             let s = sse(h, p, lnb, m, hp);
             if s.is_finite() && best.is_none_or(|b| s < b.3) {
@@ -187,7 +190,7 @@ pub fn power_law(h: &[f64], p: &[f64]) -> Result<PowerLaw, FitError> {
             }
             if let Some(d) = solve3(a, jtr) {
                 let (nl, nm, nh) = (lnb + d[0], m + d[1], hp + d[2]);
-                if nh < hlo {
+                if nh < hlo && nh >= hp_min {
                     let ns = sse(h, p, nl, nm, nh);
                     if ns.is_finite() && ns <= s {
                         let rel = (s - ns) / s.max(1e-300);

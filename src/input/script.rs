@@ -28,6 +28,11 @@ pub trait Executor {
     fn print(&mut self, text: &str, screen: bool);
     /// An input line, per the executor's echo setting.
     fn echo(&mut self, line: &str);
+    /// `-check`: validate without running. Each `jump` is then followed once, so loops whose
+    /// exit depends on a run's results (which are not computed) end.
+    fn check_only(&self) -> bool {
+        false
+    }
 }
 
 /// How a script ended.
@@ -104,6 +109,8 @@ struct Runner {
     /// Label being searched for after `jump`, and the jump word (for the not-found error).
     label: Option<Word>,
     skip_jump: bool,
+    /// Jumps already followed (file:line:col of the jump), for `-check`.
+    jumped: std::collections::HashSet<(std::sync::Arc<str>, usize, usize)>,
 }
 
 /// Text with `$` references replaced (print, if, string variables substitute their own args).
@@ -122,6 +129,7 @@ impl Runner {
             stack: vec![src],
             label: None,
             skip_jump: false,
+            jumped: Default::default(),
         }
     }
 
@@ -204,6 +212,10 @@ impl Runner {
                 let label = args.next_word().cloned();
                 args.done()?;
                 if std::mem::take(&mut self.skip_jump) {
+                    return Ok(None);
+                }
+                let sp = &cmd.name.span;
+                if exec.check_only() && !self.jumped.insert((sp.file.clone(), sp.line, sp.col)) {
                     return Ok(None);
                 }
                 if file.text == "SELF" {
