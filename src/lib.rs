@@ -37,6 +37,7 @@ pub mod refs;
 pub mod region;
 pub mod screen;
 pub mod sim;
+pub mod study;
 pub mod thermo;
 pub mod tools;
 pub mod units;

@@ -1,0 +1,565 @@
+//! The study file (TOML, docs/study.md): parsed with serde (unknown keys are errors), checked,
+//! and expanded into the list of runs ([`Study::plan`]). Every error names the file and the key.
+//!
+//! To add a key: add a field to `Raw` (or `RawSweep`, `RawAnalysis`, `RawExperiment`), carry
+//! it into [`Study`] in [`Study::parse`], and document it in docs/study.md.
+
+use crate::analysis::{AreaFunction, Column, CurveUnits, Options, PmaxSource};
+use crate::error::{Error, Result};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Raw {
+    deck: Option<String>,
+    out: Option<String>,
+    workdir: Option<String>,
+    mode: Option<String>,
+    across: Option<String>,
+    curve_var: Option<String>,
+    #[serde(default)]
+    vars: BTreeMap<String, toml::Value>,
+    #[serde(default)]
+    sweep: Vec<RawSweep>,
+    analysis: Option<RawAnalysis>,
+    experiment: Option<Vec<RawExperiment>>,
+    sensitivity_packing: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweep {
+    name: String,
+    var: String,
+    values: Vec<toml::Value>,
+    x: Option<Vec<f64>>,
+    unit: Option<String>,
+    log: Option<bool>,
+    role: Option<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawAnalysis {
+    units: Option<String>,
+    depth: Option<String>,
+    load: Option<String>,
+    fit_range: Option<[f64; 2]>,
+    area: Option<Vec<f64>>,
+    epsilon: Option<f64>,
+    pmax: Option<String>,
+    depth_scale: Option<f64>,
+    load_scale: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawExperiment {
+    packing: f64,
+    modulus: toml::Value,
+    hardness: toml::Value,
+    source: Option<String>,
+}
+
+/// How the sweeps combine.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mode {
+    /// One parameter at a time around the baseline (repeated for every value of `across`).
+    OneAtATime,
+    /// Every combination of every sweep.
+    Grid,
+}
+
+/// What a swept parameter is in the report's study: ties it to the trends of sections 3.2-3.6.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    Packing,
+    RotationalStiffness,
+    Cohesion,
+    Friction,
+    ParticleModulus,
+    Other,
+}
+
+impl Role {
+    pub const NAMES: [&'static str; 6] = [
+        "packing",
+        "rotational_stiffness",
+        "cohesion",
+        "friction",
+        "modulus",
+        "other",
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            Role::Packing => "packing",
+            Role::RotationalStiffness => "rotational_stiffness",
+            Role::Cohesion => "cohesion",
+            Role::Friction => "friction",
+            Role::ParticleModulus => "modulus",
+            Role::Other => "other",
+        }
+    }
+    fn from_name(s: &str) -> Option<Role> {
+        let r = [
+            Role::Packing,
+            Role::RotationalStiffness,
+            Role::Cohesion,
+            Role::Friction,
+            Role::ParticleModulus,
+            Role::Other,
+        ];
+        Role::NAMES.iter().position(|n| *n == s).map(|i| r[i])
+    }
+}
+
+/// One swept parameter.
+#[derive(Clone, Debug)]
+pub struct Sweep {
+    /// Label used in run names, CSV columns and figures (e.g. "K_M").
+    pub name: String,
+    /// The deck variable it sets (`-var VAR value`).
+    pub var: String,
+    /// The values as passed on the command line.
+    pub values: Vec<String>,
+    /// The numbers plotted on the x axis (the values, unless `x` is given: e.g. report units).
+    pub x: Vec<f64>,
+    pub unit: String,
+    pub log: bool,
+    pub role: Role,
+    /// Index of the baseline value (the `[vars]` value), or 0 when the baseline is not swept.
+    pub reference: usize,
+}
+
+/// An experimental range of M and H (GPa) at one packing: (low, high); low == high for an
+/// approximate value ("~8.7").
+#[derive(Clone, Debug)]
+pub struct Experiment {
+    pub packing: f64,
+    pub modulus: (f64, f64),
+    pub hardness: (f64, f64),
+    pub source: String,
+}
+
+/// Constantinides and Ulm 2007 as the report's Table 2 quotes them.
+pub fn default_experiments() -> Vec<Experiment> {
+    let src = "Constantinides and Ulm 2007 (report Table 2)".to_string();
+    vec![
+        Experiment {
+            packing: 0.56,
+            modulus: (8.7, 8.7),
+            hardness: (0.19, 0.19),
+            source: src.clone(),
+        },
+        Experiment {
+            packing: 0.64,
+            modulus: (18.2 - 4.2, 18.2 + 4.2),
+            hardness: (0.44 - 0.14, 0.44 + 0.14),
+            source: src,
+        },
+    ]
+}
+
+/// A checked study.
+#[derive(Clone, Debug)]
+pub struct Study {
+    /// The study file.
+    pub file: PathBuf,
+    /// The deck, absolute.
+    pub deck: PathBuf,
+    /// Where run directories, the CSV, figures and the report go.
+    pub out: PathBuf,
+    /// The working directory of each run (relative paths in the deck resolve from here).
+    pub workdir: PathBuf,
+    pub mode: Mode,
+    /// Index into `sweeps` of the sweep the one-at-a-time sweeps are repeated across.
+    pub across: Option<usize>,
+    pub curve_var: String,
+    /// The baseline `-var` values (Table 1), in name order.
+    pub vars: Vec<(String, String)>,
+    pub sweeps: Vec<Sweep>,
+    pub analysis: Options,
+    pub experiments: Vec<Experiment>,
+    /// The packing at which the normalized sensitivity (Figure 26) is computed.
+    pub sensitivity_packing: f64,
+}
+
+/// One planned run: a value index per sweep, and the full `-var` list (without the curve).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    pub id: String,
+    pub index: Vec<usize>,
+    pub vars: Vec<(String, String)>,
+}
+
+fn value_text(v: &toml::Value) -> Option<String> {
+    match v {
+        toml::Value::String(s) => Some(s.clone()),
+        toml::Value::Integer(i) => Some(i.to_string()),
+        toml::Value::Float(f) => Some(format!("{f}")),
+        _ => None,
+    }
+}
+
+fn value_number(v: &toml::Value) -> Option<f64> {
+    match v {
+        toml::Value::Integer(i) => Some(*i as f64),
+        toml::Value::Float(f) => Some(*f),
+        _ => None,
+    }
+}
+
+fn range(v: &toml::Value) -> Option<(f64, f64)> {
+    if let Some(x) = value_number(v) {
+        return Some((x, x));
+    }
+    let a = v.as_array()?;
+    match a.as_slice() {
+        [lo, hi] => Some((value_number(lo)?, value_number(hi)?)),
+        _ => None,
+    }
+}
+
+/// A run-name fragment: letters, digits and `.+-` kept, everything else `_`.
+fn sanitize(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || ".+-".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+impl Study {
+    /// Read and check a study file.
+    pub fn load(path: &Path) -> Result<Study> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::new(format!("cannot read study file '{}': {e}", path.display())))?;
+        Study::parse(path, &text)
+    }
+
+    /// Parse and check the text of a study file (`path` names it in errors and anchors relative paths).
+    pub fn parse(path: &Path, text: &str) -> Result<Study> {
+        let f = path.display().to_string();
+        let err = |key: &str, msg: String| Error::new(format!("{f}: key '{key}': {msg}"));
+        let raw: Raw = toml::from_str(text)
+            .map_err(|e| Error::new(format!("{f}: {}", e.to_string().trim_end())))?;
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let dir = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
+        let deck_s = raw.deck.ok_or_else(|| {
+            err(
+                "deck",
+                "missing: the study needs the deck to run (deck = \"in.indent\")".into(),
+            )
+        })?;
+        let deck = dir.join(&deck_s);
+        if !deck.is_file() {
+            return Err(err(
+                "deck",
+                format!("the deck '{}' does not exist", deck.display()),
+            ));
+        }
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "study".into());
+        let out = dir.join(raw.out.unwrap_or(format!("{stem}-results")));
+        let workdir = match raw.workdir {
+            Some(w) => dir.join(w),
+            None => deck.parent().map(Path::to_path_buf).unwrap_or(dir.clone()),
+        };
+        if !workdir.is_dir() {
+            return Err(err(
+                "workdir",
+                format!("'{}' is not a directory", workdir.display()),
+            ));
+        }
+        let mode = match raw.mode.as_deref() {
+            None | Some("one-at-a-time") => Mode::OneAtATime,
+            Some("grid") => Mode::Grid,
+            Some(m) => {
+                return Err(err(
+                    "mode",
+                    format!("unknown mode '{m}' (known: one-at-a-time, grid)"),
+                ))
+            }
+        };
+        let mut vars = Vec::new();
+        for (k, v) in &raw.vars {
+            let t = value_text(v).ok_or_else(|| {
+                err(
+                    &format!("vars.{k}"),
+                    "must be a number or a string".into(),
+                )
+            })?;
+            vars.push((k.clone(), t));
+        }
+        let curve_var = raw.curve_var.unwrap_or_else(|| "curve".into());
+        if raw.vars.contains_key(&curve_var) {
+            return Err(err(
+                &format!("vars.{curve_var}"),
+                format!("'{curve_var}' is the curve variable: the driver sets it for each run"),
+            ));
+        }
+        if raw.sweep.is_empty() {
+            return Err(err(
+                "sweep",
+                "no [[sweep]] tables: a study needs at least one swept parameter".into(),
+            ));
+        }
+        let mut sweeps: Vec<Sweep> = Vec::new();
+        for (i, s) in raw.sweep.iter().enumerate() {
+            let key = |k: &str| format!("sweep[{i}].{k} (sweep '{}')", s.name);
+            if s.values.is_empty() {
+                return Err(err(&key("values"), "empty: give at least one value".into()));
+            }
+            if sweeps.iter().any(|o| o.name == s.name) {
+                return Err(err(&key("name"), "used twice".into()));
+            }
+            if sweeps.iter().any(|o| o.var == s.var) {
+                return Err(err(&key("var"), format!("'{}' is swept twice", s.var)));
+            }
+            if s.var == curve_var {
+                return Err(err(&key("var"), "the curve variable cannot be swept".into()));
+            }
+            let mut values = Vec::new();
+            for v in &s.values {
+                values.push(value_text(v).ok_or_else(|| {
+                    err(&key("values"), "each value must be a number or a string".into())
+                })?);
+            }
+            let x = match &s.x {
+                Some(x) if x.len() != values.len() => {
+                    return Err(err(
+                        &key("x"),
+                        format!("{} numbers for {} values", x.len(), values.len()),
+                    ))
+                }
+                Some(x) => x.clone(),
+                None => s.values.iter().map(value_number).collect::<Option<Vec<f64>>>().ok_or_else(
+                    || err(&key("x"), "missing: the values are not all numbers, so give the x of each for the plots".into()),
+                )?,
+            };
+            let log = s.log.unwrap_or(false);
+            if log && x.iter().any(|&v| v <= 0.0) {
+                return Err(err(&key("log"), "a logarithmic axis needs x > 0".into()));
+            }
+            let role = match &s.role {
+                None => Role::Other,
+                Some(r) => Role::from_name(r).ok_or_else(|| {
+                    err(
+                        &key("role"),
+                        format!("unknown role '{r}' (known: {})", Role::NAMES.join(", ")),
+                    )
+                })?,
+            };
+            if role != Role::Other && sweeps.iter().any(|o| o.role == role) {
+                return Err(err(&key("role"), format!("two sweeps have role '{}'", role.name())));
+            }
+            let base = raw.vars.get(&s.var).and_then(value_text);
+            let reference = match (&base, mode) {
+                (None, Mode::OneAtATime) => {
+                    return Err(err(
+                        &key("var"),
+                        format!("'{}' has no baseline in [vars]: a one-at-a-time study varies each parameter around its baseline", s.var),
+                    ))
+                }
+                (None, Mode::Grid) => 0,
+                (Some(b), _) => match values.iter().position(|v| v == b) {
+                    Some(p) => p,
+                    None if mode == Mode::Grid => 0,
+                    None => {
+                        return Err(err(
+                            &key("values"),
+                            format!("the baseline {} = {b} is not among the values: one-at-a-time sweeps pass through the baseline", s.var),
+                        ))
+                    }
+                },
+            };
+            sweeps.push(Sweep {
+                name: s.name.clone(),
+                var: s.var.clone(),
+                values,
+                x,
+                unit: s.unit.clone().unwrap_or_default(),
+                log,
+                role,
+                reference,
+            });
+        }
+        let across = match &raw.across {
+            None => None,
+            Some(a) => Some(sweeps.iter().position(|s| &s.name == a).ok_or_else(|| {
+                err(
+                    "across",
+                    format!(
+                        "no sweep named '{a}' (sweeps: {})",
+                        sweeps.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ")
+                    ),
+                )
+            })?),
+        };
+        let analysis = analysis_options(raw.analysis, &|k, m| err(&format!("analysis.{k}"), m))?;
+        let experiments = match raw.experiment {
+            None => default_experiments(),
+            Some(list) => {
+                let mut v = Vec::new();
+                for (i, e) in list.iter().enumerate() {
+                    let bad = |k: &str| {
+                        err(
+                            &format!("experiment[{i}].{k}"),
+                            "must be a number (approximate value) or [low, high] in GPa".into(),
+                        )
+                    };
+                    v.push(Experiment {
+                        packing: e.packing,
+                        modulus: range(&e.modulus).ok_or_else(|| bad("modulus"))?,
+                        hardness: range(&e.hardness).ok_or_else(|| bad("hardness"))?,
+                        source: e.source.clone().unwrap_or_default(),
+                    });
+                }
+                v
+            }
+        };
+        Ok(Study {
+            file: path.to_path_buf(),
+            deck,
+            out,
+            workdir,
+            mode,
+            across,
+            curve_var,
+            vars,
+            sweeps,
+            analysis,
+            experiments,
+            sensitivity_packing: raw.sensitivity_packing.unwrap_or(0.64),
+        })
+    }
+
+    /// The sweep with a role, if any.
+    pub fn role(&self, r: Role) -> Option<usize> {
+        self.sweeps.iter().position(|s| s.role == r)
+    }
+
+    /// The runs, in order: one-at-a-time (each across value: the baseline, then each sweep's
+    /// other values) or the full grid. Duplicates are dropped.
+    pub fn plan(&self) -> Vec<Run> {
+        let base: Vec<usize> = self.sweeps.iter().map(|s| s.reference).collect();
+        let mut idx: Vec<Vec<usize>> = Vec::new();
+        let mut push = |v: Vec<usize>| {
+            if !idx.contains(&v) {
+                idx.push(v);
+            }
+        };
+        match self.mode {
+            Mode::OneAtATime => {
+                let outer: Vec<usize> = match self.across {
+                    Some(a) => (0..self.sweeps[a].values.len()).collect(),
+                    None => vec![0],
+                };
+                for o in outer {
+                    let mut b = base.clone();
+                    if let Some(a) = self.across {
+                        b[a] = o;
+                    }
+                    push(b.clone());
+                    for (s, sw) in self.sweeps.iter().enumerate() {
+                        if Some(s) == self.across {
+                            continue;
+                        }
+                        for j in 0..sw.values.len() {
+                            let mut v = b.clone();
+                            v[s] = j;
+                            push(v);
+                        }
+                    }
+                }
+            }
+            Mode::Grid => {
+                let mut cur = vec![0; self.sweeps.len()];
+                'grid: loop {
+                    push(cur.clone());
+                    for k in (0..cur.len()).rev() {
+                        cur[k] += 1;
+                        if cur[k] < self.sweeps[k].values.len() {
+                            continue 'grid;
+                        }
+                        cur[k] = 0;
+                    }
+                    break;
+                }
+            }
+        }
+        idx.into_iter().map(|i| self.run(i)).collect()
+    }
+
+    fn run(&self, index: Vec<usize>) -> Run {
+        let mut vars = self.vars.clone();
+        let mut id = Vec::new();
+        for (s, &j) in self.sweeps.iter().zip(&index) {
+            let v = s.values[j].clone();
+            let label = if v.parse::<f64>().is_ok() { v.clone() } else { format!("{}", s.x[j]) };
+            id.push(format!("{}={}", sanitize(&s.name), sanitize(&label)));
+            match vars.iter_mut().find(|(k, _)| *k == s.var) {
+                Some(kv) => kv.1 = v,
+                None => vars.push((s.var.clone(), v)),
+            }
+        }
+        Run {
+            id: id.join("_"),
+            index,
+            vars,
+        }
+    }
+}
+
+fn analysis_options(
+    raw: Option<RawAnalysis>,
+    err: &dyn Fn(&str, String) -> Error,
+) -> Result<Options> {
+    let mut o = Options::default();
+    let Some(a) = raw else { return Ok(o) };
+    if let Some(u) = a.units {
+        o.units = CurveUnits::from_name(&u).ok_or_else(|| {
+            err(
+                "units",
+                format!("unknown units '{u}' (known: {})", CurveUnits::NAMES.join(", ")),
+            )
+        })?;
+    }
+    if let Some(d) = a.depth {
+        o.depth = Column::parse(&d);
+    }
+    if let Some(l) = a.load {
+        o.load = Column::parse(&l);
+    }
+    if let Some([lo, hi]) = a.fit_range {
+        if !((0.0..1.0).contains(&lo) && hi > lo && hi <= 1.0) {
+            return Err(err("fit_range", format!("needs 0 <= low < high <= 1, not [{lo}, {hi}]")));
+        }
+        o.fit_range = (lo, hi);
+    }
+    if let Some(c) = a.area {
+        o.area = AreaFunction { coeffs: c };
+    }
+    if let Some(e) = a.epsilon {
+        o.epsilon = e;
+    }
+    if let Some(p) = a.pmax {
+        o.p_max = PmaxSource::from_name(&p).ok_or_else(|| {
+            err("pmax", format!("unknown '{p}' (known: {})", PmaxSource::NAMES.join(", ")))
+        })?;
+    }
+    o.depth_scale = a.depth_scale.unwrap_or(1.0);
+    o.load_scale = a.load_scale.unwrap_or(1.0);
+    Ok(o)
+}

@@ -1,0 +1,57 @@
+//! The parametric study driver (`csh-dem study STUDY.toml`, docs/study.md): a TOML file names
+//! an indentation deck, the baseline `-var` values (the report's Table 1) and the swept
+//! parameters; the driver runs every indentation of the plan in its own directory, several at
+//! once, skips the finished ones, analyses each load-depth curve (Oliver-Pharr, pop-ins), and
+//! writes a CSV, figures (report Figures 13-26) and a Markdown report with Table 2 and the
+//! trends of sections 3.2-3.6.
+//!
+//! The deck contract: the deck reads its parameters from `-var` values and writes its
+//! load-depth curve to the file named by `-var curve PATH` (a name the study can change with
+//! `curve_var`), in a layout [`crate::analysis`] reads.
+//!
+//! The pieces: [`config`] (the TOML, its checks and the run plan), [`runner`] (running and
+//! recording), [`results`] (lines through parameter space, the normalized sensitivity),
+//! [`trends`] (the report's statements, evaluated), [`report`] (CSV, figures, Markdown).
+//! To add an output, write it in [`report`]; to add a trend, in [`trends`].
+
+pub mod config;
+pub mod report;
+pub mod results;
+pub mod runner;
+pub mod trends;
+
+pub use config::{Mode, Role, Run, Study, Sweep};
+pub use runner::{Metrics, Record, RunOptions, Status};
+
+use crate::error::Result;
+use std::path::{Path, PathBuf};
+
+/// What a finished study produced.
+pub struct Summary {
+    pub records: Vec<Record>,
+    /// How many runs were run now (the others were finished before).
+    pub ran: usize,
+    pub outputs: Vec<PathBuf>,
+}
+
+/// Load the study file, run what is not finished, and write the outputs.
+pub fn run(path: &Path, o: &RunOptions, png: bool) -> Result<Summary> {
+    let study = Study::load(path)?;
+    let plan = study.plan();
+    let before = plan
+        .iter()
+        .filter(|r| runner::finished(&study, r).is_some_and(|x| !(o.retry_failed && x.status != Status::Ok)))
+        .count();
+    let records = runner::run_all(&study, &plan, o)?;
+    let res = results::Results {
+        study: &study,
+        plan: &plan,
+        records: &records,
+    };
+    let outputs = report::write_all(&res, png)?;
+    Ok(Summary {
+        ran: plan.len() - before,
+        records,
+        outputs,
+    })
+}

@@ -1,0 +1,328 @@
+//! The study's outputs in `OUT/`: `results.csv` (one row per run), `figures/` (load-depth
+//! families, M and H against each swept parameter with the experimental bands, the normalized
+//! sensitivity of Figure 26) and `report.md` (Table 2 side by side, the trend verdicts, the
+//! failed runs). To add a figure: build a [`Figure`] in [`figures`] and push its file name.
+
+use super::config::{Role, Study};
+use super::results::{Quantity, Results};
+use super::runner::{curve_path, Status};
+use super::trends::{self, Verdict};
+use crate::analysis::{self, g};
+use crate::error::Result;
+use crate::plot::{self, Figure, Series};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// The report's DEM values of Table 2 (Table 1 parameters): packing, M, H in GPa.
+pub const REPORT_TABLE2: [(f64, f64, f64); 2] = [(0.56, 1.7, 0.02), (0.64, 5.0, 0.086)];
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// `results.csv`: parameters, M, H, pop-ins and metadata of every run.
+pub fn csv(r: &Results) -> String {
+    let st = r.study;
+    let mut head: Vec<String> = vec!["id".into(), "status".into()];
+    head.extend(st.sweeps.iter().map(|s| s.name.clone()));
+    head.extend(st.vars.iter().map(|(k, _)| format!("var_{k}")));
+    for s in &st.sweeps {
+        if !st.vars.iter().any(|(k, _)| *k == s.var) {
+            head.push(format!("var_{}", s.var));
+        }
+    }
+    let nvars = head.len() - 2 - st.sweeps.len();
+    head.extend(
+        [
+            "M_GPa", "H_GPa", "popins", "load_drops", "h_max", "P_max", "S", "h_c", "A_c",
+            "peak_load", "R2", "wall_s", "exit_code", "csh_dem_version", "error",
+        ]
+        .map(String::from),
+    );
+    let mut out = head.join(",") + "\n";
+    for (run, rec) in r.plan.iter().zip(r.records) {
+        let mut row = vec![csv_field(&run.id), status_name(rec.status).into()];
+        row.extend(st.sweeps.iter().zip(&run.index).map(|(s, &j)| format!("{}", s.x[j])));
+        row.extend(run.vars.iter().take(nvars).map(|(_, v)| csv_field(v)));
+        let num = |v: f64| format!("{v:e}");
+        match &rec.metrics {
+            Some(m) => row.extend([
+                num(m.modulus),
+                num(m.hardness),
+                m.popins.to_string(),
+                m.load_drops.to_string(),
+                num(m.h_max),
+                num(m.p_max),
+                num(m.stiffness),
+                num(m.h_c),
+                num(m.a_c),
+                num(m.peak_load),
+                num(m.r2),
+            ]),
+            None => row.extend(std::iter::repeat_n(String::new(), 11)),
+        }
+        row.push(format!("{:.3}", rec.wall_seconds));
+        row.push(rec.exit_code.map_or(String::new(), |c| c.to_string()));
+        row.push(rec.csh_dem_version.clone());
+        row.push(csv_field(rec.error.as_deref().unwrap_or("")));
+        out += &(row.join(",") + "\n");
+    }
+    out
+}
+
+pub fn status_name(s: Status) -> &'static str {
+    match s {
+        Status::Ok => "ok",
+        Status::RunFailed => "run_failed",
+        Status::AnalysisFailed => "analysis_failed",
+    }
+}
+
+fn axis_label(s: &super::config::Sweep) -> String {
+    if s.unit.is_empty() {
+        s.name.clone()
+    } else {
+        format!("{} ({})", s.name, s.unit)
+    }
+}
+
+fn file_name(s: &str) -> String {
+    s.chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '.' || c == '-' { c } else { '_' })
+        .collect()
+}
+
+/// Experimental bands (ranges) and lines (approximate values) for M or H, for the packings drawn.
+fn experiment_marks(st: &Study, q: Quantity, packings: &[f64], fig: &mut Figure) {
+    for e in &st.experiments {
+        if !packings.iter().any(|p| (p - e.packing).abs() < 1e-6) {
+            continue;
+        }
+        let (lo, hi) = if q == Quantity::Modulus { e.modulus } else { e.hardness };
+        let label = format!("experiment, packing {} ({})", g(e.packing), e.source);
+        if hi > lo {
+            fig.bands.push((lo, hi, label));
+        } else {
+            fig.hlines.push((lo, format!("≈ {} {label}", g(lo))));
+        }
+    }
+}
+
+/// The packings drawn for a value of the across sweep (all experiments when packing is the x).
+fn packings_of(r: &Results, s: usize, at: Option<usize>) -> Vec<f64> {
+    let st = r.study;
+    match st.across {
+        Some(a) if st.sweeps[a].role == Role::Packing && a != s => {
+            at.map(|j| vec![st.sweeps[a].x[j]]).unwrap_or_default()
+        }
+        _ if st.sweeps[s].role == Role::Packing => st.experiments.iter().map(|e| e.packing).collect(),
+        _ => st
+            .role(Role::Packing)
+            .map(|p| vec![st.sweeps[p].x[st.sweeps[p].reference]])
+            .unwrap_or_default(),
+    }
+}
+
+/// Every figure, written under `OUT/figures/` (SVG, plus PNG if asked); returns the paths.
+pub fn figures(r: &Results, png: bool) -> Result<Vec<PathBuf>> {
+    let st = r.study;
+    let dir = st.out.join("figures");
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| crate::Error::new(format!("cannot create '{}': {e}", dir.display())))?;
+    let mut written = Vec::new();
+    let mut put = |fig: &Figure, name: String| -> Result<()> {
+        let p = dir.join(format!("{name}.svg"));
+        plot::write_svg(fig, &p)?;
+        written.push(p);
+        if png {
+            let p = dir.join(format!("{name}.png"));
+            plot::write_png(fig, &p)?;
+            written.push(p);
+        }
+        Ok(())
+    };
+    let (l, f) = (st.analysis.units.length, st.analysis.units.force);
+    for (s, sw) in st.sweeps.iter().enumerate() {
+        let ats: Vec<Option<usize>> = if Some(s) == st.across { vec![None] } else { r.across_values() };
+        // Load-depth families (Figures 13, 14, 17, 20, 23).
+        for &at in &ats {
+            let mut fig = Figure {
+                title: format!("load-depth curves, {} swept {}", sw.name, r.across_label(at)),
+                xlabel: format!("depth h ({l})"),
+                ylabel: format!("load P ({f})"),
+                ..Default::default()
+            };
+            for p in r.line(s, at) {
+                let Ok(c) = analysis::read(&curve_path(st, &p.run.id), &st.analysis) else { continue };
+                let fail = if p.rec.status == Status::Ok { "" } else { " (not analysed)" };
+                fig.series.push(Series {
+                    label: format!("{} = {}{fail}", sw.name, g(p.x)),
+                    points: c.depth.iter().cloned().zip(c.load.iter().cloned()).collect(),
+                    ..Default::default()
+                });
+            }
+            let suffix = at.map(|j| format!("_{}", file_name(&r.across_label(Some(j))))).unwrap_or_default();
+            put(&fig, format!("load-depth_{}{suffix}", file_name(&sw.name)))?;
+        }
+        // M and H against the parameter (Figures 15, 16, 18, 19, 21, 22, 24, 25).
+        for q in [Quantity::Modulus, Quantity::Hardness] {
+            let mut fig = Figure {
+                title: format!("{} against {}", q.symbol(), sw.name),
+                xlabel: axis_label(sw),
+                ylabel: format!("{} ({})", q.symbol(), st.analysis.units.report_pressure()),
+                xlog: sw.log,
+                ..Default::default()
+            };
+            let mut packs = Vec::new();
+            for &at in &ats {
+                let pts = r.values(s, at, q);
+                packs.extend(packings_of(r, s, at));
+                let lab = r.across_label(at);
+                fig.series.push(Series {
+                    label: if lab.is_empty() { "csh-dem".into() } else { format!("csh-dem, {lab}") },
+                    points: pts,
+                    markers: true,
+                    ..Default::default()
+                });
+            }
+            experiment_marks(st, q, &packs, &mut fig);
+            put(&fig, format!("{}_{}", q.symbol(), file_name(&sw.name)))?;
+        }
+    }
+    // Figure 26: normalized sensitivity at the sensitivity packing.
+    if let Some(at) = r.at_packing(st.sensitivity_packing) {
+        let mut fig = Figure {
+            title: format!(
+                "normalized increase of M and H (packing {})",
+                g(st.sensitivity_packing)
+            ),
+            xlabel: "normalized increase of the parameter (x - x0)/x0".into(),
+            ylabel: "normalized increase (y - y0)/y0".into(),
+            xlog: true,
+            ..Default::default()
+        };
+        for (s, sw) in st.sweeps.iter().enumerate() {
+            let at = if Some(s) == st.across { None } else { at };
+            for q in [Quantity::Modulus, Quantity::Hardness] {
+                fig.series.push(Series {
+                    label: format!("{}: {}", q.symbol(), sw.name),
+                    points: r.normalized(s, at, q),
+                    markers: true,
+                    dashed: q == Quantity::Hardness,
+                    ..Default::default()
+                });
+            }
+        }
+        put(&fig, "sensitivity".into())?;
+    }
+    Ok(written)
+}
+
+fn range_text(lo: f64, hi: f64) -> String {
+    if hi > lo {
+        format!("{} ± {}", g((lo + hi) / 2.0), g((hi - lo) / 2.0))
+    } else {
+        format!("≈ {}", g(lo))
+    }
+}
+
+/// `report.md`.
+pub fn markdown(r: &Results, figures: &[PathBuf]) -> String {
+    let st = r.study;
+    let mut o = String::new();
+    let ok = r.records.iter().filter(|x| x.status == Status::Ok).count();
+    let _ = writeln!(o, "# Parametric study: {}\n", st.file.display());
+    let _ = writeln!(
+        o,
+        "Deck `{}`, {} runs ({ok} analysed, {} failed), csh-dem {}. Generated by `csh-dem study`;\nthe numbers below are computed from `results.csv`.\n",
+        st.deck.display(),
+        r.records.len(),
+        r.records.len() - ok,
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(o, "## Table 2: baseline (Table 1 parameters)\n");
+    let _ = writeln!(
+        o,
+        "| packing | M report DEM | M experiment | M csh-dem | H report DEM | H experiment | H csh-dem |\n|---|---|---|---|---|---|---|"
+    );
+    let mut packs: Vec<f64> = REPORT_TABLE2.iter().map(|t| t.0).collect();
+    packs.push(0.74);
+    for p in packs {
+        let rep = REPORT_TABLE2.iter().find(|t| (t.0 - p).abs() < 1e-6);
+        let exp = st.experiments.iter().find(|e| (e.packing - p).abs() < 1e-6);
+        let ours = r.study.role(Role::Packing).and_then(|s| {
+            r.line(s, None)
+                .into_iter()
+                .find(|pt| (pt.x - p).abs() < 1e-6)
+                .map(|pt| match pt.metrics() {
+                    Some(m) => (g(m.modulus), g(m.hardness)),
+                    None => ("failed".to_string(), "failed".to_string()),
+                })
+        });
+        let (om, oh) = ours.unwrap_or(("not run".into(), "not run".into()));
+        let (rm, rh) = rep.map_or(("cracked at ~17 nm".into(), "cracked".into()), |t| (g(t.1), g(t.2)));
+        let (em, eh) = exp.map_or(("-".into(), "-".into()), |e| {
+            (range_text(e.modulus.0, e.modulus.1), range_text(e.hardness.0, e.hardness.1))
+        });
+        let _ = writeln!(o, "| {} | {rm} | {em} | {om} | {rh} | {eh} | {oh} |", g(p));
+    }
+    let _ = writeln!(o, "\nM and H in GPa. Experiments: {}.\n", {
+        let mut s: Vec<String> = st.experiments.iter().map(|e| e.source.clone()).collect();
+        s.dedup();
+        s.join("; ")
+    });
+    let trends = trends::evaluate(r);
+    let count = |v: fn(&Verdict) -> bool| trends.iter().filter(|t| v(&t.verdict)).count();
+    let _ = writeln!(
+        o,
+        "## Trends of sections 3.2-3.6\n\n{} hold, {} fail, {} not evaluated. The tests behind the words are in docs/study.md.\n",
+        count(|v| *v == Verdict::Holds),
+        count(|v| *v == Verdict::Fails),
+        count(|v| matches!(v, Verdict::NotEvaluated(_)))
+    );
+    let _ = writeln!(o, "| section | statement | reproduced | evidence |\n|---|---|---|---|");
+    for t in &trends {
+        let v = match &t.verdict {
+            Verdict::Holds => "yes",
+            Verdict::Fails => "**no**",
+            Verdict::NotEvaluated(_) => "not evaluated",
+        };
+        let _ = writeln!(o, "| {} | {} | {v} | {} |", t.section, t.statement, t.evidence.replace('|', "/"));
+    }
+    let failed: Vec<_> = r.records.iter().filter(|x| x.status != Status::Ok).collect();
+    if !failed.is_empty() {
+        let _ = writeln!(o, "\n## Failed runs\n");
+        for f in failed {
+            let _ = writeln!(
+                o,
+                "- `{}` ({}): {}",
+                f.id,
+                status_name(f.status),
+                f.error.as_deref().unwrap_or("").lines().next().unwrap_or("")
+            );
+        }
+    }
+    let _ = writeln!(o, "\n## Figures\n");
+    for p in figures.iter().filter(|p| p.extension().is_some_and(|e| e == "svg")) {
+        let rel = p.strip_prefix(&st.out).unwrap_or(p);
+        let _ = writeln!(o, "![{}]({})", rel.display(), rel.display());
+    }
+    o
+}
+
+/// Write `results.csv`, the figures and `report.md` under the study's output directory.
+pub fn write_all(r: &Results, png: bool) -> Result<Vec<PathBuf>> {
+    let out = &r.study.out;
+    let csv_path = out.join("results.csv");
+    plot::write_atomic(&csv_path, csv(r).as_bytes())?;
+    let figs = figures(r, png)?;
+    let md_path = out.join("report.md");
+    plot::write_atomic(&md_path, markdown(r, &figs).as_bytes())?;
+    let mut all = vec![csv_path, md_path];
+    all.extend(figs);
+    Ok(all)
+}

@@ -1,0 +1,2 @@
+# packing 0.064 of the fake study deck
+variable phi equal 0.064

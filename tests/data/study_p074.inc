@@ -1,0 +1,2 @@
+# packing 0.074 of the fake study deck
+variable phi equal 0.074
