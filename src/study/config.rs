@@ -294,12 +294,8 @@ impl Study {
         };
         let mut vars = Vec::new();
         for (k, v) in &raw.vars {
-            let t = value_text(v).ok_or_else(|| {
-                err(
-                    &format!("vars.{k}"),
-                    "must be a number or a string".into(),
-                )
-            })?;
+            let t = value_text(v)
+                .ok_or_else(|| err(&format!("vars.{k}"), "must be a number or a string".into()))?;
             vars.push((k.clone(), t));
         }
         let curve_var = raw.curve_var.unwrap_or_else(|| "curve".into());
@@ -328,12 +324,18 @@ impl Study {
                 return Err(err(&key("var"), format!("'{}' is swept twice", s.var)));
             }
             if s.var == curve_var {
-                return Err(err(&key("var"), "the curve variable cannot be swept".into()));
+                return Err(err(
+                    &key("var"),
+                    "the curve variable cannot be swept".into(),
+                ));
             }
             let mut values = Vec::new();
             for v in &s.values {
                 values.push(value_text(v).ok_or_else(|| {
-                    err(&key("values"), "each value must be a number or a string".into())
+                    err(
+                        &key("values"),
+                        "each value must be a number or a string".into(),
+                    )
                 })?);
             }
             let x = match &s.x {
@@ -362,7 +364,10 @@ impl Study {
                 })?,
             };
             if role != Role::Other && sweeps.iter().any(|o| o.role == role) {
-                return Err(err(&key("role"), format!("two sweeps have role '{}'", role.name())));
+                return Err(err(
+                    &key("role"),
+                    format!("two sweeps have role '{}'", role.name()),
+                ));
             }
             let base = raw.vars.get(&s.var).and_then(value_text);
             let reference = match (&base, mode) {
@@ -402,7 +407,11 @@ impl Study {
                     "across",
                     format!(
                         "no sweep named '{a}' (sweeps: {})",
-                        sweeps.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ")
+                        sweeps
+                            .iter()
+                            .map(|s| s.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
                     ),
                 )
             })?),
@@ -507,7 +516,12 @@ impl Study {
         let mut id = Vec::new();
         for (s, &j) in self.sweeps.iter().zip(&index) {
             let v = s.values[j].clone();
-            let label = if v.parse::<f64>().is_ok() { v.clone() } else { format!("{}", s.x[j]) };
+            // Named by the plotted x (report units), the value itself when that is the x.
+            let label = if v.parse::<f64>() == Ok(s.x[j]) {
+                v.clone()
+            } else {
+                format!("{}", s.x[j])
+            };
             id.push(format!("{}={}", sanitize(&s.name), sanitize(&label)));
             match vars.iter_mut().find(|(k, _)| *k == s.var) {
                 Some(kv) => kv.1 = v,
@@ -532,7 +546,10 @@ fn analysis_options(
         o.units = CurveUnits::from_name(&u).ok_or_else(|| {
             err(
                 "units",
-                format!("unknown units '{u}' (known: {})", CurveUnits::NAMES.join(", ")),
+                format!(
+                    "unknown units '{u}' (known: {})",
+                    CurveUnits::NAMES.join(", ")
+                ),
             )
         })?;
     }
@@ -544,7 +561,10 @@ fn analysis_options(
     }
     if let Some([lo, hi]) = a.fit_range {
         if !((0.0..1.0).contains(&lo) && hi > lo && hi <= 1.0) {
-            return Err(err("fit_range", format!("needs 0 <= low < high <= 1, not [{lo}, {hi}]")));
+            return Err(err(
+                "fit_range",
+                format!("needs 0 <= low < high <= 1, not [{lo}, {hi}]"),
+            ));
         }
         o.fit_range = (lo, hi);
     }
@@ -556,7 +576,10 @@ fn analysis_options(
     }
     if let Some(p) = a.pmax {
         o.p_max = PmaxSource::from_name(&p).ok_or_else(|| {
-            err("pmax", format!("unknown '{p}' (known: {})", PmaxSource::NAMES.join(", ")))
+            err(
+                "pmax",
+                format!("unknown '{p}' (known: {})", PmaxSource::NAMES.join(", ")),
+            )
         })?;
     }
     o.depth_scale = a.depth_scale.unwrap_or(1.0);

@@ -40,7 +40,9 @@ pub fn run(path: &Path, o: &RunOptions, png: bool) -> Result<Summary> {
     let plan = study.plan();
     let before = plan
         .iter()
-        .filter(|r| runner::finished(&study, r).is_some_and(|x| !(o.retry_failed && x.status != Status::Ok)))
+        .filter(|r| {
+            runner::finished(&study, r).is_some_and(|x| !(o.retry_failed && x.status != Status::Ok))
+        })
         .count();
     let records = runner::run_all(&study, &plan, o)?;
     let res = results::Results {

@@ -38,15 +38,33 @@ pub fn csv(r: &Results) -> String {
     let nvars = head.len() - 2 - st.sweeps.len();
     head.extend(
         [
-            "M_GPa", "H_GPa", "popins", "load_drops", "h_max", "P_max", "S", "h_c", "A_c",
-            "peak_load", "R2", "wall_s", "exit_code", "csh_dem_version", "error",
+            "M_GPa",
+            "H_GPa",
+            "popins",
+            "load_drops",
+            "h_max",
+            "P_max",
+            "S",
+            "h_c",
+            "A_c",
+            "peak_load",
+            "R2",
+            "wall_s",
+            "exit_code",
+            "csh_dem_version",
+            "error",
         ]
         .map(String::from),
     );
     let mut out = head.join(",") + "\n";
     for (run, rec) in r.plan.iter().zip(r.records) {
         let mut row = vec![csv_field(&run.id), status_name(rec.status).into()];
-        row.extend(st.sweeps.iter().zip(&run.index).map(|(s, &j)| format!("{}", s.x[j])));
+        row.extend(
+            st.sweeps
+                .iter()
+                .zip(&run.index)
+                .map(|(s, &j)| format!("{}", s.x[j])),
+        );
         row.extend(run.vars.iter().take(nvars).map(|(_, v)| csv_field(v)));
         let num = |v: f64| format!("{v:e}");
         match &rec.metrics {
@@ -92,7 +110,13 @@ fn axis_label(s: &super::config::Sweep) -> String {
 
 fn file_name(s: &str) -> String {
     s.chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '.' || c == '-' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '.' || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect()
 }
 
@@ -102,7 +126,11 @@ fn experiment_marks(st: &Study, q: Quantity, packings: &[f64], fig: &mut Figure)
         if !packings.iter().any(|p| (p - e.packing).abs() < 1e-6) {
             continue;
         }
-        let (lo, hi) = if q == Quantity::Modulus { e.modulus } else { e.hardness };
+        let (lo, hi) = if q == Quantity::Modulus {
+            e.modulus
+        } else {
+            e.hardness
+        };
         let label = format!("experiment, packing {} ({})", g(e.packing), e.source);
         if hi > lo {
             fig.bands.push((lo, hi, label));
@@ -119,7 +147,9 @@ fn packings_of(r: &Results, s: usize, at: Option<usize>) -> Vec<f64> {
         Some(a) if st.sweeps[a].role == Role::Packing && a != s => {
             at.map(|j| vec![st.sweeps[a].x[j]]).unwrap_or_default()
         }
-        _ if st.sweeps[s].role == Role::Packing => st.experiments.iter().map(|e| e.packing).collect(),
+        _ if st.sweeps[s].role == Role::Packing => {
+            st.experiments.iter().map(|e| e.packing).collect()
+        }
         _ => st
             .role(Role::Packing)
             .map(|p| vec![st.sweeps[p].x[st.sweeps[p].reference]])
@@ -147,25 +177,46 @@ pub fn figures(r: &Results, png: bool) -> Result<Vec<PathBuf>> {
     };
     let (l, f) = (st.analysis.units.length, st.analysis.units.force);
     for (s, sw) in st.sweeps.iter().enumerate() {
-        let ats: Vec<Option<usize>> = if Some(s) == st.across { vec![None] } else { r.across_values() };
+        let ats: Vec<Option<usize>> = if Some(s) == st.across {
+            vec![None]
+        } else {
+            r.across_values()
+        };
         // Load-depth families (Figures 13, 14, 17, 20, 23).
         for &at in &ats {
             let mut fig = Figure {
-                title: format!("load-depth curves, {} swept {}", sw.name, r.across_label(at)),
+                title: format!(
+                    "load-depth curves, {} swept {}",
+                    sw.name,
+                    r.across_label(at)
+                ),
                 xlabel: format!("depth h ({l})"),
                 ylabel: format!("load P ({f})"),
                 ..Default::default()
             };
             for p in r.line(s, at) {
-                let Ok(c) = analysis::read(&curve_path(st, &p.run.id), &st.analysis) else { continue };
-                let fail = if p.rec.status == Status::Ok { "" } else { " (not analysed)" };
+                let Ok(c) = analysis::read(&curve_path(st, &p.run.id), &st.analysis) else {
+                    continue;
+                };
+                let fail = if p.rec.status == Status::Ok {
+                    ""
+                } else {
+                    " (not analysed)"
+                };
                 fig.series.push(Series {
                     label: format!("{} = {}{fail}", sw.name, g(p.x)),
-                    points: c.depth.iter().cloned().zip(c.load.iter().cloned()).collect(),
+                    points: c
+                        .depth
+                        .iter()
+                        .cloned()
+                        .zip(c.load.iter().cloned())
+                        .collect(),
                     ..Default::default()
                 });
             }
-            let suffix = at.map(|j| format!("_{}", file_name(&r.across_label(Some(j))))).unwrap_or_default();
+            let suffix = at
+                .map(|j| format!("_{}", file_name(&r.across_label(Some(j)))))
+                .unwrap_or_default();
             put(&fig, format!("load-depth_{}{suffix}", file_name(&sw.name)))?;
         }
         // M and H against the parameter (Figures 15, 16, 18, 19, 21, 22, 24, 25).
@@ -183,7 +234,11 @@ pub fn figures(r: &Results, png: bool) -> Result<Vec<PathBuf>> {
                 packs.extend(packings_of(r, s, at));
                 let lab = r.across_label(at);
                 fig.series.push(Series {
-                    label: if lab.is_empty() { "csh-dem".into() } else { format!("csh-dem, {lab}") },
+                    label: if lab.is_empty() {
+                        "csh-dem".into()
+                    } else {
+                        format!("csh-dem, {lab}")
+                    },
                     points: pts,
                     markers: true,
                     ..Default::default()
@@ -264,9 +319,14 @@ pub fn markdown(r: &Results, figures: &[PathBuf]) -> String {
                 })
         });
         let (om, oh) = ours.unwrap_or(("not run".into(), "not run".into()));
-        let (rm, rh) = rep.map_or(("cracked at ~17 nm".into(), "cracked".into()), |t| (g(t.1), g(t.2)));
+        let (rm, rh) = rep.map_or(("cracked at ~17 nm".into(), "cracked".into()), |t| {
+            (g(t.1), g(t.2))
+        });
         let (em, eh) = exp.map_or(("-".into(), "-".into()), |e| {
-            (range_text(e.modulus.0, e.modulus.1), range_text(e.hardness.0, e.hardness.1))
+            (
+                range_text(e.modulus.0, e.modulus.1),
+                range_text(e.hardness.0, e.hardness.1),
+            )
         });
         let _ = writeln!(o, "| {} | {rm} | {em} | {om} | {rh} | {eh} | {oh} |", g(p));
     }
@@ -284,16 +344,29 @@ pub fn markdown(r: &Results, figures: &[PathBuf]) -> String {
         count(|v| *v == Verdict::Fails),
         count(|v| matches!(v, Verdict::NotEvaluated(_)))
     );
-    let _ = writeln!(o, "| section | statement | reproduced | evidence |\n|---|---|---|---|");
+    let _ = writeln!(
+        o,
+        "| section | statement | reproduced | evidence |\n|---|---|---|---|"
+    );
     for t in &trends {
         let v = match &t.verdict {
             Verdict::Holds => "yes",
             Verdict::Fails => "**no**",
             Verdict::NotEvaluated(_) => "not evaluated",
         };
-        let _ = writeln!(o, "| {} | {} | {v} | {} |", t.section, t.statement, t.evidence.replace('|', "/"));
+        let _ = writeln!(
+            o,
+            "| {} | {} | {v} | {} |",
+            t.section,
+            t.statement,
+            t.evidence.replace('|', "/")
+        );
     }
-    let failed: Vec<_> = r.records.iter().filter(|x| x.status != Status::Ok).collect();
+    let failed: Vec<_> = r
+        .records
+        .iter()
+        .filter(|x| x.status != Status::Ok)
+        .collect();
     if !failed.is_empty() {
         let _ = writeln!(o, "\n## Failed runs\n");
         for f in failed {
@@ -302,12 +375,20 @@ pub fn markdown(r: &Results, figures: &[PathBuf]) -> String {
                 "- `{}` ({}): {}",
                 f.id,
                 status_name(f.status),
-                f.error.as_deref().unwrap_or("").lines().next().unwrap_or("")
+                f.error
+                    .as_deref()
+                    .unwrap_or("")
+                    .lines()
+                    .next()
+                    .unwrap_or("")
             );
         }
     }
     let _ = writeln!(o, "\n## Figures\n");
-    for p in figures.iter().filter(|p| p.extension().is_some_and(|e| e == "svg")) {
+    for p in figures
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "svg"))
+    {
         let rel = p.strip_prefix(&st.out).unwrap_or(p);
         let _ = writeln!(o, "![{}]({})", rel.display(), rel.display());
     }

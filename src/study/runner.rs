@@ -136,11 +136,10 @@ pub fn execute(study: &Study, run: &Run, exe: &Path) -> Record {
     let dir = run_dir(study, &run.id);
     let curve = curve_path(study, &run.id);
     let mut args: Vec<String> = vec!["-in".into(), study.deck.display().to_string()];
-    for (k, v) in run
-        .vars
-        .iter()
-        .chain(std::iter::once(&(study.curve_var.clone(), curve.display().to_string())))
-    {
+    for (k, v) in run.vars.iter().chain(std::iter::once(&(
+        study.curve_var.clone(),
+        curve.display().to_string(),
+    ))) {
         args.extend(["-var".into(), k.clone(), v.clone()]);
     }
     args.extend([
@@ -165,20 +164,19 @@ pub fn execute(study: &Study, run: &Run, exe: &Path) -> Record {
         analysis: None,
     };
     let t0 = Instant::now();
-    let spawned = std::fs::create_dir_all(&dir)
-        .and_then(|_| {
-            // A curve left by an interrupted run must not be taken for this run's.
-            let _ = std::fs::remove_file(&curve);
-            let out = std::fs::File::create(dir.join("stdout.txt"))?;
-            let err = std::fs::File::create(dir.join("stderr.txt"))?;
-            Command::new(exe)
-                .args(&args)
-                .current_dir(&study.workdir)
-                .stdin(Stdio::null())
-                .stdout(out)
-                .stderr(err)
-                .status()
-        });
+    let spawned = std::fs::create_dir_all(&dir).and_then(|_| {
+        // A curve left by an interrupted run must not be taken for this run's.
+        let _ = std::fs::remove_file(&curve);
+        let out = std::fs::File::create(dir.join("stdout.txt"))?;
+        let err = std::fs::File::create(dir.join("stderr.txt"))?;
+        Command::new(exe)
+            .args(&args)
+            .current_dir(&study.workdir)
+            .stdin(Stdio::null())
+            .stdout(out)
+            .stderr(err)
+            .status()
+    });
     rec.wall_seconds = t0.elapsed().as_secs_f64();
     match spawned {
         Err(e) => rec.error = Some(format!("cannot run '{}': {e}", exe.display())),
@@ -316,7 +314,12 @@ pub fn run_all(study: &Study, plan: &[Run], o: &RunOptions) -> Result<Vec<Record
                     ),
                     _ => format!(
                         "FAILED: {}",
-                        rec.error.as_deref().unwrap_or("").lines().next().unwrap_or("")
+                        rec.error
+                            .as_deref()
+                            .unwrap_or("")
+                            .lines()
+                            .next()
+                            .unwrap_or("")
                     ),
                 };
                 println!(

@@ -42,7 +42,11 @@ fn spearman(v: &[(f64, f64)]) -> f64 {
         let mut idx: Vec<usize> = (0..v.len()).collect();
         idx.sort_by(|&a, &b| {
             let (x, y) = (v[a], v[b]);
-            if k == 0 { x.0.total_cmp(&y.0) } else { x.1.total_cmp(&y.1) }
+            if k == 0 {
+                x.0.total_cmp(&y.0)
+            } else {
+                x.1.total_cmp(&y.1)
+            }
         });
         let mut r = vec![0.0; v.len()];
         for (pos, &i) in idx.iter().enumerate() {
@@ -79,7 +83,10 @@ fn first_step_dominates(v: &[(f64, f64)]) -> Result<(bool, String), String> {
         return Err(format!("{} analysed runs on the line, need 3", v.len()));
     }
     let (a, b) = (v[1].1 - v[0].1, v[v.len() - 1].1 - v[1].1);
-    Ok((a > b, format!("{}; first step +{}, rest +{}", list(v), g(a), g(b))))
+    Ok((
+        a > b,
+        format!("{}; first step +{}, rest +{}", list(v), g(a), g(b)),
+    ))
 }
 
 fn first_slope_steeper(v: &[(f64, f64)]) -> Result<(bool, String), String> {
@@ -89,7 +96,10 @@ fn first_slope_steeper(v: &[(f64, f64)]) -> Result<(bool, String), String> {
     let n = v.len() - 1;
     let a = (v[1].1 - v[0].1) / (v[1].0 - v[0].0);
     let b = (v[n].1 - v[1].1) / (v[n].0 - v[1].0);
-    Ok((a > b, format!("{}; slope first step {}, beyond {}", list(v), g(a), g(b))))
+    Ok((
+        a > b,
+        format!("{}; slope first step {}, beyond {}", list(v), g(a), g(b)),
+    ))
 }
 
 fn unchanged(v: &[(f64, f64)]) -> Result<(bool, String), String> {
@@ -97,7 +107,10 @@ fn unchanged(v: &[(f64, f64)]) -> Result<(bool, String), String> {
         return Err(format!("{} analysed runs on the line, need 2", v.len()));
     }
     let rel = (v[v.len() - 1].1 - v[0].1) / v[0].1;
-    Ok((rel.abs() < 0.1, format!("{}; change {:+.1}%", list(v), 100.0 * rel)))
+    Ok((
+        rel.abs() < 0.1,
+        format!("{}; change {:+.1}%", list(v), 100.0 * rel),
+    ))
 }
 
 fn param_name(role: Role) -> &'static str {
@@ -117,7 +130,12 @@ struct Ctx<'r, 'a> {
 }
 
 impl Ctx<'_, '_> {
-    fn push(&mut self, section: &'static str, statement: String, res: Result<(bool, String), String>) {
+    fn push(
+        &mut self,
+        section: &'static str,
+        statement: String,
+        res: Result<(bool, String), String>,
+    ) {
         let (verdict, evidence) = match res {
             Ok((true, e)) => (Verdict::Holds, e),
             Ok((false, e)) => (Verdict::Fails, e),
@@ -132,9 +150,21 @@ impl Ctx<'_, '_> {
     }
 
     /// A statement about quantity `q` along the sweep of `role`, at each report packing.
-    fn per_packing(&mut self, section: &'static str, role: Role, q: Quantity, what: &str, check: Check, packings: &[f64]) {
+    fn per_packing(
+        &mut self,
+        section: &'static str,
+        role: Role,
+        q: Quantity,
+        what: &str,
+        check: Check,
+        packings: &[f64],
+    ) {
         for &p in packings {
-            let statement = format!("{} {what} with the {} (packing {p})", q.symbol(), param_name(role));
+            let statement = format!(
+                "{} {what} with the {} (packing {p})",
+                q.symbol(),
+                param_name(role)
+            );
             let res = match (self.r.study.role(role), self.r.at_packing(p)) {
                 (None, _) => Err(format!("no sweep has role '{}'", role.name())),
                 (_, None) => Err(format!("packing {p} is not among the across values")),
@@ -152,10 +182,18 @@ impl Ctx<'_, '_> {
             param_name(role)
         );
         let gain = |p: f64| -> Result<f64, String> {
-            let s = self.r.study.role(role).ok_or(format!("no sweep has role '{}'", role.name()))?;
+            let s = self
+                .r
+                .study
+                .role(role)
+                .ok_or(format!("no sweep has role '{}'", role.name()))?;
             let at = match self.r.at_packing(p) {
                 Some(Some(a)) => Some(a),
-                _ => return Err(format!("packing {p} is not among the packing sweep's values (across)")),
+                _ => {
+                    return Err(format!(
+                        "packing {p} is not among the packing sweep's values (across)"
+                    ))
+                }
             };
             let v = self.r.values(s, at, q);
             match (v.first(), v.last()) {
@@ -164,7 +202,12 @@ impl Ctx<'_, '_> {
             }
         };
         let res = gain(0.56).and_then(|a| {
-            gain(0.64).map(|b| (b > a, format!("increase {} at 0.56, {} at 0.64", g(a), g(b))))
+            gain(0.64).map(|b| {
+                (
+                    b > a,
+                    format!("increase {} at 0.56, {} at 0.64", g(a), g(b)),
+                )
+            })
         });
         self.push(section, statement, res);
     }
@@ -178,17 +221,24 @@ impl Ctx<'_, '_> {
             q.symbol()
         );
         let res = self.sensitivities(q).and_then(|all| {
-            let mine = all.iter().find(|(r, _)| *r == role).map(|x| x.1).ok_or(format!(
-                "no sensitivity for the {} (sweep missing or runs failed)",
-                param_name(role)
-            ))?;
+            let mine = all
+                .iter()
+                .find(|(r, _)| *r == role)
+                .map(|x| x.1)
+                .ok_or(format!(
+                    "no sensitivity for the {} (sweep missing or runs failed)",
+                    param_name(role)
+                ))?;
             if all.len() < 2 {
                 return Err("fewer than 2 parameters with a sensitivity".into());
             }
-            let ok = all
-                .iter()
-                .filter(|(r, _)| *r != role)
-                .all(|(_, v)| if largest { mine > *v } else { mine < *v });
+            let ok = all.iter().filter(|(r, _)| *r != role).all(|(_, v)| {
+                if largest {
+                    mine > *v
+                } else {
+                    mine < *v
+                }
+            });
             Ok((ok, describe(&all)))
         });
         self.push("3.6", statement, res);
@@ -197,14 +247,23 @@ impl Ctx<'_, '_> {
     fn sensitivities(&self, q: Quantity) -> Result<Vec<(Role, f64)>, String> {
         let at = match self.r.at_packing(self.r.study.sensitivity_packing) {
             Some(a) => a,
-            None => return Err(format!("packing {} is not among the across values", self.r.study.sensitivity_packing)),
+            None => {
+                return Err(format!(
+                    "packing {} is not among the across values",
+                    self.r.study.sensitivity_packing
+                ))
+            }
         };
         let mut v = Vec::new();
         for (s, sw) in self.r.study.sweeps.iter().enumerate() {
             if sw.role == Role::Other {
                 continue;
             }
-            let at = if Some(s) == self.r.study.across { None } else { at };
+            let at = if Some(s) == self.r.study.across {
+                None
+            } else {
+                at
+            };
             if let Some(e) = self.r.sensitivity(s, at, q) {
                 v.push((sw.role, e));
             }
@@ -229,7 +288,10 @@ pub fn evaluate(r: &Results) -> Vec<Trend> {
     let both = &PACKINGS;
     // Section 2.8 / Table 2: the packing itself, at the baseline.
     for q in [PeakLoad, Modulus, Hardness] {
-        let statement = format!("{} increases with the packing ratio (baseline parameters)", q.symbol());
+        let statement = format!(
+            "{} increases with the packing ratio (baseline parameters)",
+            q.symbol()
+        );
         let res = match r.study.role(Packing) {
             None => Err("no sweep has role 'packing'".into()),
             Some(s) => increases(&r.values(s, None, q)),
@@ -239,8 +301,22 @@ pub fn evaluate(r: &Results) -> Vec<Trend> {
     // 3.2 rotational stiffness.
     c.per_packing("3.2", RotationalStiffness, Modulus, "increases", inc, both);
     c.per_packing("3.2", RotationalStiffness, Hardness, "increases", inc, both);
-    c.per_packing("3.2", RotationalStiffness, Modulus, "rises mostly in the first step (1e-4 to 1 nN nm/rad)", first_step_dominates, both);
-    c.per_packing("3.2", RotationalStiffness, Hardness, "rises mostly in the first step (1e-4 to 1 nN nm/rad)", first_step_dominates, both);
+    c.per_packing(
+        "3.2",
+        RotationalStiffness,
+        Modulus,
+        "rises mostly in the first step (1e-4 to 1 nN nm/rad)",
+        first_step_dominates,
+        both,
+    );
+    c.per_packing(
+        "3.2",
+        RotationalStiffness,
+        Hardness,
+        "rises mostly in the first step (1e-4 to 1 nN nm/rad)",
+        first_step_dominates,
+        both,
+    );
     {
         let statement = "at packing 0.74 the specimen cracks (a load drop) for K_M <= 1 nN nm/rad and not for K_M >= 10".to_string();
         let res = match (r.study.role(RotationalStiffness), r.at_packing(0.74)) {
@@ -257,7 +333,13 @@ pub fn evaluate(r: &Results) -> Vec<Trend> {
                 } else {
                     let ok = drops.iter().all(|&(x, d)| {
                         let d = d.unwrap_or(0);
-                        if x <= 1.0 { d > 0 } else if x >= 10.0 { d == 0 } else { true }
+                        if x <= 1.0 {
+                            d > 0
+                        } else if x >= 10.0 {
+                            d == 0
+                        } else {
+                            true
+                        }
                     });
                     let ev = drops
                         .iter()
@@ -273,8 +355,22 @@ pub fn evaluate(r: &Results) -> Vec<Trend> {
     // 3.3 normal cohesive force.
     c.per_packing("3.3", Cohesion, Modulus, "increases", inc, both);
     c.per_packing("3.3", Cohesion, Hardness, "increases", inc, both);
-    c.per_packing("3.3", Cohesion, Modulus, "is steeper over the first step (0.19 to 0.38 nN)", first_slope_steeper, both);
-    c.per_packing("3.3", Cohesion, Hardness, "is steeper over the first step (0.19 to 0.38 nN)", first_slope_steeper, both);
+    c.per_packing(
+        "3.3",
+        Cohesion,
+        Modulus,
+        "is steeper over the first step (0.19 to 0.38 nN)",
+        first_slope_steeper,
+        both,
+    );
+    c.per_packing(
+        "3.3",
+        Cohesion,
+        Hardness,
+        "is steeper over the first step (0.19 to 0.38 nN)",
+        first_slope_steeper,
+        both,
+    );
     c.denser_gains_more("3.3", Cohesion, Modulus);
     c.denser_gains_more("3.3", Cohesion, Hardness);
     // 3.4 sliding friction.
@@ -283,9 +379,23 @@ pub fn evaluate(r: &Results) -> Vec<Trend> {
     c.denser_gains_more("3.4", Friction, Modulus);
     c.denser_gains_more("3.4", Friction, Hardness);
     // 3.5 particle modulus.
-    c.per_packing("3.5", ParticleModulus, Modulus, "is almost unchanged (within 10%)", unchanged, &[0.56]);
+    c.per_packing(
+        "3.5",
+        ParticleModulus,
+        Modulus,
+        "is almost unchanged (within 10%)",
+        unchanged,
+        &[0.56],
+    );
     c.per_packing("3.5", ParticleModulus, Modulus, "increases", inc, &[0.64]);
-    c.per_packing("3.5", ParticleModulus, Hardness, "is almost unchanged (within 10%)", unchanged, both);
+    c.per_packing(
+        "3.5",
+        ParticleModulus,
+        Hardness,
+        "is almost unchanged (within 10%)",
+        unchanged,
+        both,
+    );
     c.per_packing("3.5", ParticleModulus, PeakLoad, "increases", inc, both);
     // 3.6 the summary of Figure 26.
     c.ranking(Modulus, Packing, true);
@@ -296,9 +406,13 @@ pub fn evaluate(r: &Results) -> Vec<Trend> {
         let statement = "the particle elastic modulus affects M more than H (normalized sensitivity of H < that of M)".to_string();
         let res = match (c.sensitivities(Modulus), c.sensitivities(Hardness)) {
             (Ok(m), Ok(h)) => {
-                let f = |v: &[(Role, f64)]| v.iter().find(|x| x.0 == Role::ParticleModulus).map(|x| x.1);
+                let f = |v: &[(Role, f64)]| {
+                    v.iter().find(|x| x.0 == Role::ParticleModulus).map(|x| x.1)
+                };
                 match (f(&m), f(&h)) {
-                    (Some(a), Some(b)) => Ok((b.abs() < a.abs(), format!("M: {}, H: {}", g(a), g(b)))),
+                    (Some(a), Some(b)) => {
+                        Ok((b.abs() < a.abs(), format!("M: {}, H: {}", g(a), g(b))))
+                    }
                     _ => Err("no sensitivity for the particle modulus".into()),
                 }
             }

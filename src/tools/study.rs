@@ -41,7 +41,11 @@ pub fn main(args: &[String]) -> Result<()> {
     if a.dry_run {
         let s = study::Study::load(&a.study)?;
         for r in s.plan() {
-            let vars: Vec<String> = r.vars.iter().map(|(k, v)| format!("-var {k} {v}")).collect();
+            let vars: Vec<String> = r
+                .vars
+                .iter()
+                .map(|(k, v)| format!("-var {k} {v}"))
+                .collect();
             println!("{}: {}", r.id, vars.join(" "));
         }
         return Ok(());
@@ -49,8 +53,11 @@ pub fn main(args: &[String]) -> Result<()> {
     let jobs = a
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let exe = std::env::current_exe()
-        .map_err(|e| Error::new(format!("csh-dem study: cannot find the csh-dem executable: {e}")))?;
+    let exe = std::env::current_exe().map_err(|e| {
+        Error::new(format!(
+            "csh-dem study: cannot find the csh-dem executable: {e}"
+        ))
+    })?;
     let o = RunOptions {
         jobs,
         retry_failed: a.retry_failed,
@@ -58,7 +65,11 @@ pub fn main(args: &[String]) -> Result<()> {
         verbose: !a.quiet,
     };
     let s = study::run(&a.study, &o, a.png)?;
-    let failed: Vec<_> = s.records.iter().filter(|r| r.status != Status::Ok).collect();
+    let failed: Vec<_> = s
+        .records
+        .iter()
+        .filter(|r| r.status != Status::Ok)
+        .collect();
     println!(
         "{} runs ({} run now), {} failed; outputs:",
         s.records.len(),
@@ -75,7 +86,12 @@ pub fn main(args: &[String]) -> Result<()> {
         println!(
             "  failed: {} ({})",
             f.id,
-            f.error.as_deref().unwrap_or("").lines().next().unwrap_or("")
+            f.error
+                .as_deref()
+                .unwrap_or("")
+                .lines()
+                .next()
+                .unwrap_or("")
         );
     }
     Ok(())

@@ -1,2 +1,2 @@
-# packing 0.056 of the fake study deck
-variable phi equal 0.056
+# packing 0.56 of the fake study deck (study_fake.in)
+variable phi equal 0.56

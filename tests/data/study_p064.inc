@@ -1,2 +1,2 @@
-# packing 0.064 of the fake study deck
-variable phi equal 0.064
+# packing 0.64 of the fake study deck (study_fake.in)
+variable phi equal 0.64

@@ -1,2 +1,2 @@
-# packing 0.074 of the fake study deck
-variable phi equal 0.074
+# packing 0.74 of the fake study deck (study_fake.in)
+variable phi equal 0.74

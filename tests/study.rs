@@ -1,0 +1,348 @@
+//! `csh-dem study` end to end through the binary, on the fake deck tests/data/study_fake.in
+//! (a synthetic load-depth curve whose M and H are a closed form of the -var values): the
+//! plan, parallel runs, skip on restart, a failing run reported, the CSV against the closed
+//! form and against `csh-dem analyze`, figures, the Markdown report and its trend verdicts,
+//! and the errors of bad study files.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn exe() -> &'static str {
+    env!("CARGO_BIN_EXE_csh-dem")
+}
+
+/// A temporary directory holding the fake deck, its specimen includes and the study file.
+fn setup() -> tempfile::TempDir {
+    let d = tempfile::tempdir().unwrap();
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    for e in std::fs::read_dir(&src).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        if name.starts_with("study_") {
+            std::fs::copy(&p, d.path().join(&name)).unwrap();
+        }
+    }
+    d
+}
+
+fn study(dir: &Path, args: &[&str]) -> Output {
+    Command::new(exe())
+        .arg("study")
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// M and H (GPa) of the fake deck's curve, closed form: P_max = c 25^1.5, S = 1.5 P_max / 7,
+/// h_c = 21.5, A_c = 23.96 h_c^2, M = sqrt(pi)/2 S / sqrt(A_c), H = P_max / A_c (MPa -> GPa).
+fn closed_form(phi: f64, kroll: f64, coh: f64, mu: f64, e: f64) -> (f64, f64) {
+    let c = 4e4
+        * phi.powi(3)
+        * (1.0 + 0.1 * (1.0 + kroll / 0.1).ln())
+        * (coh / 190.0).sqrt()
+        * (mu / 0.7)
+        * (e / 57000.0).powf(0.3);
+    let pmax = c * 25f64.powf(1.5);
+    let s = 1.5 * pmax / 7.0;
+    let ac: f64 = 23.96 * 21.5 * 21.5;
+    (
+        std::f64::consts::PI.sqrt() / 2.0 * s / ac.sqrt() * 1e-3,
+        pmax / ac * 1e-3,
+    )
+}
+
+fn csv_rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let t = std::fs::read_to_string(path).unwrap();
+    let mut lines = t.lines();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    // No field of the fake study holds a comma except the error text, which is last.
+    let rows = lines
+        .map(|l| {
+            let mut f: Vec<String> = l.splitn(head.len(), ',').map(String::from).collect();
+            f.resize(head.len(), String::new());
+            f
+        })
+        .collect();
+    (head, rows)
+}
+
+fn col(head: &[String], name: &str) -> usize {
+    head.iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name}"))
+}
+
+fn mtimes(dir: &Path) -> Vec<(PathBuf, std::time::SystemTime)> {
+    let mut v: Vec<_> = std::fs::read_dir(dir.join("OUT/runs"))
+        .unwrap()
+        .map(|e| {
+            let p = e.unwrap().path().join("result.json");
+            let m = std::fs::metadata(&p).unwrap().modified().unwrap();
+            (p, m)
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn study_runs_analyses_reports_and_skips_finished_runs() {
+    let d = setup();
+    let o = study(d.path(), &["study_fake.toml", "--jobs", "2"]);
+    let t = text(&o);
+    assert!(o.status.success(), "{t}");
+    // 3 packings x (baseline + 2 other values of each of 4 sweeps) = 27 runs, 3 with mu = 9 fail.
+    assert!(t.contains("27 runs (27 run now), 3 failed"), "{t}");
+    let out = d.path().join("OUT");
+    let (head, rows) = csv_rows(&out.join("results.csv"));
+    assert_eq!(rows.len(), 27);
+    let (st, m, h) = (
+        col(&head, "status"),
+        col(&head, "M_GPa"),
+        col(&head, "H_GPa"),
+    );
+    let num = |r: &[String], c: &str| r[col(&head, c)].parse::<f64>().unwrap();
+    let mut failed = 0;
+    for r in &rows {
+        if num(r, "var_mu") > 5.0 {
+            failed += 1;
+            assert_eq!(r[st], "run_failed", "{r:?}");
+            assert_eq!(r[col(&head, "exit_code")], "1");
+            assert!(r.last().unwrap().contains("quit with status 2"), "{r:?}");
+            continue;
+        }
+        assert_eq!(r[st], "ok", "{r:?}");
+        let (me, he) = closed_form(
+            num(r, "packing"),
+            num(r, "var_kroll"),
+            num(r, "var_cohesion"),
+            num(r, "var_mu"),
+            num(r, "var_E"),
+        );
+        let (mm, hm): (f64, f64) = (r[m].parse().unwrap(), r[h].parse().unwrap());
+        assert!((mm / me - 1.0).abs() < 1e-9, "M {mm} vs {me} in {r:?}");
+        assert!((hm / he - 1.0).abs() < 1e-9, "H {hm} vs {he} in {r:?}");
+        assert_eq!(r[col(&head, "csh_dem_version")], env!("CARGO_PKG_VERSION"));
+        assert!(num(r, "wall_s") > 0.0);
+    }
+    assert_eq!(failed, 3);
+    // Runs are named by the plotted x (K_M in nN nm/rad), and keep their logs and curves.
+    let base = out.join("runs/packing=0.64_K_M=0.0001_cohesion=190_mu=0.7_E=57000");
+    assert!(base.join("curve.txt").is_file() && base.join("log").is_file());
+    // The driver's analysis agrees with `csh-dem analyze` on the same curve.
+    let j = d.path().join("a.json");
+    let a = Command::new(exe())
+        .args([
+            "analyze",
+            base.join("curve.txt").to_str().unwrap(),
+            "--no-plot",
+            "--json",
+        ])
+        .arg(&j)
+        .output()
+        .unwrap();
+    assert!(a.status.success(), "{}", text(&a));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&j).unwrap()).unwrap();
+    let rec: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(base.join("result.json")).unwrap()).unwrap();
+    assert_eq!(v["modulus"], rec["metrics"]["modulus"]);
+    assert_eq!(v["hardness"], rec["metrics"]["hardness"]);
+    assert_eq!(rec["status"], "ok");
+    // Figures: a load-depth family per sweep and packing, M and H per sweep, Figure 26.
+    let figs = out.join("figures");
+    for f in [
+        "load-depth_packing.svg",
+        "load-depth_K_M_packing_0.64.svg",
+        "M_K_M.svg",
+        "H_cohesion.svg",
+        "M_packing.svg",
+        "sensitivity.svg",
+    ] {
+        let s = std::fs::read_to_string(figs.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(s.starts_with("<svg") || s.starts_with("<?xml"), "{f}");
+    }
+    assert_eq!(std::fs::read_dir(&figs).unwrap().count(), 24);
+    // The experimental band of packing 0.64 is drawn on the K_M plot.
+    let mk = std::fs::read_to_string(figs.join("M_K_M.svg")).unwrap();
+    assert!(
+        mk.contains("experiment, packing 0.64"),
+        "no band in M_K_M.svg"
+    );
+    // The report: Table 2 beside the report and the experiment, trend verdicts from the data.
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let (m64, h64) = closed_form(0.64, 0.1, 190.0, 0.7, 57000.0);
+    let row = format!(
+        "| 0.64 | 5 | 18.2 ± 4.2 | {} | 0.086 | 0.44 ± 0.14 | {} |",
+        csh_dem::analysis::g(m64),
+        csh_dem::analysis::g(h64)
+    );
+    assert!(md.contains(&row), "no row {row} in\n{md}");
+    for (statement, verdict) in [
+        ("M increases with the rotational stiffness K_M (packing 0.64)", "yes"),
+        ("M rises mostly in the first step (1e-4 to 1 nN nm/rad) with the rotational stiffness K_M (packing 0.56)", "yes"),
+        ("H is steeper over the first step (0.19 to 0.38 nN) with the normal cohesive force (packing 0.64)", "yes"),
+        ("the increase of M with the sliding friction coefficient is larger at packing 0.64 than at 0.56", "yes"),
+        // (E/57000)^0.3: +36 % from 57 to 160 GPa, not "almost unchanged".
+        ("M is almost unchanged (within 10%) with the particle elastic modulus E (packing 0.56)", "**no**"),
+        ("the packing ratio has the largest normalized sensitivity of M of all swept parameters (Figure 26)", "yes"),
+        ("the rotational stiffness K_M has the smallest normalized sensitivity of H of all swept parameters (Figure 26)", "yes"),
+        // The fake curves have no load drops.
+        ("at packing 0.74 the specimen cracks (a load drop) for K_M <= 1 nN nm/rad and not for K_M >= 10", "**no**"),
+    ] {
+        let want = format!("| {statement} | {verdict} |");
+        assert!(md.contains(&want), "no '{want}' in\n{md}");
+    }
+    assert!(md.contains("## Failed runs") && md.contains("mu=9"), "{md}");
+
+    // A second invocation runs nothing and leaves the records alone.
+    let before = mtimes(d.path());
+    let csv1 = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let o2 = study(d.path(), &["study_fake.toml"]);
+    let t2 = text(&o2);
+    assert!(o2.status.success(), "{t2}");
+    assert!(t2.contains("27 runs (0 run now), 3 failed"), "{t2}");
+    assert_eq!(mtimes(d.path()), before);
+    assert_eq!(
+        std::fs::read_to_string(out.join("results.csv")).unwrap(),
+        csv1
+    );
+    // --retry-failed reruns only the failed ones.
+    let o3 = study(d.path(), &["study_fake.toml", "--retry-failed", "-j", "1"]);
+    assert!(
+        text(&o3).contains("27 runs (3 run now), 3 failed"),
+        "{}",
+        text(&o3)
+    );
+}
+
+const GRID: &str = r#"
+deck = "study_fake.in"
+out = "G"
+mode = "grid"
+[vars]
+mu = 0.7
+[[sweep]]
+name = "E"
+var = "E"
+values = [57000, 160000]
+[[sweep]]
+name = "packing"
+var = "data"
+values = ["study_p056.inc", "study_p074.inc"]
+x = [0.56, 0.74]
+"#;
+
+#[test]
+fn grid_expands_every_combination_and_runs_in_parallel() {
+    let d = setup();
+    std::fs::write(d.path().join("grid.toml"), GRID).unwrap();
+    let dry = study(d.path(), &["grid.toml", "--dry-run"]);
+    let t = text(&dry);
+    assert!(dry.status.success(), "{t}");
+    let ids: Vec<&str> = t.lines().map(|l| l.split(':').next().unwrap()).collect();
+    assert_eq!(
+        ids,
+        [
+            "E=57000_packing=0.56",
+            "E=57000_packing=0.74",
+            "E=160000_packing=0.56",
+            "E=160000_packing=0.74"
+        ]
+    );
+    assert!(
+        t.contains("-var E 160000 -var data study_p074.inc")
+            || t.contains("-var data study_p074.inc"),
+        "{t}"
+    );
+    let o = study(d.path(), &["grid.toml", "-j", "4", "-q"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        text(&o).contains("4 runs (4 run now), 0 failed"),
+        "{}",
+        text(&o)
+    );
+    let (head, rows) = csv_rows(&d.path().join("G/results.csv"));
+    let m = col(&head, "M_GPa");
+    for r in &rows {
+        let phi: f64 = r[col(&head, "packing")].parse().unwrap();
+        let e: f64 = r[col(&head, "E")].parse().unwrap();
+        let me = closed_form(phi, 0.1, 190.0, 0.7, e).0;
+        assert!((r[m].parse::<f64>().unwrap() / me - 1.0).abs() < 1e-9);
+    }
+}
+
+fn bad(name: &str, body: &str) -> String {
+    let d = setup();
+    std::fs::write(d.path().join(name), body).unwrap();
+    let o = study(d.path(), &[name]);
+    assert!(!o.status.success(), "{name} was accepted");
+    text(&o)
+}
+
+#[test]
+fn bad_study_files_name_the_file_and_the_key() {
+    let sweep = "[[sweep]]\nname = \"E\"\nvar = \"E\"\nvalues = [57000]\n";
+    let vars = "[vars]\nE = 57000\n";
+    let t = bad(
+        "u.toml",
+        &format!("deck = \"study_fake.in\"\njobs = 3\n{vars}{sweep}"),
+    );
+    assert!(
+        t.contains("u.toml") && t.contains("jobs") && t.contains("unknown field"),
+        "{t}"
+    );
+    let t = bad(
+        "s.toml",
+        &format!("deck = \"study_fake.in\"\n{vars}{sweep}colour = 1\n"),
+    );
+    assert!(t.contains("s.toml") && t.contains("colour"), "{t}");
+    let t = bad("m.toml", &format!("{vars}{sweep}"));
+    assert!(t.contains("m.toml: key 'deck': missing"), "{t}");
+    let t = bad("n.toml", &format!("deck = \"nowhere.in\"\n{vars}{sweep}"));
+    assert!(
+        t.contains("n.toml: key 'deck'") && t.contains("nowhere.in"),
+        "{t}"
+    );
+    let t = bad(
+        "e.toml",
+        &format!(
+            "deck = \"study_fake.in\"\n{vars}[[sweep]]\nname = \"E\"\nvar = \"E\"\nvalues = []\n"
+        ),
+    );
+    assert!(
+        t.contains("e.toml: key 'sweep[0].values (sweep 'E')': empty"),
+        "{t}"
+    );
+    let t = bad("z.toml", &format!("deck = \"study_fake.in\"\n{vars}"));
+    assert!(t.contains("z.toml: key 'sweep'"), "{t}");
+    let t = bad(
+        "b.toml",
+        &format!("deck = \"study_fake.in\"\n[vars]\nE = 1\n{sweep}"),
+    );
+    assert!(
+        t.contains("b.toml") && t.contains("baseline E = 1 is not among the values"),
+        "{t}"
+    );
+    let t = bad(
+        "r.toml",
+        &format!("deck = \"study_fake.in\"\n{vars}{sweep}role = \"stiffness\"\n"),
+    );
+    assert!(
+        t.contains("unknown role 'stiffness'") && t.contains("rotational_stiffness"),
+        "{t}"
+    );
+    let t = bad("x.toml", &format!("deck = \"study_fake.in\"\n[vars]\nd = \"a\"\n[[sweep]]\nname = \"d\"\nvar = \"d\"\nvalues = [\"a\", \"b\"]\n"));
+    assert!(
+        t.contains("x.toml: key 'sweep[0].x (sweep 'd')': missing"),
+        "{t}"
+    );
+}
