@@ -340,7 +340,7 @@ fn bad_study_files_name_the_file_and_the_key() {
         t.contains("unknown role 'stiffness'") && t.contains("rotational_stiffness"),
         "{t}"
     );
-    let t = bad("x.toml", &format!("deck = \"study_fake.in\"\n[vars]\nd = \"a\"\n[[sweep]]\nname = \"d\"\nvar = \"d\"\nvalues = [\"a\", \"b\"]\n"));
+    let t = bad("x.toml", "deck = \"study_fake.in\"\n[vars]\nd = \"a\"\n[[sweep]]\nname = \"d\"\nvar = \"d\"\nvalues = [\"a\", \"b\"]\n");
     assert!(
         t.contains("x.toml: key 'sweep[0].x (sweep 'd')': missing"),
         "{t}"

@@ -586,3 +586,122 @@ fn analysis_options(
     o.load_scale = a.load_scale.unwrap_or(1.0);
     Ok(o)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn study(body: &str) -> Result<Study> {
+        let d = std::env::temp_dir().join(format!("csh-study-cfg-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        std::fs::write(d.join("deck.in"), "").unwrap();
+        Study::parse(&d.join("s.toml"), &format!("deck = \"deck.in\"\n{body}"))
+    }
+
+    const OAT: &str = r#"
+across = "p"
+[vars]
+p = "a.data"
+k = 1
+e = 57
+[[sweep]]
+name = "p"
+var = "p"
+role = "packing"
+values = ["a.data", "b.data"]
+x = [0.56, 0.64]
+[[sweep]]
+name = "k"
+var = "k"
+values = [1, 10, 100]
+[[sweep]]
+name = "e"
+var = "e"
+values = [57, 160]
+"#;
+
+    #[test]
+    fn one_at_a_time_repeats_the_sweeps_at_every_across_value() {
+        let s = study(OAT).unwrap();
+        let plan = s.plan();
+        // 2 packings x (baseline + 2 other k + 1 other e).
+        assert_eq!(plan.len(), 8);
+        assert_eq!(plan[0].id, "p=0.56_k=1_e=57");
+        assert_eq!(
+            plan[0].vars,
+            [
+                ("e".into(), "57".into()),
+                ("k".into(), "1".into()),
+                ("p".into(), "a.data".into())
+            ]
+        );
+        assert_eq!(plan[4].index, vec![1, 0, 0]);
+        assert!(plan.iter().all(|r| r.index[1] == 0 || r.index[2] == 0));
+        assert_eq!(s.role(Role::Packing), Some(0));
+    }
+
+    #[test]
+    fn grid_is_every_combination() {
+        let s = study(&OAT.replace("across = \"p\"", "mode = \"grid\"")).unwrap();
+        let plan = s.plan();
+        assert_eq!(plan.len(), 2 * 3 * 2);
+        let mut ids: Vec<_> = plan.iter().map(|r| r.id.clone()).collect();
+        ids.dedup();
+        assert_eq!(ids.len(), 12);
+        assert_eq!(plan[11].index, vec![1, 2, 1]);
+    }
+
+    #[test]
+    fn checks_name_the_key() {
+        let e = study(&OAT.replace("across = \"p\"", "across = \"q\""))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("key 'across'") && e.contains("sweeps: p, k, e"),
+            "{e}"
+        );
+        let e = study(&OAT.replace("values = [57, 160]", "values = [60, 160]"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("sweep[2].values") && e.contains("baseline e = 57"),
+            "{e}"
+        );
+        let e = study(&OAT.replace("x = [0.56, 0.64]", "x = [0.56]"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("sweep[0].x") && e.contains("1 numbers for 2 values"),
+            "{e}"
+        );
+        let e = study(&OAT.replace("k = 1\n", "k = 1\ncurve = 2\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("vars.curve"), "{e}");
+        let e = study(&format!("{OAT}[analysis]\nfit_range = [0.5, 0.2]\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("analysis.fit_range"), "{e}");
+        let e = study(&format!(
+            "{OAT}[[experiment]]\npacking = 0.64\nmodulus = [1, 2, 3]\nhardness = 1\n"
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("experiment[0].modulus"), "{e}");
+    }
+
+    #[test]
+    fn experiments_default_to_table_2() {
+        let s = study(OAT).unwrap();
+        assert_eq!(s.experiments.len(), 2);
+        let e = &s.experiments[1];
+        assert!((e.modulus.0 - 14.0).abs() < 1e-12 && (e.modulus.1 - 22.4).abs() < 1e-12);
+        assert!((e.hardness.0 - 0.30).abs() < 1e-12 && (e.hardness.1 - 0.58).abs() < 1e-12);
+        let s = study(&format!(
+            "{OAT}[[experiment]]\npacking = 0.74\nmodulus = [25.1, 33.1]\nhardness = 0.8\n"
+        ))
+        .unwrap();
+        assert_eq!(s.experiments.len(), 1);
+        assert_eq!(s.experiments[0].hardness, (0.8, 0.8));
+    }
+}

@@ -422,3 +422,35 @@ pub fn evaluate(r: &Results) -> Vec<Trend> {
     }
     c.out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_words_have_their_stated_tests() {
+        let up = [(1.0, 1.0), (2.0, 3.0), (3.0, 3.5)];
+        assert!(increases(&up).unwrap().0);
+        assert!(!increases(&[(1.0, 3.0), (2.0, 1.0), (3.0, 2.0)]).unwrap().0);
+        // Ends higher but ranks scrambled: Spearman 0.4 < 0.8.
+        assert!(
+            !increases(&[(1.0, 1.0), (2.0, 3.0), (3.0, 0.5), (4.0, 4.0)])
+                .unwrap()
+                .0
+        );
+        assert!(increases(&up[..1]).is_err());
+        assert!(first_step_dominates(&up).unwrap().0);
+        assert!(
+            !first_step_dominates(&[(1.0, 1.0), (2.0, 1.5), (3.0, 3.0)])
+                .unwrap()
+                .0
+        );
+        // Slope 2 then 0.25: steeper first; increments 2 vs 2.5 would say otherwise.
+        let v = [(1.0, 0.0), (2.0, 2.0), (12.0, 4.5)];
+        assert!(first_slope_steeper(&v).unwrap().0);
+        assert!(!first_step_dominates(&v).unwrap().0);
+        assert!(unchanged(&[(1.0, 10.0), (2.0, 10.9)]).unwrap().0);
+        assert!(!unchanged(&[(1.0, 10.0), (2.0, 11.1)]).unwrap().0);
+        assert!((spearman(&[(1.0, 3.0), (2.0, 2.0), (3.0, 1.0)]) + 1.0).abs() < 1e-12);
+    }
+}
