@@ -230,10 +230,11 @@ out = "G"
 mode = "grid"
 [vars]
 mu = 0.7
+work = 10000
 [[sweep]]
 name = "E"
 var = "E"
-values = [57000, 160000]
+values = [57000, 160000, 2e6]
 [[sweep]]
 name = "packing"
 var = "data"
@@ -255,29 +256,48 @@ fn grid_expands_every_combination_and_runs_in_parallel() {
             "E=57000_packing=0.56",
             "E=57000_packing=0.74",
             "E=160000_packing=0.56",
-            "E=160000_packing=0.74"
+            "E=160000_packing=0.74",
+            "E=2000000_packing=0.56",
+            "E=2000000_packing=0.74",
         ]
     );
-    assert!(
-        t.contains("-var E 160000 -var data study_p074.inc")
-            || t.contains("-var data study_p074.inc"),
-        "{t}"
-    );
-    let o = study(d.path(), &["grid.toml", "-j", "4", "-q"]);
+    assert!(t.contains("E=160000_packing=0.74: -var mu 0.7 -var work 10000 -var E 160000 -var data study_p074.inc"), "{t}");
+    let o = study(d.path(), &["grid.toml", "-j", "3", "-q"]);
     assert!(o.status.success(), "{}", text(&o));
+    // E = 2e6: the fake deck writes no unloading branch, so the analysis fails (reported).
     assert!(
-        text(&o).contains("4 runs (4 run now), 0 failed"),
+        text(&o).contains("6 runs (6 run now), 2 failed"),
         "{}",
         text(&o)
     );
     let (head, rows) = csv_rows(&d.path().join("G/results.csv"));
-    let m = col(&head, "M_GPa");
+    let (m, st) = (col(&head, "M_GPa"), col(&head, "status"));
     for r in &rows {
         let phi: f64 = r[col(&head, "packing")].parse().unwrap();
         let e: f64 = r[col(&head, "E")].parse().unwrap();
+        if e > 1e6 {
+            assert_eq!(r[st], "analysis_failed", "{r:?}");
+            assert!(r.last().unwrap().contains("unloading"), "{r:?}");
+            continue;
+        }
         let me = closed_form(phi, 0.1, 190.0, 0.7, e).0;
         assert!((r[m].parse::<f64>().unwrap() / me - 1.0).abs() < 1e-9);
     }
+    // Three jobs: some runs were under way at the same time.
+    let spans: Vec<(f64, f64)> = std::fs::read_dir(d.path().join("G/runs"))
+        .unwrap()
+        .map(|e| {
+            let t = std::fs::read_to_string(e.unwrap().path().join("result.json")).unwrap();
+            let v: serde_json::Value = serde_json::from_str(&t).unwrap();
+            let s = v["started"].as_f64().unwrap();
+            (s, s + v["wall_seconds"].as_f64().unwrap())
+        })
+        .collect();
+    let overlap = spans
+        .iter()
+        .enumerate()
+        .any(|(i, a)| spans[i + 1..].iter().any(|b| a.0 < b.1 && b.0 < a.1));
+    assert!(overlap, "no two runs overlapped with --jobs 3: {spans:?}");
 }
 
 fn bad(name: &str, body: &str) -> String {
