@@ -283,6 +283,20 @@ fn grid_expands_every_combination_and_runs_in_parallel() {
         let me = closed_form(phi, 0.1, 190.0, 0.7, e).0;
         assert!((r[m].parse::<f64>().unwrap() / me - 1.0).abs() < 1e-9);
     }
+    // A record made with other -var values is not finished: changing the baseline reruns.
+    let again = study(d.path(), &["grid.toml", "-q"]);
+    assert!(
+        text(&again).contains("6 runs (0 run now)"),
+        "{}",
+        text(&again)
+    );
+    std::fs::write(
+        d.path().join("grid.toml"),
+        GRID.replace("mu = 0.7", "mu = 0.8"),
+    )
+    .unwrap();
+    let changed = study(d.path(), &["grid.toml", "-q", "--dry-run"]);
+    assert!(text(&changed).contains("-var mu 0.8"), "{}", text(&changed));
     // Three jobs: some runs were under way at the same time.
     let spans: Vec<(f64, f64)> = std::fs::read_dir(d.path().join("G/runs"))
         .unwrap()
@@ -298,6 +312,12 @@ fn grid_expands_every_combination_and_runs_in_parallel() {
         .enumerate()
         .any(|(i, a)| spans[i + 1..].iter().any(|b| a.0 < b.1 && b.0 < a.1));
     assert!(overlap, "no two runs overlapped with --jobs 3: {spans:?}");
+    let rerun = study(d.path(), &["grid.toml", "-q", "-j", "3"]);
+    assert!(
+        text(&rerun).contains("6 runs (6 run now), 2 failed"),
+        "{}",
+        text(&rerun)
+    );
 }
 
 fn bad(name: &str, body: &str) -> String {
