@@ -157,6 +157,9 @@ fn study_runs_analyses_reports_and_skips_finished_runs() {
     assert_eq!(v["modulus"], rec["metrics"]["modulus"]);
     assert_eq!(v["hardness"], rec["metrics"]["hardness"]);
     assert_eq!(rec["status"], "ok");
+    if std::env::var_os("RAYON_NUM_THREADS").is_none() {
+        assert!(rec["rayon_threads"].as_u64().unwrap() >= 1, "{rec}");
+    }
     // Figures: a load-depth family per sweep and packing, M and H per sweep, Figure 26.
     let figs = out.join("figures");
     for f in [

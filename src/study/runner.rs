@@ -60,6 +60,9 @@ pub struct Record {
     pub started: f64,
     pub csh_dem_version: String,
     pub command: Vec<String>,
+    /// RAYON_NUM_THREADS given to the run (None: inherited).
+    #[serde(default)]
+    pub rayon_threads: Option<usize>,
     pub error: Option<String>,
     pub metrics: Option<Metrics>,
     /// The full analysis (`Analysis::json`), when there is one.
@@ -77,6 +80,9 @@ pub struct RunOptions {
     pub exe: PathBuf,
     /// Print a line per finished run.
     pub verbose: bool,
+    /// RAYON_NUM_THREADS for each run (None: inherit), so `jobs` runs share the cores
+    /// instead of each starting a thread per core.
+    pub threads_per_run: Option<usize>,
 }
 
 /// The directory of a run.
@@ -132,7 +138,7 @@ fn tail(path: &Path, n: usize) -> String {
 }
 
 /// Run one indentation and analyse its curve; never fails (failures are in the record).
-pub fn execute(study: &Study, run: &Run, exe: &Path) -> Record {
+pub fn execute(study: &Study, run: &Run, exe: &Path, threads: Option<usize>) -> Record {
     let dir = run_dir(study, &run.id);
     let curve = curve_path(study, &run.id);
     let mut args: Vec<String> = vec!["-in".into(), study.deck.display().to_string()];
@@ -159,6 +165,7 @@ pub fn execute(study: &Study, run: &Run, exe: &Path) -> Record {
         command: std::iter::once(exe.display().to_string())
             .chain(args.iter().cloned())
             .collect(),
+        rayon_threads: threads,
         error: None,
         metrics: None,
         analysis: None,
@@ -169,8 +176,11 @@ pub fn execute(study: &Study, run: &Run, exe: &Path) -> Record {
         let _ = std::fs::remove_file(&curve);
         let out = std::fs::File::create(dir.join("stdout.txt"))?;
         let err = std::fs::File::create(dir.join("stderr.txt"))?;
-        Command::new(exe)
-            .args(&args)
+        let mut cmd = Command::new(exe);
+        if let Some(n) = threads {
+            cmd.env("RAYON_NUM_THREADS", n.to_string());
+        }
+        cmd.args(&args)
             .current_dir(&study.workdir)
             .stdin(Stdio::null())
             .stdout(out)
@@ -290,7 +300,7 @@ pub fn run_all(study: &Study, plan: &[Run], o: &RunOptions) -> Result<Vec<Record
             sc.spawn(move || loop {
                 let k = next.fetch_add(1, Ordering::SeqCst);
                 let Some(&i) = todo.get(k) else { break };
-                let rec = execute(study, &plan[i], &o.exe);
+                let rec = execute(study, &plan[i], &o.exe, o.threads_per_run);
                 if tx.send((i, rec)).is_err() {
                     break;
                 }

@@ -50,9 +50,13 @@ pub fn main(args: &[String]) -> Result<()> {
         }
         return Ok(());
     }
-    let jobs = a
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let jobs = a.jobs.unwrap_or(cores);
+    // Share the cores between the runs, unless the user chose the thread count.
+    let threads_per_run = match std::env::var_os("RAYON_NUM_THREADS") {
+        Some(_) => None,
+        None => Some((cores / jobs).max(1)),
+    };
     let exe = std::env::current_exe().map_err(|e| {
         Error::new(format!(
             "csh-dem study: cannot find the csh-dem executable: {e}"
@@ -63,6 +67,7 @@ pub fn main(args: &[String]) -> Result<()> {
         retry_failed: a.retry_failed,
         exe,
         verbose: !a.quiet,
+        threads_per_run,
     };
     let s = study::run(&a.study, &o, a.png)?;
     let failed: Vec<_> = s
