@@ -389,3 +389,43 @@ fn bad_study_files_name_the_file_and_the_key() {
         "{t}"
     );
 }
+
+#[test]
+fn without_across_the_trends_are_those_of_the_baseline_packing() {
+    let d = setup();
+    let body = r#"
+deck = "study_fake.in"
+out = "N"
+[vars]
+data = "study_p064.inc"
+kroll = 0.1
+[[sweep]]
+name = "packing"
+var = "data"
+role = "packing"
+values = ["study_p056.inc", "study_p064.inc", "study_p074.inc"]
+x = [0.56, 0.64, 0.74]
+[[sweep]]
+name = "K_M"
+var = "kroll"
+role = "rotational_stiffness"
+values = [0.1, 1000, 10000]
+x = [1e-4, 1, 10]
+"#;
+    std::fs::write(d.path().join("n.toml"), body).unwrap();
+    let o = study(d.path(), &["n.toml", "-q"]);
+    assert!(
+        text(&o).contains("5 runs (5 run now), 0 failed"),
+        "{}",
+        text(&o)
+    );
+    let md = std::fs::read_to_string(d.path().join("N/report.md")).unwrap();
+    for want in [
+        "| M increases with the rotational stiffness K_M (packing 0.64) | yes |",
+        "| M increases with the rotational stiffness K_M (packing 0.56) | not evaluated |",
+        "| M increases with the packing ratio (baseline parameters) | yes |",
+        "| the rotational stiffness K_M has the smallest normalized sensitivity of M of all swept parameters (Figure 26) | yes |",
+    ] {
+        assert!(md.contains(want), "no '{want}' in\n{md}");
+    }
+}

@@ -97,10 +97,18 @@ impl<'a> Results<'a> {
     }
 
     /// The across value index whose x is `packing` (within 1e-6), when the across sweep is
-    /// the packing; `Some(None)` when there is no across sweep (the one line is used).
+    /// the packing. Without an across sweep the study has one line per sweep, at the
+    /// baseline packing (the packing sweep's baseline x, or else `sensitivity_packing`):
+    /// `Some(None)` if that is `packing`, else `None`.
     pub fn at_packing(&self, packing: f64) -> Option<Option<usize>> {
-        match self.study.across {
-            None => Some(None),
+        let st = self.study;
+        match st.across {
+            None => {
+                let base = st.role(Role::Packing).map_or(st.sensitivity_packing, |p| {
+                    st.sweeps[p].x[st.sweeps[p].reference]
+                });
+                ((base - packing).abs() < 1e-6).then_some(None)
+            }
             Some(a) if self.study.sweeps[a].role == Role::Packing => self.study.sweeps[a]
                 .x
                 .iter()
