@@ -11,6 +11,7 @@ pub mod analyze;
 pub mod berkovich;
 pub mod cohesion_table;
 pub mod pack;
+pub mod study;
 
 /// A subcommand: its name, a one-line description, and its entry point (arguments after the name).
 pub struct Subcommand {
@@ -41,6 +42,11 @@ pub const SUBCOMMANDS: &[Subcommand] = &[
         name: "analyze",
         about: "Oliver-Pharr M and H, pop-ins and a plot from a load-depth curve file",
         main: analyze::main,
+    },
+    Subcommand {
+        name: "study",
+        about: "run a parametric indentation study from a TOML file: CSV, figures, report",
+        main: study::main,
     },
 ];
 
