@@ -7,9 +7,12 @@ use crate::input::words::{unknown, Args, Word};
 use crate::sim::Simulation;
 
 pub mod basic;
+pub mod cluster;
 pub mod local;
 pub mod local_single;
+pub mod pair_search;
 pub mod reduce;
+pub mod stress_atom;
 
 pub trait Compute: Send + Sync {
     fn id(&self) -> &str;
@@ -65,6 +68,12 @@ pub const STYLES: &[&str] = &[
     "property/atom",
     "pair/local",
     "property/local",
+    "stress/atom",
+    "contact/atom",
+    "coord/atom",
+    "cluster/atom",
+    "cluster/stats",
+    "contact/broken",
 ];
 
 /// `compute ID group style args...`.
@@ -85,6 +94,12 @@ pub fn create(
         "property/atom" => Box::new(basic::PropertyAtom::parse(id, group, sim, args)?),
         "pair/local" => Box::new(local::PairLocal::parse(id, group, args)?),
         "property/local" => Box::new(local::PropertyLocal::parse(id, group, args)?),
+        "stress/atom" => Box::new(stress_atom::StressAtom::parse(id, group, sim, args)?),
+        "contact/atom" => Box::new(cluster::ContactAtom::parse(id, group, args)?),
+        "coord/atom" => Box::new(cluster::CoordAtom::parse(id, group, args)?),
+        "cluster/atom" => Box::new(cluster::ClusterAtom::parse(id, group, args)?),
+        "cluster/stats" => Box::new(cluster::ClusterStats::parse(id, group, args)?),
+        "contact/broken" => Box::new(cluster::ContactBroken::parse(id, group, args)?),
         _ => return Err(unknown(style, "compute style", STYLES)),
     })
 }
