@@ -35,6 +35,7 @@ pub mod printf;
 pub mod random;
 pub mod refs;
 pub mod region;
+pub mod render;
 pub mod screen;
 pub mod sim;
 pub mod thermo;

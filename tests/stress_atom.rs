@@ -54,7 +54,10 @@ fn stress_atom_matches_lmp_and_sums_to_pressure() {
     assert_eq!(a.steps(), b.steps());
     for (fa, fb) in a.frames.iter().zip(&b.frames) {
         let w = worst_relative(fa, &a, fb, &b);
-        println!("step {}: worst stress/atom difference {w:.3e} of the largest component", fa.step);
+        println!(
+            "step {}: worst stress/atom difference {w:.3e} of the largest component",
+            fa.step
+        );
         assert!(w < 1e-9, "step {}: stress/atom differs by {w:e}", fa.step);
         for (id, va) in &fa.atoms {
             let vb = &fb.atoms[id];
@@ -71,13 +74,21 @@ fn stress_atom_matches_lmp_and_sums_to_pressure() {
     // Sum of stress/atom = -P V, component by component, in csh-dem's thermo.
     let t = &read_thermo(&rb.log)[0];
     let vol = t.column("v_vol");
-    for (k, p) in ["Pxx", "Pyy", "Pzz", "Pxy", "Pxz", "Pyz"].iter().enumerate() {
+    for (k, p) in ["Pxx", "Pyy", "Pzz", "Pxy", "Pxz", "Pyz"]
+        .iter()
+        .enumerate()
+    {
         let sum = t.column(&format!("c_sr[{}]", k + 1));
         let press = t.column(p);
         let pxx = t.column("Pxx");
         for r in 0..sum.len() {
             let err = (sum[r] + press[r] * vol[r]).abs() / (pxx[r] * vol[r]).abs();
-            assert!(err < 1e-10, "{p} row {r}: sum {} vs -PV {}", sum[r], -press[r] * vol[r]);
+            assert!(
+                err < 1e-10,
+                "{p} row {r}: sum {} vs -PV {}",
+                sum[r],
+                -press[r] * vol[r]
+            );
         }
     }
 }
@@ -107,7 +118,10 @@ fn single_compressed_pair_closed_form() {
     for id in [1, 2] {
         let v = &f.atoms[&id];
         let want = -0.5 * 4.9 * 1000.0 * 0.1;
-        assert!((v[d.col("c_s[1]")] - want).abs() < 1e-9 * want.abs(), "{v:?}");
+        assert!(
+            (v[d.col("c_s[1]")] - want).abs() < 1e-9 * want.abs(),
+            "{v:?}"
+        );
         assert!((v[d.col("c_sp[1]")] - want).abs() < 1e-9 * want.abs());
         for c in ["c_s[2]", "c_s[3]", "c_s[4]"] {
             assert!(v[d.col(c)].abs() < 1e-12, "{c} {v:?}");
@@ -134,7 +148,10 @@ fn uniaxially_compressed_lattice_closed_form() {
     assert_eq!(f.atoms.len(), 96);
     let want = -4.95 * 2000.0 * 0.05;
     for v in f.atoms.values() {
-        assert!((v[d.col("c_s[3]")] - want).abs() < 1e-9 * want.abs(), "{v:?}");
+        assert!(
+            (v[d.col("c_s[3]")] - want).abs() < 1e-9 * want.abs(),
+            "{v:?}"
+        );
         for c in ["c_s[1]", "c_s[2]", "c_s[4]", "c_s[5]", "c_s[6]"] {
             assert!(v[d.col(c)].abs() < 1e-9, "{c} {v:?}");
         }

@@ -80,7 +80,10 @@ fn separating_pair_breaks_at_the_closed_form_step() {
     let t = &read_thermo(&r.log)[0];
     let step = t.column("Step");
     let ncl = t.column("c_cs[1]");
-    let k = ncl.iter().position(|&n| n == 2.0).expect("the pair never separated");
+    let k = ncl
+        .iter()
+        .position(|&n| n == 2.0)
+        .expect("the pair never separated");
     assert_eq!(step[k], 26.0);
     assert!(ncl[..k].iter().all(|&n| n == 1.0));
     let last = t.rows.len() - 1;

@@ -222,7 +222,13 @@ impl ClusterStats {
             match kw.text.as_str() {
                 "minsize" => minsize = args.usize("minsize")?.max(1),
                 "area" => area = Some(args.non_negative("area")?),
-                _ => return Err(unknown(kw, "compute cluster/stats keyword", &["minsize", "area"])),
+                _ => {
+                    return Err(unknown(
+                        kw,
+                        "compute cluster/stats keyword",
+                        &["minsize", "area"],
+                    ))
+                }
             }
         }
         Ok(ClusterStats {

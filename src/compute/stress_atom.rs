@@ -136,9 +136,9 @@ impl Compute for StressAtom {
             Some(c @ 1..=6) => c - 1,
             _ => {
                 return Err(Error::new(format!(
-                    "compute {} (stress/atom) is an array: reference c_{}[1..6] (xx yy zz xy xz yz)",
-                    self.id, self.id
-                )))
+                "compute {} (stress/atom) is an array: reference c_{}[1..6] (xx yy zz xy xz yz)",
+                self.id, self.id
+            )))
             }
         };
         let s = stress_components(sim, self.ke, self.pair)?;

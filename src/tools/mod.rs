@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 pub mod analyze;
 pub mod berkovich;
 pub mod cohesion_table;
+pub mod render;
 
 /// A subcommand: its name, a one-line description, and its entry point (arguments after the name).
 pub struct Subcommand {
@@ -34,6 +35,12 @@ pub const SUBCOMMANDS: &[Subcommand] = &[
         name: "berkovich",
         about: "write the blunted Berkovich indenter as an STL mesh",
         main: berkovich::main,
+    },
+    Subcommand {
+        name: "render",
+        about:
+            "PNG snapshots of dump custom frames: a slab cut coloured by a column, indenter outline",
+        main: render::main,
     },
 ];
 
