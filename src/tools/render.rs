@@ -71,7 +71,7 @@ pub fn view(a: &Args) -> Result<View> {
         }
     }
     if let Some(r) = &a.range {
-        if !(r[1] > r[0]) {
+        if r[1].partial_cmp(&r[0]) != Some(std::cmp::Ordering::Greater) {
             return Err(Error::new("csh-dem render: --range needs MIN < MAX"));
         }
     }
