@@ -276,7 +276,8 @@ impl ClusterStats {
                     _ => 0.0,
                 },
             })
-            .sum();
+            .sum::<f64>()
+            + 0.0; // an empty sum is -0.0
         let (ostep, otime) = h.onset.map(|(s, t)| (s as f64, t)).unwrap_or((-1.0, -1.0));
         let nref = h.reference.as_ref().map(|r| r.len()).unwrap_or(0) as f64;
         let out = vec![
