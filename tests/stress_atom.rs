@@ -71,8 +71,24 @@ fn stress_atom_matches_lmp_and_sums_to_pressure() {
         .map(|v| v[a.col("c_nc")])
         .fold(0.0, f64::max);
     assert!((10.0..=12.0).contains(&nmax), "max contacts {nmax}");
-    // Sum of stress/atom = -P V, component by component, in csh-dem's thermo.
+    // The reduced sums in the two codes' thermo agree.
     let t = &read_thermo(&rb.log)[0];
+    let tl = &read_thermo(&ra.log)[0];
+    for k in 1..=6 {
+        let name = format!("c_sr[{k}]");
+        let (x, y) = (t.column(&name), tl.column(&name));
+        assert_eq!(x.len(), y.len());
+        for r in 0..x.len() {
+            let scale = t.column("c_sr[1]")[r].abs();
+            assert!(
+                (x[r] - y[r]).abs() < 1e-9 * scale,
+                "{name} row {r}: {} vs lmp {}",
+                x[r],
+                y[r]
+            );
+        }
+    }
+    // Sum of stress/atom = -P V, component by component, in csh-dem's thermo.
     let vol = t.column("v_vol");
     for (k, p) in ["Pxx", "Pyy", "Pzz", "Pxy", "Pxz", "Pyz"]
         .iter()
