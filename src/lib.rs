@@ -36,6 +36,7 @@ pub mod printf;
 pub mod random;
 pub mod refs;
 pub mod region;
+pub mod render;
 pub mod screen;
 pub mod sim;
 pub mod study;

@@ -11,6 +11,7 @@ pub mod analyze;
 pub mod berkovich;
 pub mod cohesion_table;
 pub mod pack;
+pub mod render;
 pub mod study;
 
 /// A subcommand: its name, a one-line description, and its entry point (arguments after the name).
@@ -47,6 +48,12 @@ pub const SUBCOMMANDS: &[Subcommand] = &[
         name: "study",
         about: "run a parametric indentation study from a TOML file: CSV, figures, report",
         main: study::main,
+    },
+    Subcommand {
+        name: "render",
+        about:
+            "PNG snapshots of dump custom frames: a slab cut coloured by a column, indenter outline",
+        main: render::main,
     },
 ];
 
