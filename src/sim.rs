@@ -53,8 +53,8 @@ pub struct Simulation {
     pub check_only: bool,
     /// Whether particles may be lost through fixed boundaries (`thermo_modify lost`).
     pub lost_ok: bool,
-    /// Per-pair contact results of the last force computation (reused every step).
-    pub pair_forces: Vec<crate::contact::ContactForce>,
+    /// Scratch of the pair force loop (reused every step).
+    pub pair_forces: crate::pair::PairBuffers,
     /// Echo commands to (screen, log).
     pub echo: (bool, bool),
     /// LIGGGHTS-only settings (soft_particles, hard_particles).
@@ -98,7 +98,7 @@ impl Simulation {
             check_only: false,
             lost_ok: false,
             echo: (false, true),
-            pair_forces: Vec::new(),
+            pair_forces: Default::default(),
             liggghts: Default::default(),
         }
     }
@@ -302,13 +302,16 @@ impl Simulation {
     }
 
     fn compute_forces(&mut self, setup: bool) -> Result<()> {
-        for f in self.atoms.f.iter_mut() {
-            *f = Vec3::ZERO;
-        }
-        for t in self.atoms.torque.iter_mut() {
-            *t = Vec3::ZERO;
-        }
         self.virial = [0.0; 6];
+        if self.pair.is_none() {
+            for f in self.atoms.f.iter_mut() {
+                *f = Vec3::ZERO;
+            }
+            for t in self.atoms.torque.iter_mut() {
+                *t = Vec3::ZERO;
+            }
+        }
+        // The pair style sets (not adds) every f and torque.
         if let Some(pair) = &self.pair {
             let freeze = self.freeze_bits();
             self.virial = pair.compute(
@@ -357,6 +360,8 @@ impl Simulation {
         self.setup_run()?;
         crate::thermo::header_and_first(self)?;
         self.output_dumps()?;
+        // As lmp's timer: the loop time excludes the setup (neighbor build, first forces).
+        self.run_start = Instant::now();
         let mut progress = crate::screen::Progress::new(&self.screen, last - self.step);
         while self.step < last {
             self.step += 1;

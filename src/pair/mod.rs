@@ -17,6 +17,47 @@ use rayon::prelude::*;
 pub mod hamaker;
 pub mod table;
 
+/// Particles per parallel task in [`Pair::compute`] (fixed, so sums never depend on threads).
+const CHUNK: usize = 256;
+
+/// What pass 1 of [`Pair::compute`] leaves for the second particle of a pair.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct JSlot {
+    f: Vec3,
+    torque_j: Vec3,
+}
+
+/// Per-pair and per-chunk scratch of [`Pair::compute`], kept across steps (no allocation in
+/// the step loop once the list stops growing).
+#[derive(Clone, Debug, Default)]
+pub struct PairBuffers {
+    slots: Vec<JSlot>,
+    virial: Vec<[f64; 6]>,
+}
+
+/// A raw pointer shared by parallel tasks that write disjoint elements.
+#[derive(Clone, Copy)]
+struct SyncPtr<T>(*mut T);
+unsafe impl<T> Send for SyncPtr<T> {}
+unsafe impl<T> Sync for SyncPtr<T> {}
+impl<T> SyncPtr<T> {
+    #[inline(always)]
+    fn get(self) -> *mut T {
+        self.0
+    }
+}
+
+/// The per-atom arrays pass 1 reads (f and torque are written through [`SyncPtr`]).
+struct AtomsView<'a> {
+    x: &'a [Vec3],
+    v: &'a [Vec3],
+    omega: &'a [Vec3],
+    radius: &'a [f64],
+    rmass: &'a [f64],
+    type_: &'a [usize],
+    mask: &'a [u32],
+}
+
 pub const STYLES: &[&str] = &[
     "granular",
     "gran/hooke",
@@ -347,7 +388,16 @@ impl Pair {
         &self.assign[ti * (self.ntypes + 1) + tj]
     }
 
-    /// Forces and torques on all particles; returns the pair virial (xx yy zz xy xz yz).
+    /// Sets `atoms.f` and `atoms.torque` to the pair forces and torques (overwriting them);
+    /// returns the pair virial (xx yy zz xy xz yz).
+    ///
+    /// Two passes, both parallel over particles in fixed chunks of [`CHUNK`]:
+    /// 1. for each particle i, its pairs (i, j) in list order: evaluate the law, add f and
+    ///    torque_i to i's running sum, and leave (f, torque_j) in the pair's slot for j;
+    /// 2. for each particle j, subtract the slots of the pairs it is second in, in list order.
+    ///
+    /// Every sum runs in an order fixed by the list alone, so the result does not depend on the
+    /// thread count; per particle the additions are those of a serial sweep over its pairs.
     pub fn compute(
         &self,
         atoms: &mut Atoms,
@@ -355,95 +405,175 @@ impl Pair {
         dt: f64,
         freeze: u32,
         setup: bool,
-        out: &mut Vec<ContactForce>,
+        buf: &mut PairBuffers,
     ) -> [f64; 6] {
+        match self.single_granular() {
+            Some(g) => self.compute_with(atoms, list, dt, freeze, setup, buf, |_, _, c, h| {
+                g.compute(c, h, false)
+            }),
+            None => self.compute_with(atoms, list, dt, freeze, setup, buf, |ti, tj, c, h| {
+                self.eval(ti, tj, c, h)
+            }),
+        }
+    }
+
+    /// The one granular law every type pair uses, if so (the common case: no dispatch per pair).
+    fn single_granular(&self) -> Option<&crate::contact::GranularLaw> {
+        let [SubStyle::Granular { models }] = self.subs.as_slice() else {
+            return None;
+        };
+        if self.hybrid {
+            return None;
+        }
+        let first = models.get(1, 1)?;
+        for i in 1..=self.ntypes {
+            for j in i..=self.ntypes {
+                if models.get(i, j) != Some(first) {
+                    return None;
+                }
+            }
+        }
+        match &first.law {
+            crate::contact::Law::Granular(g) => Some(g),
+            _ => None,
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn compute_with<E>(
+        &self,
+        atoms: &mut Atoms,
+        list: &mut NeighList,
+        dt: f64,
+        freeze: u32,
+        setup: bool,
+        buf: &mut PairBuffers,
+        eval: E,
+    ) -> [f64; 6]
+    where
+        E: Fn(usize, usize, &Contact, &mut [f64]) -> ContactForce + Sync,
+    {
+        let n = atoms.len();
         let npairs = list.npairs();
         let nh = list.nhist;
-        // The per-pair buffer is kept across steps: no allocation in the step loop.
-        out.clear();
-        out.resize(npairs, ContactForce::APART);
         let hist_stride = nh.max(1);
         if list.history.len() < npairs * hist_stride {
             list.history.resize(npairs * hist_stride, 0.0);
         }
-        let a: &Atoms = atoms;
-        let first = &list.first;
+        // Every slot is written in pass 1: resizing only allocates when the list grew.
+        buf.slots.resize(npairs, JSlot::default());
+        let nchunks = n.div_ceil(CHUNK);
+        buf.virial.resize(nchunks, [0.0; 6]);
+
+        let f_out = SyncPtr(atoms.f.as_mut_ptr());
+        let t_out = SyncPtr(atoms.torque.as_mut_ptr());
+        let a = AtomsView {
+            x: &atoms.x,
+            v: &atoms.v,
+            omega: &atoms.omega,
+            radius: &atoms.radius,
+            rmass: &atoms.rmass,
+            type_: &atoms.type_,
+            mask: &atoms.mask,
+        };
+        let first = &list.offsets;
         let partner = &list.partner;
         let image = &list.image;
-        let shifts = list.shifts;
-        let hist = &mut list.history[..npairs * hist_stride];
-        out.par_iter_mut()
-            .zip(hist.par_chunks_mut(hist_stride))
+        let shifts = &list.shifts;
+        let slots = SyncPtr(buf.slots.as_mut_ptr());
+        let hist = SyncPtr(list.history.as_mut_ptr());
+        buf.virial
+            .par_iter_mut()
             .enumerate()
-            .with_min_len(256)
-            .for_each(|(p, (o, h))| {
-                let i = first[p] as usize;
-                let j = partner[p] as usize;
-                let xj = a.x[j] + shifts[image[p] as usize];
-                let (mi, mj) = (a.rmass[i], a.rmass[j]);
-                let mut meff = mi * mj / (mi + mj);
-                if a.mask[i] & freeze != 0 {
-                    meff = mj;
+            .for_each(|(c, w)| {
+                let mut wc = [0.0; 6];
+                for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                    let (xi, vi, oi) = (a.x[i], a.v[i], a.omega[i]);
+                    let (ri, mi, ti) = (a.radius[i], a.rmass[i], a.type_[i]);
+                    let frozen_i = a.mask[i] & freeze != 0;
+                    let mut f = Vec3::ZERO;
+                    let mut t = Vec3::ZERO;
+                    for p in first[i]..first[i + 1] {
+                        let j = partner[p] as usize;
+                        let xj = a.x[j] + shifts[image[p] as usize];
+                        let mj = a.rmass[j];
+                        let mut meff = mi * mj / (mi + mj);
+                        if frozen_i {
+                            meff = mj;
+                        }
+                        if a.mask[j] & freeze != 0 {
+                            meff = mi;
+                        }
+                        let dx = xi - xj;
+                        let c = Contact {
+                            dx,
+                            ri,
+                            rj: a.radius[j],
+                            meff,
+                            vi,
+                            vj: a.v[j],
+                            omegai: oi,
+                            omegaj: a.omega[j],
+                            dt,
+                            history_update: !setup,
+                        };
+                        // SAFETY: pair p belongs to particle i only, and each particle to one
+                        // chunk: no two tasks touch the same history or slot.
+                        let h = unsafe {
+                            std::slice::from_raw_parts_mut(hist.get().add(p * hist_stride), nh)
+                        };
+                        let o = eval(ti, a.type_[j], &c, h);
+                        unsafe {
+                            *slots.get().add(p) = JSlot {
+                                f: o.f,
+                                torque_j: o.torque_j,
+                            };
+                        }
+                        f += o.f;
+                        t += o.torque_i;
+                        wc[0] += dx.x * o.f.x;
+                        wc[1] += dx.y * o.f.y;
+                        wc[2] += dx.z * o.f.z;
+                        wc[3] += dx.x * o.f.y;
+                        wc[4] += dx.x * o.f.z;
+                        wc[5] += dx.y * o.f.z;
+                    }
+                    // SAFETY: particle i is in this chunk only.
+                    unsafe {
+                        *f_out.get().add(i) = f;
+                        *t_out.get().add(i) = t;
+                    }
                 }
-                if a.mask[j] & freeze != 0 {
-                    meff = mi;
-                }
-                let c = Contact {
-                    dx: a.x[i] - xj,
-                    ri: a.radius[i],
-                    rj: a.radius[j],
-                    meff,
-                    vi: a.v[i],
-                    vj: a.v[j],
-                    omegai: a.omega[i],
-                    omegaj: a.omega[j],
-                    dt,
-                    history_update: !setup,
-                };
-                *o = self.eval(a.type_[i], a.type_[j], &c, &mut h[..nh]);
+                *w = wc;
             });
-        // Sum per particle in list order: deterministic whatever the thread count.
-        let offsets = &list.offsets;
         let second_offsets = &list.second_offsets;
         let second_pairs = &list.second_pairs;
-        let out_ref: &[ContactForce] = out;
+        let slots: &[JSlot] = &buf.slots;
         atoms
             .f
             .par_iter_mut()
             .zip(atoms.torque.par_iter_mut())
             .enumerate()
-            .with_min_len(512)
+            .with_min_len(CHUNK)
             .for_each(|(i, (fi, ti))| {
-                let mut f = Vec3::ZERO;
-                let mut t = Vec3::ZERO;
-                for o in &out_ref[offsets[i]..offsets[i + 1]] {
-                    f += o.f;
-                    t += o.torque_i;
-                }
+                let mut f = *fi;
+                let mut t = *ti;
                 for &p in &second_pairs[second_offsets[i]..second_offsets[i + 1]] {
-                    let o = &out_ref[p as usize];
+                    let o = &slots[p as usize];
                     f -= o.f;
                     t += o.torque_j;
                 }
-                *fi += f;
-                *ti += t;
+                // `+ 0` as the former accumulate-into-zero: -0.0 sums read +0.0, bit for bit
+                *fi = f + Vec3::ZERO;
+                *ti = t + Vec3::ZERO;
             });
-        // Virial: sum over pairs of dx_ij * F_ij, in pair order.
+        // Chunk partial virials in chunk order (chunks do not depend on the thread count).
         let mut w = [0.0; 6];
-        for p in 0..npairs {
-            let o = &out[p];
-            if !o.touching {
-                continue;
+        for wc in &buf.virial {
+            for k in 0..6 {
+                w[k] += wc[k];
             }
-            let i = list.first[p] as usize;
-            let j = list.partner[p] as usize;
-            let d = atoms.x[i] - (atoms.x[j] + list.shifts[list.image[p] as usize]);
-            w[0] += d.x * o.f.x;
-            w[1] += d.y * o.f.y;
-            w[2] += d.z * o.f.z;
-            w[3] += d.x * o.f.y;
-            w[4] += d.x * o.f.z;
-            w[5] += d.y * o.f.z;
         }
         w
     }
