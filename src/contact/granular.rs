@@ -92,7 +92,8 @@ impl GranularLaw {
     /// spheres of radii ri + g0/2 and rj + g0/2 (wall: ri + g0/2 against a plane moved by g0/2)
     /// for the contact point (levers, contact-point velocity), while R* stays r_i r_j/(r_i + r_j)
     /// of the true radii (report eq 15). g0 = 0 is LAMMPS bit for bit.
-    #[inline]
+    // always inlined: the pair loop then drops the pair/local-only outputs (ft's sqrt)
+    #[inline(always)]
     pub(crate) fn compute(&self, c: &Contact, h: &mut [f64], wall: bool) -> ContactForce {
         let lay = &self.layout;
         let r2 = c.dx.norm2();
