@@ -67,9 +67,26 @@ pub struct NeighList {
     /// Positions at the last build, for the displacement trigger.
     x_at_build: Vec<Vec3>,
     natoms_at_build: usize,
+    /// Tags at the last build: unchanged means no particle moved to another local index.
+    tags_at_build: Vec<i64>,
     pub builds: u64,
     pub last_build_step: i64,
     pub valid: bool,
+}
+
+/// Particles per parallel task of the list build.
+const BUILD_CHUNK: usize = 512;
+
+/// A raw pointer shared by parallel tasks that write disjoint histories.
+#[derive(Clone, Copy)]
+struct HistPtr(*mut f64);
+unsafe impl Send for HistPtr {}
+unsafe impl Sync for HistPtr {}
+impl HistPtr {
+    #[inline(always)]
+    fn get(self) -> *mut f64 {
+        self.0
+    }
 }
 
 /// The image code of offsets (a, b, c) in -1..=1.
@@ -101,12 +118,17 @@ impl NeighList {
         &mut self,
         atoms: &Atoms,
         domain: &Domain,
-        range: &dyn PairRange,
+        range_fn: &dyn PairRange,
         skin: f64,
         nhist: usize,
     ) -> Result<()> {
         let n = atoms.len();
-        let saved = self.save_history(atoms);
+        let same_order = self.valid && self.nhist == nhist && self.tags_at_build == atoms.tag;
+        let saved = if same_order {
+            Vec::new()
+        } else {
+            self.save_history(atoms)
+        };
         self.nhist = nhist;
         let l = domain.length();
         for a in -1..=1 {
@@ -118,7 +140,7 @@ impl NeighList {
             }
         }
         let max_radius = atoms.radius.iter().cloned().fold(0.0, f64::max);
-        let cut = range.max_range(max_radius) + skin;
+        let cut = range_fn.max_range(max_radius) + skin;
         if cut.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) || !cut.is_finite() {
             return Err(Error::new(format!(
                 "neighbor cutoff {cut} is not positive: particles need a diameter and the pair style a range"
@@ -134,32 +156,97 @@ impl NeighList {
             }
         }
         let bins = Bins::new(atoms, domain, cut);
-        let per_atom: Vec<Vec<(u32, u8)>> = (0..n)
+        // Candidates per fixed chunk of particles, in parallel; then one concatenation in
+        // particle order (the list is the same whatever the thread count).
+        let chunks: Vec<(Vec<u32>, Vec<(u32, u8)>)> = (0..n.div_ceil(BUILD_CHUNK))
             .into_par_iter()
-            .map(|i| bins.neighbors_of(i, atoms, range, skin, &self.shifts))
+            .map(|c| {
+                let range = c * BUILD_CHUNK..((c + 1) * BUILD_CHUNK).min(n);
+                let mut counts = Vec::with_capacity(range.len());
+                let mut pairs = Vec::new();
+                for i in range {
+                    let before = pairs.len();
+                    bins.neighbors_of(i, atoms, range_fn, skin, &self.shifts, &mut pairs);
+                    counts.push((pairs.len() - before) as u32);
+                }
+                (counts, pairs)
+            })
             .collect();
-        self.offsets.clear();
-        self.offsets.reserve(n + 1);
-        self.partner.clear();
+        drop(bins);
+        let total: usize = chunks.iter().map(|c| c.1.len()).sum();
+        let old_offsets = std::mem::take(&mut self.offsets);
+        let old_partner = std::mem::take(&mut self.partner);
+        self.offsets.reserve_exact(n + 1);
+        self.partner.reserve_exact(total);
         self.image.clear();
+        self.image.reserve_exact(total);
         self.first.clear();
+        self.first.reserve_exact(total);
         self.offsets.push(0);
-        for (i, list) in per_atom.iter().enumerate() {
-            for &(j, img) in list {
-                self.first.push(i as u32);
-                self.partner.push(j);
-                self.image.push(img);
+        let mut i = 0u32;
+        for (counts, pairs) in chunks {
+            let mut k = 0;
+            for c in counts {
+                for &(j, img) in &pairs[k..k + c as usize] {
+                    self.first.push(i);
+                    self.partner.push(j);
+                    self.image.push(img);
+                }
+                k += c as usize;
+                self.offsets.push(self.partner.len());
+                i += 1;
             }
-            self.offsets.push(self.partner.len());
         }
         self.build_second_index(n);
-        self.restore_history(atoms, saved);
+        if same_order {
+            self.merge_history(&old_offsets, &old_partner);
+        } else {
+            self.restore_history(atoms, saved);
+        }
+        drop((old_offsets, old_partner));
         self.x_at_build.clear();
         self.x_at_build.extend_from_slice(&atoms.x);
+        self.tags_at_build.clear();
+        self.tags_at_build.extend_from_slice(&atoms.tag);
         self.natoms_at_build = n;
         self.builds += 1;
         self.valid = true;
         Ok(())
+    }
+
+    /// Carry histories over when no particle changed its local index since the last build: the
+    /// old and new pairs of each particle are both sorted by partner, so one merge per particle
+    /// finds them (the same pairs as the tag-keyed search, with the same orientation).
+    fn merge_history(&mut self, old_offsets: &[usize], old_partner: &[u32]) {
+        let nh = self.nhist;
+        let old = std::mem::take(&mut self.history);
+        self.history = vec![0.0; self.partner.len() * nh];
+        if nh == 0 || old.len() < old_partner.len() * nh {
+            return;
+        }
+        let n = self.offsets.len() - 1;
+        let offsets = &self.offsets;
+        let partner = &self.partner;
+        let hist = HistPtr(self.history.as_mut_ptr());
+        (0..n.div_ceil(BUILD_CHUNK)).into_par_iter().for_each(|c| {
+            for i in c * BUILD_CHUNK..((c + 1) * BUILD_CHUNK).min(n) {
+                let (mut q, qend) = (old_offsets[i], old_offsets[i + 1]);
+                for p in offsets[i]..offsets[i + 1] {
+                    let j = partner[p];
+                    while q < qend && old_partner[q] < j {
+                        q += 1;
+                    }
+                    if q < qend && old_partner[q] == j {
+                        let src = &old[q * nh..(q + 1) * nh];
+                        // SAFETY: pair p belongs to particle i, which is in this chunk only.
+                        let dst = unsafe {
+                            std::slice::from_raw_parts_mut(hist.get().add(p * nh), nh)
+                        };
+                        dst.copy_from_slice(src);
+                    }
+                }
+            }
+        });
     }
 
     fn build_second_index(&mut self, n: usize) {
@@ -319,7 +406,8 @@ impl Bins {
         }
     }
 
-    /// Partners j > i of particle i within range + skin, in increasing j, with their image codes.
+    /// Appends the partners j > i of particle i within range + skin, in increasing j, with
+    /// their image codes.
     fn neighbors_of(
         &self,
         i: usize,
@@ -327,11 +415,12 @@ impl Bins {
         range: &dyn PairRange,
         skin: f64,
         shifts: &[Vec3; 27],
-    ) -> Vec<(u32, u8)> {
+        out: &mut Vec<(u32, u8)>,
+    ) {
+        let start = out.len();
         let bi = self.bin_of[i];
         let xi = atoms.x[i];
         let (ri, ti) = (atoms.radius[i], atoms.type_[i]);
-        let mut out = Vec::new();
         let mut seen_bins: [(usize, u8); 27] = [(usize::MAX, 0); 27];
         let mut nseen = 0;
         for dz in -1..=1 {
@@ -385,7 +474,6 @@ impl Bins {
                 }
             }
         }
-        out.sort_unstable();
-        out
+        out[start..].sort_unstable();
     }
 }

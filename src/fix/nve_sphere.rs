@@ -67,18 +67,26 @@ impl Fix for NveSphere {
         Ok(())
     }
     fn initial_integrate(&mut self, sim: &mut Simulation) -> Result<()> {
-        self.kick(sim);
+        // kick and drift in one pass over the particles (same arithmetic as kick, then drift)
         let dt = sim.dt;
+        let dtf = 0.5 * dt;
         let group = self.group;
         let a = &mut sim.atoms;
-        let (v, mask) = (&a.v, &a.mask);
+        let (f, t, m, r, mask) = (&a.f, &a.torque, &a.rmass, &a.radius, &a.mask);
         a.x.par_iter_mut()
+            .zip(a.v.par_iter_mut())
+            .zip(a.omega.par_iter_mut())
             .enumerate()
             .with_min_len(1024)
-            .for_each(|(i, x)| {
-                if mask[i] & group != 0 {
-                    *x += v[i] * dt;
+            .for_each(|(i, ((x, v), w))| {
+                if mask[i] & group == 0 {
+                    return;
                 }
+                let dtfm = dtf / m[i];
+                *v += f[i] * dtfm;
+                let dtirot = dtf / (crate::atoms::SPHERE_INERTIA * r[i] * r[i] * m[i]);
+                *w += t[i] * dtirot;
+                *x += *v * dt;
             });
         Ok(())
     }
