@@ -3,9 +3,11 @@
 #   bash benches/run.sh            # 3 repeats, median
 #   REPEAT=1 bash benches/run.sh   # quick
 #   SKIP_CSH_DEM=1 / SKIP_LMP=1    # one side only
-# Cases: fcc_walls.in (2,048 spheres, six granular walls) and bench_fcc.in with 30 cells
-# (108,000 spheres, periodic fcc squeezed to 0.999 d, 12 contacts each); both use
-# hertz/material + tsuji + mindlin + rolling sds. csh-dem runs with RAYON_NUM_THREADS=1 and 2,
+# Cases: fcc_walls.in (2,048 spheres, six granular walls) and bench_fcc.in with 14 and 30 cells
+# (10,976 and 108,000 spheres: the 10^4 and 10^5 sizes; periodic fcc squeezed to 0.999 d, 12
+# contacts each); all use hertz/material + tsuji + mindlin + rolling sds. Both codes do the same
+# work: the decks set `neighbor 0.5 bin` and `neigh_modify every 1 delay 0 check yes` (rebuild
+# when a particle moved half the skin), and both loop times exclude the run setup. csh-dem runs with RAYON_NUM_THREADS=1 and 2,
 # lmp with `mpirun -np 1` and `-np 2`. Throughput = atoms x steps / loop time, read from the
 # "Loop time of T on P procs for S steps with N atoms" line of the log (wall time of the whole
 # process where a log has no such line, marked *). Peak memory: maximum resident set size of the
@@ -27,6 +29,7 @@ CSH_DEM="$ROOT/target/release/csh-dem"
 # name | deck | -var list (lmp gets the wall workaround of REFERENCE-NOTES.md defect 1)
 CASES=(
     "walls_2k|fcc_walls.in|-var steps 1000 -var every 1000000"
+    "fcc_11k|bench_fcc.in|-var cells 14 -var steps 200"
     "fcc_108k|bench_fcc.in|-var cells 30 -var steps 200"
 )
 LMP_WALL="-var Ew 45600 -var ktw 52114.2857142857"
@@ -55,8 +58,8 @@ run_one() {
 
 median() { sort -g | awk '{v[NR]=$1} END {print (NR%2) ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2}'; }
 
-printf "\n| case | code | workers | particle-steps/s | peak RSS (MiB) | vs lmp same workers |\n"
-printf "|---|---|---|---|---|---|\n"
+printf "\n| case | code | workers | particle-steps/s | peak RSS (MiB) | vs lmp 1 rank | vs lmp 2 ranks | RSS vs lmp 1 rank |\n"
+printf "|---|---|---|---|---|---|---|---|\n"
 for c in "${CASES[@]}"; do
     IFS='|' read -r name deck vars <<< "$c"
     base="$OUT/$name"; mkdir -p "$base"
@@ -65,6 +68,7 @@ for c in "${CASES[@]}"; do
     awk '/^Loop time of/ {print $12}' "$base/count.log" | tail -1 > "$base/atoms"
     echo "$vars" | sed -n 's/.*-var steps \([0-9]*\).*/\1/p' > "$base/steps"
     declare -A lmp_psps=()
+    declare -A lmp_rss=()
     for code in lmp csh-dem; do
         [ "$code" = lmp ] && [ -n "${SKIP_LMP:-}" ] && continue
         [ "$code" = csh-dem ] && [ -n "${SKIP_CSH_DEM:-}" ] && continue
@@ -83,16 +87,20 @@ for c in "${CASES[@]}"; do
             psps=$(printf "%s\n" "${results[@]}" | awk '{print $1}' | median)
             rss=$(printf "%s\n" "${results[@]}" | awk '{print $2}' | median)
             mark=$(printf "%s\n" "${results[@]}" | awk '{print $3}' | head -1)
-            [ "$code" = lmp ] && lmp_psps[$np]="$psps"
-            ratio="-"
-            if [ "$code" = csh-dem ] && [ -n "${lmp_psps[$np]:-}" ]; then
-                ratio=$(awk -v a="$psps" -v b="${lmp_psps[$np]}" 'BEGIN {printf "%.2fx", a/b}')
+            if [ "$code" = lmp ]; then lmp_psps[$np]="$psps"; lmp_rss[$np]="$rss"; fi
+            r1="-"; r2="-"; rm="-"
+            if [ "$code" = csh-dem ]; then
+                ratio() { awk -v a="$1" -v b="$2" 'BEGIN {printf "%.2fx", a/b}'; }
+                [ -n "${lmp_psps[1]:-}" ] && r1=$(ratio "$psps" "${lmp_psps[1]}")
+                [ -n "${lmp_psps[2]:-}" ] && r2=$(ratio "$psps" "${lmp_psps[2]}")
+                [ -n "${lmp_rss[1]:-}" ] && rm=$(ratio "$rss" "${lmp_rss[1]}")
             fi
-            printf "| %s (%s atoms) | %s | %s | %s%s | %s | %s |\n" "$name" "$(cat "$base/atoms")" \
-                "$code" "$np" "$psps" "$mark" "$(awk -v k="$rss" 'BEGIN {printf "%.0f", k/1024}')" "$ratio"
+            printf "| %s (%s atoms) | %s | %s | %s%s | %s | %s | %s | %s |\n" "$name" "$(cat "$base/atoms")" \
+                "$code" "$np" "$psps" "$mark" "$(awk -v k="$rss" 'BEGIN {printf "%.0f", k/1024}')" "$r1" "$r2" "$rm"
         done
     done
-    unset lmp_psps
+    unset lmp_psps lmp_rss
 done
 echo
 echo "lmp: mpirun -np N; csh-dem: RAYON_NUM_THREADS=N; median of $REPEAT; * = whole-process wall time"
+echo "peak RSS: largest process (lmp 2 ranks: one rank of two); load average during the run: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -239,9 +239,8 @@ impl NeighList {
                     if q < qend && old_partner[q] == j {
                         let src = &old[q * nh..(q + 1) * nh];
                         // SAFETY: pair p belongs to particle i, which is in this chunk only.
-                        let dst = unsafe {
-                            std::slice::from_raw_parts_mut(hist.get().add(p * nh), nh)
-                        };
+                        let dst =
+                            unsafe { std::slice::from_raw_parts_mut(hist.get().add(p * nh), nh) };
                         dst.copy_from_slice(src);
                     }
                 }

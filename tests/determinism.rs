@@ -17,7 +17,10 @@ const STEPS: &str = "400";
 /// fcc_walls.in with every dump digit (the reference deck prints 15).
 fn full_precision_deck(dir: &Path) -> std::path::PathBuf {
     let text = std::fs::read_to_string(deck("fcc_walls.in")).expect("read fcc_walls.in");
-    assert!(text.contains("%20.15g"), "fcc_walls.in no longer sets its dump format");
+    assert!(
+        text.contains("%20.15g"),
+        "fcc_walls.in no longer sets its dump format"
+    );
     let path = dir.join("determinism.in");
     std::fs::write(&path, text.replace("%20.15g", "%.17g")).expect("write deck");
     path
@@ -31,11 +34,16 @@ fn run(deck: &Path, dir: &Path, threads: usize) -> (String, u64) {
         .env("RAYON_NUM_THREADS", threads.to_string())
         .arg("-in")
         .arg(deck)
-        .args(["-log", "run.log", "-var", "steps", STEPS, "-var", "every", "100"])
+        .args([
+            "-log", "run.log", "-var", "steps", STEPS, "-var", "every", "100",
+        ])
         .args(["-var", "skin", "0.01", "-var", "dump", "out.dump"])
         .status()
         .expect("run csh-dem");
-    assert!(status.success(), "csh-dem failed with {threads} threads (see {sub:?})");
+    assert!(
+        status.success(),
+        "csh-dem failed with {threads} threads (see {sub:?})"
+    );
     let dump = std::fs::read_to_string(sub.join("out.dump")).expect("read dump");
     let log = std::fs::read_to_string(sub.join("run.log")).unwrap();
     let builds = log
@@ -57,7 +65,10 @@ fn dumps_are_identical_for_1_2_and_3_threads() {
         one.matches("ITEM: TIMESTEP").count() == 5,
         "expected 5 frames (steps 0..400 every 100)"
     );
-    assert!(builds > 10, "the small skin should force rebuilds (got {builds})");
+    assert!(
+        builds > 10,
+        "the small skin should force rebuilds (got {builds})"
+    );
     for threads in [2, 3] {
         let (other, b) = run(&deck, &dir, threads);
         assert_eq!(b, builds, "{threads} threads: other number of list builds");

@@ -483,70 +483,67 @@ impl Pair {
         let shifts = &list.shifts;
         let slots = SyncPtr(buf.slots.as_mut_ptr());
         let hist = SyncPtr(list.history.as_mut_ptr());
-        buf.virial
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(c, w)| {
-                let mut wc = [0.0; 6];
-                for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                    let (xi, vi, oi) = (a.x[i], a.v[i], a.omega[i]);
-                    let (ri, mi, ti) = (a.radius[i], a.rmass[i], a.type_[i]);
-                    let frozen_i = a.mask[i] & freeze != 0;
-                    let mut f = Vec3::ZERO;
-                    let mut t = Vec3::ZERO;
-                    for p in first[i]..first[i + 1] {
-                        let j = partner[p] as usize;
-                        let xj = a.x[j] + shifts[image[p] as usize];
-                        let mj = a.rmass[j];
-                        let mut meff = mi * mj / (mi + mj);
-                        if frozen_i {
-                            meff = mj;
-                        }
-                        if a.mask[j] & freeze != 0 {
-                            meff = mi;
-                        }
-                        let dx = xi - xj;
-                        let c = Contact {
-                            dx,
-                            ri,
-                            rj: a.radius[j],
-                            meff,
-                            vi,
-                            vj: a.v[j],
-                            omegai: oi,
-                            omegaj: a.omega[j],
-                            dt,
-                            history_update: !setup,
-                        };
-                        // SAFETY: pair p belongs to particle i only, and each particle to one
-                        // chunk: no two tasks touch the same history or slot.
-                        let h = unsafe {
-                            std::slice::from_raw_parts_mut(hist.get().add(p * hist_stride), nh)
-                        };
-                        let o = eval(ti, a.type_[j], &c, h);
-                        unsafe {
-                            *slots.get().add(p) = JSlot {
-                                f: o.f,
-                                torque_j: o.torque_j,
-                            };
-                        }
-                        f += o.f;
-                        t += o.torque_i;
-                        wc[0] += dx.x * o.f.x;
-                        wc[1] += dx.y * o.f.y;
-                        wc[2] += dx.z * o.f.z;
-                        wc[3] += dx.x * o.f.y;
-                        wc[4] += dx.x * o.f.z;
-                        wc[5] += dx.y * o.f.z;
+        buf.virial.par_iter_mut().enumerate().for_each(|(c, w)| {
+            let mut wc = [0.0; 6];
+            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                let (xi, vi, oi) = (a.x[i], a.v[i], a.omega[i]);
+                let (ri, mi, ti) = (a.radius[i], a.rmass[i], a.type_[i]);
+                let frozen_i = a.mask[i] & freeze != 0;
+                let mut f = Vec3::ZERO;
+                let mut t = Vec3::ZERO;
+                for p in first[i]..first[i + 1] {
+                    let j = partner[p] as usize;
+                    let xj = a.x[j] + shifts[image[p] as usize];
+                    let mj = a.rmass[j];
+                    let mut meff = mi * mj / (mi + mj);
+                    if frozen_i {
+                        meff = mj;
                     }
-                    // SAFETY: particle i is in this chunk only.
+                    if a.mask[j] & freeze != 0 {
+                        meff = mi;
+                    }
+                    let dx = xi - xj;
+                    let c = Contact {
+                        dx,
+                        ri,
+                        rj: a.radius[j],
+                        meff,
+                        vi,
+                        vj: a.v[j],
+                        omegai: oi,
+                        omegaj: a.omega[j],
+                        dt,
+                        history_update: !setup,
+                    };
+                    // SAFETY: pair p belongs to particle i only, and each particle to one
+                    // chunk: no two tasks touch the same history or slot.
+                    let h = unsafe {
+                        std::slice::from_raw_parts_mut(hist.get().add(p * hist_stride), nh)
+                    };
+                    let o = eval(ti, a.type_[j], &c, h);
                     unsafe {
-                        *f_out.get().add(i) = f;
-                        *t_out.get().add(i) = t;
+                        *slots.get().add(p) = JSlot {
+                            f: o.f,
+                            torque_j: o.torque_j,
+                        };
                     }
+                    f += o.f;
+                    t += o.torque_i;
+                    wc[0] += dx.x * o.f.x;
+                    wc[1] += dx.y * o.f.y;
+                    wc[2] += dx.z * o.f.z;
+                    wc[3] += dx.x * o.f.y;
+                    wc[4] += dx.x * o.f.z;
+                    wc[5] += dx.y * o.f.z;
                 }
-                *w = wc;
-            });
+                // SAFETY: particle i is in this chunk only.
+                unsafe {
+                    *f_out.get().add(i) = f;
+                    *t_out.get().add(i) = t;
+                }
+            }
+            *w = wc;
+        });
         let second_offsets = &list.second_offsets;
         let second_pairs = &list.second_pairs;
         let slots: &[JSlot] = &buf.slots;
