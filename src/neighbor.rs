@@ -74,6 +74,9 @@ pub struct NeighList {
     pub valid: bool,
 }
 
+/// One build chunk: pair counts of its particles, then their (partner, image) pairs.
+type ChunkPairs = (Vec<u32>, Vec<(u32, u8)>);
+
 /// Particles per parallel task of the list build.
 const BUILD_CHUNK: usize = 512;
 
@@ -158,7 +161,7 @@ impl NeighList {
         let bins = Bins::new(atoms, domain, cut);
         // Candidates per fixed chunk of particles, in parallel; then one concatenation in
         // particle order (the list is the same whatever the thread count).
-        let chunks: Vec<(Vec<u32>, Vec<(u32, u8)>)> = (0..n.div_ceil(BUILD_CHUNK))
+        let chunks: Vec<ChunkPairs> = (0..n.div_ceil(BUILD_CHUNK))
             .into_par_iter()
             .map(|c| {
                 let range = c * BUILD_CHUNK..((c + 1) * BUILD_CHUNK).min(n);
