@@ -14,6 +14,7 @@
 use super::Compute;
 use crate::error::{Error, Result};
 use crate::input::words::{unknown, Args};
+use crate::math::Vec3;
 use crate::sim::Simulation;
 
 const TERMS: &[&str] = &[
@@ -80,14 +81,14 @@ pub fn stress_components(sim: &Simulation, ke: bool, pair: bool) -> Result<Vec<[
                 "compute stress/atom needs the pair forces of a run: reference it during or after `run`",
             ));
         }
-        for (p, o) in forces.iter().enumerate() {
-            if !o.touching {
+        for p in 0..forces.len() {
+            let f = forces.force(p);
+            if f == Vec3::ZERO {
                 continue;
             }
             let i = list.first[p] as usize;
             let j = list.partner[p] as usize;
             let d = a.x[i] - (a.x[j] + list.shifts[list.image[p] as usize]);
-            let f = o.f;
             let v = [
                 d.x * f.x,
                 d.y * f.y,

@@ -35,6 +35,21 @@ pub struct PairBuffers {
     virial: Vec<[f64; 6]>,
 }
 
+impl PairBuffers {
+    /// Number of pairs of the last force computation.
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.slots.is_empty()
+    }
+    /// Force on the first particle of pair `p` (list order) in the last force computation.
+    #[inline]
+    pub fn force(&self, p: usize) -> Vec3 {
+        self.slots[p].f
+    }
+}
+
 /// A raw pointer shared by parallel tasks that write disjoint elements.
 #[derive(Clone, Copy)]
 struct SyncPtr<T>(*mut T);
