@@ -16,13 +16,16 @@ pub mod aveforce;
 pub mod fix_print;
 pub mod freeze;
 pub mod gravity;
+pub mod mesh_surface;
 pub mod move_fix;
+pub mod move_mesh;
 pub mod nve_sphere;
 pub mod setforce;
 pub mod value;
 pub mod viscous;
 pub mod wall_contact;
 pub mod wall_gran;
+pub mod wall_mesh;
 pub mod wall_region;
 
 pub trait Fix: Send + Any {
@@ -95,6 +98,9 @@ pub const STYLES: &[&str] = &[
     "wall/gran/region",
     "property/global",
     "check/timestep/gran",
+    "mesh/surface",
+    "mesh/surface/stress",
+    "move/mesh",
 ];
 
 /// Common head of every fix command: `fix ID group style ...`.
@@ -132,6 +138,11 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
         "check/timestep/gran" => Box::new(crate::liggghts::timestep::CheckTimestepGran::parse(
             id, bit, args,
         )?),
+        "mesh/surface" => Box::new(mesh_surface::MeshSurface::parse(id, bit, false, sim, args)?),
+        "mesh/surface/stress" => {
+            Box::new(mesh_surface::MeshSurface::parse(id, bit, true, sim, args)?)
+        }
+        "move/mesh" => Box::new(move_mesh::MoveMesh::parse(id, sim, args)?),
         _ => return Err(unknown(head.style, "fix style", STYLES)),
     })
 }

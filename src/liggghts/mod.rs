@@ -194,14 +194,14 @@ mod tests {
     }
 
     #[test]
-    fn mesh_walls_point_at_fix_mesh_surface() {
+    fn mesh_walls_name_the_known_mesh_fixes() {
         let e = err_of(&deck(
             "",
             PROPS,
             HERTZ,
             "fix w all wall/gran model hertz tangential history mesh n_meshes 1 meshes cad",
         ));
-        assert!(e.contains("fix mesh/surface"), "{e}");
+        assert!(e.contains("unknown fix mesh/surface"), "{e}");
     }
 
     #[test]

@@ -11,13 +11,16 @@
 //! its axis when DIM is the axis, and otherwise spins the cylinder at V rad/time about its axis
 //! (surface velocity V e_axis x rdist, with LIGGGHTS's radial vector: for a ycylinder its x and
 //! z parts are swapped, as LIGGGHTS 3.8.0 computes them).
-//! `mesh` walls come with fix mesh/surface (not here yet): an error says so.
+//! `mesh n_meshes N meshes ID1 .. IDN`: the triangle meshes of fix mesh/surface[/stress]
+//! (`crate::fix::wall_mesh`), each of its own material type.
 //! To add a primitive: a `Primitive` variant, its parsing and its nearest point in `offset`.
 
 use super::materials::Materials;
 use super::pair::parse_models;
 use crate::contact::{Contact, ContactModel, Law, LigModels, LiggghtsLaw};
 use crate::error::{Error, Result};
+use crate::fix::mesh_surface::find_mesh;
+use crate::fix::wall_mesh::MeshWall;
 use crate::fix::Fix;
 use crate::input::words::{unknown, Args, Word};
 use crate::math::Vec3;
@@ -87,6 +90,9 @@ pub struct LiggghtsWall {
     wall_type: usize,
     wall_type_word: Word,
     primitive: Primitive,
+    /// Mesh walls (then `primitive` is unused).
+    meshes: Vec<MeshWall>,
+    mesh_laws: Vec<Vec<ContactModel>>,
     vwall: Vec3,
     /// `shear` of a cylinder about its own axis: spin rate.
     spin: Option<f64>,
@@ -112,12 +118,14 @@ impl LiggghtsWall {
         let w = args.word("'primitive' (or 'mesh')")?;
         match w.as_str() {
             "primitive" => {}
-            "mesh" => {
-                return Err(w.err(
-                    "mesh walls need fix mesh/surface, which csh-dem does not have yet; use 'primitive type N xplane|yplane|zplane|xcylinder|ycylinder|zcylinder ...'",
+            "mesh" => return Self::parse_mesh(id, group, models, w, sim, args),
+            _ => {
+                return Err(unknown(
+                    w,
+                    "fix wall/gran wall kind",
+                    &["primitive", "mesh"],
                 ))
             }
-            _ => return Err(unknown(w, "fix wall/gran wall kind", &["primitive", "mesh"])),
         }
         let tw = args.word("'type'")?;
         if tw.as_str() != "type" {
@@ -174,6 +182,8 @@ impl LiggghtsWall {
             wall_type,
             wall_type_word: type_word,
             primitive,
+            meshes: Vec::new(),
+            mesh_laws: Vec::new(),
             vwall,
             spin,
             laws: Vec::new(),
@@ -181,6 +191,78 @@ impl LiggghtsWall {
             history: vec![0.0; nhist * sim.atoms.len()],
             setup: false,
         })
+    }
+}
+
+impl LiggghtsWall {
+    /// `mesh n_meshes N meshes ID1 .. IDN` (after the `mesh` word).
+    fn parse_mesh(
+        id: String,
+        group: u32,
+        models: LigModels,
+        mesh_word: &Word,
+        sim: &Simulation,
+        args: &mut Args,
+    ) -> Result<Self> {
+        let kw = args.word("'n_meshes'")?;
+        if kw.as_str() != "n_meshes" {
+            return Err(kw.err("expected 'n_meshes N' after 'mesh'"));
+        }
+        let nw = args.peek().cloned();
+        let n = args.usize("number of meshes")?;
+        if n == 0 {
+            return Err(nw
+                .expect("usize consumed a word")
+                .err("n_meshes must be at least 1"));
+        }
+        let kw = args.word("'meshes'")?;
+        if kw.as_str() != "meshes" {
+            return Err(kw.err("expected 'meshes ID1 ...' after 'n_meshes N'"));
+        }
+        let nhist = models.history_size();
+        let mut meshes = Vec::with_capacity(n);
+        for _ in 0..n {
+            let w = args.word("mesh fix ID")?;
+            let state = find_mesh(sim, w)?;
+            meshes.push(MeshWall::new(w.text.clone(), state, nhist));
+        }
+        if let Some(w) = args.next_word() {
+            return Err(unknown(w, "fix wall/gran mesh keyword", &[]));
+        }
+        Ok(LiggghtsWall {
+            id,
+            group,
+            models,
+            wall_type: 1,
+            wall_type_word: mesh_word.clone(),
+            primitive: Primitive::Plane { dim: 0, pos: 0.0 },
+            meshes,
+            mesh_laws: Vec::new(),
+            vwall: Vec3::ZERO,
+            spin: None,
+            laws: Vec::new(),
+            nhist,
+            history: Vec::new(),
+            setup: false,
+        })
+    }
+
+    /// One law per particle type against material `wall_type`.
+    fn laws_against(&self, sim: &Simulation, wall_type: usize) -> Result<Vec<ContactModel>> {
+        let mat = Materials::gather(sim);
+        let c = (1..=sim.atoms.ntypes)
+            .map(|t| mat.coeffs(&self.models, t, wall_type, "fix wall/gran"))
+            .collect::<Result<Vec<_>>>()
+            .map_err(|e| Error::new(format!("fix {}: {e}", self.id)))?;
+        Ok(c.into_iter()
+            .map(|c| ContactModel {
+                law: Law::Liggghts(LiggghtsLaw {
+                    models: self.models,
+                    c,
+                }),
+                cutoff: None,
+            })
+            .collect())
     }
 }
 
@@ -192,26 +274,20 @@ impl Fix for LiggghtsWall {
         "wall/gran"
     }
     fn init(&mut self, sim: &mut Simulation) -> Result<()> {
+        if !self.meshes.is_empty() {
+            let types: Vec<usize> = self.meshes.iter().map(|m| m.atom_type()).collect();
+            self.mesh_laws = types
+                .into_iter()
+                .map(|t| self.laws_against(sim, t))
+                .collect::<Result<_>>()?;
+            return Ok(());
+        }
         if self.wall_type > sim.atoms.ntypes {
             return Err(self
                 .wall_type_word
                 .err("wall type is outside the atom types"));
         }
-        let mat = Materials::gather(sim);
-        let c = (1..=sim.atoms.ntypes)
-            .map(|t| mat.coeffs(&self.models, t, self.wall_type, "fix wall/gran"))
-            .collect::<Result<Vec<_>>>()
-            .map_err(|e| Error::new(format!("fix {}: {e}", self.id)))?;
-        self.laws = c
-            .into_iter()
-            .map(|c| ContactModel {
-                law: Law::Liggghts(LiggghtsLaw {
-                    models: self.models,
-                    c,
-                }),
-                cutoff: None,
-            })
-            .collect();
+        self.laws = self.laws_against(sim, self.wall_type)?;
         Ok(())
     }
     fn setup(&mut self, sim: &mut Simulation) -> Result<()> {
@@ -221,6 +297,12 @@ impl Fix for LiggghtsWall {
         r
     }
     fn post_force(&mut self, sim: &mut Simulation) -> Result<()> {
+        if !self.meshes.is_empty() {
+            for (m, laws) in self.meshes.iter_mut().zip(&self.mesh_laws) {
+                m.apply(sim, self.group, laws, self.setup);
+            }
+            return Ok(());
+        }
         let n = sim.atoms.len();
         self.history.resize(self.nhist * n, 0.0);
         let a = &mut sim.atoms;
@@ -269,6 +351,9 @@ impl Fix for LiggghtsWall {
         Ok(())
     }
     fn permute(&mut self, order: &[usize]) {
+        for m in self.meshes.iter_mut() {
+            m.permute(order);
+        }
         let nh = self.nhist;
         let old = std::mem::take(&mut self.history);
         self.history = Vec::with_capacity(order.len() * nh);
