@@ -23,7 +23,8 @@ use crate::mesh::trimesh::{rotate_vec, TriMesh};
 use crate::sim::Simulation;
 use std::sync::{Arc, Mutex};
 
-/// LIGGGHTS's degree conversion in fix mesh `rotate`.
+/// LIGGGHTS's degree conversion in fix mesh `rotate` (pi truncated to 9 digits, on purpose).
+#[allow(clippy::approx_constant)]
 const LIGGGHTS_PI: f64 = 3.14159265;
 
 /// The state shared by the mesh fix, its movers and the walls that use it.

@@ -156,7 +156,7 @@ impl TriMesh {
     pub fn scale(&mut self, s: f64) {
         for t in self.nodes.iter_mut() {
             for p in t.iter_mut() {
-                *p = *p * s;
+                *p *= s;
             }
         }
         self.recompute();
@@ -314,7 +314,7 @@ impl TriMesh {
             }
         }
         let max_id = holders.iter().copied().max().unwrap_or(t);
-        self.corner_active[t][k] = !(colinear || !any_active) && t == max_id;
+        self.corner_active[t][k] = !colinear && any_active && t == max_id;
     }
 
     /// LIGGGHTS areCoplanarNodeNeighs: edge neighbours or sharing a node, and
