@@ -9,7 +9,9 @@
 //! `reference_point x y z` (default the origin, in the manipulated frame; it moves with the
 //! mesh) and `stress on|off`, and the global vector f_ID[1..9]: the total force the group's
 //! particles exert on the mesh (1-3), its torque about the reference point (4-6), and the
-//! reference point (7-9), summed over this step's contacts as LIGGGHTS does.
+//! reference point (7-9), summed over this step's contacts as LIGGGHTS does. During a run's
+//! setup (step 0 output) they still show the previous step's totals (zero at the first run),
+//! as LIGGGHTS.
 //!
 //! The mesh lives in a [`SharedMesh`] that fix move/mesh moves and fix wall/gran reads; the
 //! topology (active edges and corners, `crate::mesh::trimesh`) is built once at creation.
@@ -38,6 +40,9 @@ pub struct MeshState {
     pub p_ref: Vec3,
     pub force: Vec3,
     pub torque: Vec3,
+    /// The totals of the last completed step (what f_ID shows; LIGGGHTS's f_total_old until
+    /// final_integrate: zero, or the previous run's, during the setup of a run).
+    pub shown: [Vec3; 2],
     /// Node velocities are set by a mover this step (else zero).
     pub moving: bool,
 }
@@ -205,6 +210,7 @@ impl MeshSurface {
                 p_ref,
                 force: Vec3::ZERO,
                 torque: Vec3::ZERO,
+                shown: [Vec3::ZERO; 2],
                 moving: false,
             })),
         })
@@ -232,14 +238,20 @@ impl Fix for MeshSurface {
         s.torque = Vec3::ZERO;
         Ok(())
     }
+    /// The step's totals are complete once the walls ran (LIGGGHTS calc_total_force).
+    fn final_integrate(&mut self, _sim: &mut Simulation) -> Result<()> {
+        let mut s = self.state.lock().expect("mesh lock");
+        s.shown = [s.force, s.torque];
+        Ok(())
+    }
     fn value(&self, index: &[usize]) -> Option<f64> {
         if !self.stress {
             return None;
         }
         let s = self.state.lock().expect("mesh lock");
         match index {
-            [i @ 1..=3] => Some(s.force[i - 1]),
-            [i @ 4..=6] => Some(s.torque[i - 4]),
+            [i @ 1..=3] => Some(s.shown[0][i - 1]),
+            [i @ 4..=6] => Some(s.shown[1][i - 4]),
             [i @ 7..=9] => Some(s.p_ref[i - 7]),
             _ => None,
         }

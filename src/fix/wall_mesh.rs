@@ -250,3 +250,275 @@ impl MeshWall {
             .collect();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::input::script::run_str;
+    use crate::math::Vec3;
+    use crate::mesh::stl::Mesh;
+    use crate::screen::Screen;
+    use crate::sim::Simulation;
+
+    const E: f64 = 5e7;
+    const NU: f64 = 0.25;
+    const R: f64 = 1e-3;
+
+    fn v(x: f64, y: f64, z: f64) -> Vec3 {
+        Vec3::new(x, y, z)
+    }
+
+    /// Writes `tris` as an STL in the temp dir, named by `tag`.
+    fn stl(tag: &str, tris: Vec<[Vec3; 3]>) -> String {
+        let p = std::env::temp_dir().join(format!(
+            "csh_dem_wall_mesh_{tag}_{}.stl",
+            std::process::id()
+        ));
+        let m = Mesh {
+            name: tag.into(),
+            triangles: tris,
+        };
+        m.save(&p, false).unwrap();
+        p.to_str().unwrap().to_string()
+    }
+
+    /// One sphere of radius R at `x`, at rest, against `wall` (a fix wall/gran tail), run 0.
+    fn deck(x: Vec3, fixes: &str) -> String {
+        format!(
+            "atom_style granular\nunits si\nregion b block -0.02 0.02 -0.02 0.02 -0.02 0.02\n\
+             create_box 1 b\ncreate_atoms 1 single {} {} {} units box\nset atom 1 diameter {} density 2500\n\
+             fix m1 all property/global youngsModulus peratomtype {E}\n\
+             fix m2 all property/global poissonsRatio peratomtype {NU}\n\
+             fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5\n\
+             fix m4 all property/global coefficientFriction peratomtypepair 1 0.5\n\
+             pair_style gran model hertz tangential history\npair_coeff * *\ntimestep 1e-7\n\
+             fix i all nve/sphere\n{fixes}\nrun 0\n",
+            x.x,
+            x.y,
+            x.z,
+            2.0 * R
+        )
+    }
+
+    fn err_of(text: &str) -> String {
+        match run(text) {
+            Ok(_) => panic!("deck ran, an error was expected:\n{text}"),
+            Err(e) => e,
+        }
+    }
+
+    fn run(text: &str) -> Result<Simulation, String> {
+        let mut sim = Simulation::new(Screen::new(None, false));
+        run_str(&mut sim, "t.in", text)
+            .map(|_| sim)
+            .map_err(|e| e.to_string())
+    }
+
+    const LAW: &str = "model hertz tangential history";
+
+    fn mesh_fixes(file: &str, extra: &str) -> String {
+        format!(
+            "fix cad all mesh/surface/stress file {file} type 1 {extra}\n\
+             fix w all wall/gran {LAW} mesh n_meshes 1 meshes cad"
+        )
+    }
+
+    /// Hertz against a flat wall of the same material: 4/3 Y* sqrt(R d) d.
+    fn hertz(d: f64) -> f64 {
+        let ystar = E / (2.0 * (1.0 - NU * NU));
+        4.0 / 3.0 * ystar * (R * d).sqrt() * d
+    }
+
+    fn square(tag: &str) -> String {
+        let a = 0.01;
+        stl(
+            tag,
+            vec![
+                [v(-a, -a, 0.), v(a, -a, 0.), v(a, a, 0.)],
+                [v(-a, -a, 0.), v(a, a, 0.), v(-a, a, 0.)],
+            ],
+        )
+    }
+
+    /// A sphere on the seam of two coplanar triangles feels one contact, the plane's.
+    #[test]
+    fn a_sphere_on_a_coplanar_seam_feels_one_plane_contact() {
+        let f = square("seam");
+        let d = 2e-5;
+        for x in [
+            v(3e-3, 3e-3, R - d),
+            v(3e-3, 2.9e-3, R - d),
+            v(-5e-3, 4e-3, R - d),
+        ] {
+            let sim = run(&deck(x, &mesh_fixes(&f, ""))).unwrap();
+            let fz = sim.atoms.f[0].z;
+            assert!(
+                (fz - hertz(d)).abs() < 1e-12 * hertz(d),
+                "{x:?}: {fz} vs {}",
+                hertz(d)
+            );
+            let mesh = sim.fix("cad").unwrap().as_any();
+            let mesh = mesh
+                .downcast_ref::<crate::fix::mesh_surface::MeshSurface>()
+                .unwrap();
+            // the step's total (f_ID shows it once the step completes)
+            let load = mesh.state.lock().unwrap().force.z;
+            assert!((load + fz).abs() < 1e-12 * fz, "mesh load {load} vs {fz}");
+            let plane = run(&deck(
+                x,
+                &format!("fix w all wall/gran {LAW} primitive type 1 zplane 0.0"),
+            ))
+            .unwrap();
+            assert_eq!(plane.atoms.f[0], sim.atoms.f[0]);
+        }
+    }
+
+    /// A sphere under the apex shared by four triangles, or under the ridge of two, touches
+    /// the corner or the edge once: Hertz at the distance to that point or line.
+    #[test]
+    fn apex_and_ridge_contacts_are_counted_once() {
+        let (a, h) = (0.008, 0.004);
+        let apex = v(0., 0., 0.);
+        let c = [v(a, -a, h), v(a, a, h), v(-a, a, h), v(-a, -a, h)];
+        let f = stl(
+            "pyr",
+            (0..4).map(|i| [apex, c[i], c[(i + 1) % 4]]).collect(),
+        );
+        let d = 3e-5;
+        let sim = run(&deck(v(0., 0., -(R - d)), &mesh_fixes(&f, ""))).unwrap();
+        let fz = sim.atoms.f[0].z;
+        assert!(
+            (fz + hertz(d)).abs() < 1e-12 * hertz(d),
+            "apex {fz} vs {}",
+            hertz(d)
+        );
+        // ridge towards (a, a, h): unit u; the outward normal of the ridge in its vertical plane
+        let u = v(a, a, h) / v(a, a, h).norm();
+        let n = v(u.x, u.y, -(u.x * u.x + u.y * u.y) / u.z);
+        let n = n / n.norm();
+        let x = u * 4e-3 + n * (R - d);
+        let sim = run(&deck(x, &mesh_fixes(&f, ""))).unwrap();
+        let fv = sim.atoms.f[0];
+        assert!(
+            (fv.norm() - hertz(d)).abs() < 1e-9 * hertz(d),
+            "ridge {} vs {}",
+            fv.norm(),
+            hertz(d)
+        );
+        assert!(
+            (fv / fv.norm() - n).norm() < 1e-9,
+            "ridge force along the ridge normal"
+        );
+    }
+
+    /// Around the convex fold of two non-coplanar triangles at a constant distance R - d:
+    /// on the arc about the ridge one edge contact (the same Hertz force everywhere), far on a
+    /// face one face contact; within sqrt(2 R d) of the ridge on a face, LIGGGHTS 3.8.0 counts
+    /// the face and the ridge (active on the higher-id triangle) both, and so does csh-dem
+    /// (checked against liggghts, a known LIGGGHTS artifact at convex edges).
+    #[test]
+    fn the_force_is_the_same_across_a_folded_edge() {
+        // a roof: two faces meeting at the ridge y = 0, z = 0, sloping down at 10 degrees
+        let th = 10f64.to_radians();
+        let s = th.tan() * 0.01;
+        let f = stl(
+            "roof",
+            vec![
+                [v(-0.01, 0., 0.), v(0.01, 0., 0.), v(0.01, 0.01, -s)],
+                [v(-0.01, 0., 0.), v(0.01, 0.01, -s), v(-0.01, 0.01, -s)],
+                [v(0.01, 0., 0.), v(-0.01, 0., 0.), v(-0.01, -0.01, -s)],
+                [v(0.01, 0., 0.), v(-0.01, -0.01, -s), v(0.01, -0.01, -s)],
+            ],
+        );
+        let d = 2e-5;
+        let mut centres = Vec::new();
+        for k in -7..=7 {
+            // on the ridge: the centre on a circle about it
+            let phi = th * k as f64 / 8.0;
+            centres.push(v(1e-3, (R - d) * phi.sin(), (R - d) * phi.cos()));
+        }
+        for y0 in [1e-3, 3e-3] {
+            for sign in [-1.0, 1.0] {
+                let n = v(0., sign * th.sin(), th.cos());
+                centres.push(v(1e-3, sign * y0, -y0 * th.tan()) + n * (R - d));
+            }
+        }
+        for x in centres {
+            let sim = run(&deck(x, &mesh_fixes(&f, ""))).unwrap();
+            let fv = sim.atoms.f[0].norm();
+            assert!(
+                (fv - hertz(d)).abs() < 1e-9 * hertz(d),
+                "{x:?}: {fv} vs {}",
+                hertz(d)
+            );
+        }
+    }
+
+    #[test]
+    fn bad_mesh_input_is_an_error_with_the_word() {
+        let f = square("bad");
+        let x = v(0., 0., 2e-3);
+        let e = err_of(&deck(
+            x,
+            &format!("fix w all wall/gran {LAW} mesh n_meshes 1 meshes nosuch"),
+        ));
+        assert!(
+            e.contains("unknown fix mesh/surface") && e.contains("nosuch"),
+            "{e}"
+        );
+        let e = err_of(&deck(
+            x,
+            "fix cad all mesh/surface file /nonexistent/x.stl type 1",
+        ));
+        assert!(e.contains("x.stl"), "{e}");
+        let e = err_of(&deck(
+            x,
+            &format!("fix cad all mesh/surface file {f} type 3"),
+        ));
+        assert!(e.contains("outside 1..1"), "{e}");
+        let e = err_of(&deck(
+            x,
+            &format!("fix cad all mesh/surface file {f} type 1 wobble 2"),
+        ));
+        assert!(e.contains("scale") && e.contains("wobble"), "{e}");
+        let e = err_of(&deck(
+            x,
+            &format!("fix cad all mesh/surface file {f} type 1 curvature 80"),
+        ));
+        assert!(e.contains("curvature"), "{e}");
+        let e = err_of(&deck(
+            x,
+            &format!(
+                "fix cad all mesh/surface file {f} type 1\nfix mv all move/mesh mesh cad spin 1"
+            ),
+        ));
+        assert!(e.contains("linear/variable") && e.contains("spin"), "{e}");
+    }
+
+    /// mesh/surface keywords: scale, rotate and move in the given order.
+    #[test]
+    fn scale_rotate_move_place_the_mesh() {
+        let f = square("place");
+        // the square (half-width 0.01) scaled by 0.5, tilted 90 deg about x (now in the y = 0
+        // plane... about x maps z=0 to y=0), moved to y = 2e-3: a wall at y = 2e-3
+        let d = 1e-5;
+        let x = v(1e-3, 2e-3 - (R - d), 1e-3);
+        let sim = run(&deck(
+            x,
+            &mesh_fixes(&f, "scale 0.5 rotate axis 1 0 0 angle 90 move 0 2e-3 0"),
+        ))
+        .unwrap();
+        let fy = sim.atoms.f[0].y;
+        assert!(
+            (fy + hertz(d)).abs() < 1e-6 * hertz(d),
+            "{fy} vs {}",
+            hertz(d)
+        );
+        // outside the scaled square (|x| > 5e-3): no contact
+        let sim = run(&deck(
+            v(7e-3, 2e-3 - (R - d), 1e-3),
+            &mesh_fixes(&f, "scale 0.5 rotate axis 1 0 0 angle 90 move 0 2e-3 0"),
+        ))
+        .unwrap();
+        assert!(sim.atoms.f[0].norm() < 1e-6 * hertz(d) + hertz(1e-6));
+    }
+}
