@@ -413,8 +413,8 @@ mod tests {
     /// Around the convex fold of two non-coplanar triangles at a constant distance R - d:
     /// on the arc about the ridge one edge contact (the same Hertz force everywhere), far on a
     /// face one face contact; within sqrt(2 R d) of the ridge on a face, LIGGGHTS 3.8.0 counts
-    /// the face and the ridge (active on the higher-id triangle) both, and so does csh-dem
-    /// (checked against liggghts, a known LIGGGHTS artifact at convex edges).
+    /// the face and the ridge (active on the higher-id triangle) both, and so does csh-dem (a
+    /// LIGGGHTS artifact at convex edges, checked by hand against liggghts; not tested here).
     #[test]
     fn the_force_is_the_same_across_a_folded_edge() {
         // a roof: two faces meeting at the ridge y = 0, z = 0, sloping down at 10 degrees
