@@ -22,6 +22,7 @@ pub mod error;
 pub mod fix;
 pub mod group;
 pub mod group_fn;
+pub mod ionic;
 pub mod input;
 pub mod lattice;
 pub mod liggghts;

@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 pub mod analyze;
 pub mod berkovich;
 pub mod cohesion_table;
+pub mod ionic_mc;
 
 /// A subcommand: its name, a one-line description, and its entry point (arguments after the name).
 pub struct Subcommand {
@@ -34,6 +35,11 @@ pub const SUBCOMMANDS: &[Subcommand] = &[
         name: "berkovich",
         about: "write the blunted Berkovich indenter as an STL mesh",
         main: berkovich::main,
+    },
+    Subcommand {
+        name: "ionic-mc",
+        about: "Monte Carlo of the ionic-correlation force between two charged spheres (Figure 7)",
+        main: ionic_mc::main,
     },
 ];
 

@@ -1,0 +1,905 @@
+//! Canonical Metropolis Monte Carlo of the primitive model (report section 2.5.1.2): two fixed
+//! hard-sphere macro-ions with their surface charge at the centre, on the body diagonal of a
+//! periodic cube, in a solution of hard-sphere small ions; water is a dielectric continuum.
+//!
+//! Internal units: nm, e, kT. Particles 0 and 1 are the macro-ions, the rest are ions.
+//! A trial move displaces one ion uniformly in a cube of side 2 delta; it is rejected at once on
+//! a hard-sphere overlap (ions through a cell list, macro-ions directly), otherwise priced with
+//! the Ewald energy change: real space over all particles with a tabulated kernel, reciprocal
+//! space from the stored structure factors (O(N + N_k) per move). delta is tuned towards 40 %
+//! acceptance during equilibration only, then frozen (detailed balance holds in production).
+//!
+//! To add a move type (e.g. cluster or swap moves), price it with [`System::trial_energy`] and
+//! keep the cell list and [`Recip`] in step on acceptance, as [`System::try_move`] does.
+
+use super::ewald::{min_image, Ewald, EwaldParams, KVectors, Recip};
+use super::force::{block_average, contact_force, Estimate, Sample};
+use super::rng::Rng;
+use crate::error::{Error, Result};
+use crate::math::Vec3;
+use std::f64::consts::PI;
+
+const E_CHARGE: f64 = 1.602176634e-19;
+const EPS0: f64 = 8.8541878128e-12;
+const KB: f64 = 1.380649e-23;
+const AVOGADRO: f64 = 6.02214076e23;
+
+/// The physical model of one state point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    /// Periodic cube side [nm].
+    pub box_l: f64,
+    /// Macro-ion diameter [nm].
+    pub macro_diameter: f64,
+    /// Small-ion hard-sphere diameter [nm] (0 = ideal, non-overlapping ions).
+    pub ion_diameter: f64,
+    /// Surface charge density magnitude [C/m2]; the macro-ions are negative.
+    pub sigma: f64,
+    /// Surface-to-surface gap of the macro-ions [nm].
+    pub gap: f64,
+    /// Bulk (box-average over the free volume) concentrations [mM] of the salt ions.
+    pub c_cation: f64,
+    pub c_anion: f64,
+    /// Valences of the salt cation (Ca2+: 2) and anion (OH-: -1); counter-ions are cations.
+    pub z_cation: i32,
+    pub z_anion: i32,
+    pub eps_r: f64,
+    /// Temperature [K].
+    pub temperature: f64,
+}
+
+impl Default for Model {
+    fn default() -> Model {
+        Model {
+            box_l: 20.0,
+            macro_diameter: 5.0,
+            ion_diameter: 0.4,
+            sigma: 0.57,
+            gap: 0.5,
+            c_cation: 20.0,
+            c_anion: 40.0,
+            z_cation: 2,
+            z_anion: -1,
+            eps_r: 78.5,
+            temperature: 298.15,
+        }
+    }
+}
+
+impl Model {
+    /// Bjerrum length [nm].
+    pub fn bjerrum(&self) -> f64 {
+        E_CHARGE * E_CHARGE / (4.0 * PI * EPS0 * self.eps_r * KB * self.temperature) * 1e9
+    }
+    /// kT/nm in pN.
+    pub fn kt_per_nm_pn(&self) -> f64 {
+        KB * self.temperature * 1e21
+    }
+    /// Macro-ion charge number (negative), rounded to whole charges.
+    pub fn macro_charge(&self) -> i64 {
+        let r = self.macro_diameter / 2.0 * 1e-9;
+        -(self.sigma * 4.0 * PI * r * r / E_CHARGE).round() as i64
+    }
+    /// Ion-macro-ion contact distance [nm].
+    pub fn contact(&self) -> f64 {
+        0.5 * (self.macro_diameter + self.ion_diameter)
+    }
+    /// Centre distance of the macro-ions [nm].
+    pub fn centre_distance(&self) -> f64 {
+        self.macro_diameter + self.gap
+    }
+    /// Volume open to ion centres (box minus the two excluded spheres) [nm^3].
+    pub fn free_volume(&self) -> f64 {
+        self.box_l.powi(3) - 2.0 * 4.0 / 3.0 * PI * self.contact().powi(3)
+    }
+
+    /// Ion species as (valence, count): salt from the concentrations over the free volume, plus
+    /// the counter-ions that neutralise the box (cations; one extra anion if the parity needs it).
+    pub fn species(&self) -> Vec<(i32, usize)> {
+        let per_nm3 = AVOGADRO * 1e-27; // 1 mM = 1 mol/m3
+        let v = self.free_volume();
+        let mut n_cat = (self.c_cation * per_nm3 * v).round() as i64;
+        let mut n_an = (self.c_anion * per_nm3 * v).round() as i64;
+        let (zc, za) = (self.z_cation as i64, self.z_anion as i64);
+        let mut net = 2 * self.macro_charge() + zc * n_cat + za * n_an;
+        while net < 0 {
+            n_cat += 1;
+            net += zc;
+        }
+        while net > 0 {
+            n_an += 1;
+            net += za;
+        }
+        // net now in (za, 0]: exactly zero when |za| = 1; otherwise top up with cations
+        while net != 0 {
+            n_cat += 1;
+            net += zc;
+            while net > 0 {
+                n_an += 1;
+                net += za;
+            }
+        }
+        vec![(self.z_cation, n_cat as usize), (self.z_anion, n_an as usize)]
+    }
+
+    /// Reject impossible or meaningless models before any work.
+    pub fn validate(&self) -> Result<()> {
+        let pos = |v: f64, name: &str| -> Result<()> {
+            if v > 0.0 && v.is_finite() {
+                Ok(())
+            } else {
+                Err(Error::new(format!("ionic-mc: {name} must be positive, got {v}")))
+            }
+        };
+        pos(self.box_l, "--box")?;
+        pos(self.macro_diameter, "--macro-diameter")?;
+        pos(self.eps_r, "--eps-r")?;
+        pos(self.temperature, "--temperature")?;
+        for (v, name) in [
+            (self.ion_diameter, "--ion-diameter"),
+            (self.sigma, "--sigma"),
+            (self.c_cation, "--c-cation"),
+            (self.c_anion, "--c-anion"),
+            (self.gap, "--gap"),
+        ] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(Error::new(format!(
+                    "ionic-mc: {name} must be >= 0, got {v}"
+                )));
+            }
+        }
+        if self.z_cation <= 0 || self.z_anion >= 0 {
+            return Err(Error::new(
+                "ionic-mc: the cation valence must be > 0 and the anion valence < 0",
+            ));
+        }
+        // ion contact shells must fit the minimum-image convention, the partner must be the
+        // nearest image, and no other image may overlap it
+        let l = self.box_l;
+        let d = self.centre_distance();
+        if l <= self.macro_diameter + self.ion_diameter {
+            return Err(Error::new(format!(
+                "ionic-mc: box {l} nm too small for a {} nm macro-ion with {} nm ions",
+                self.macro_diameter, self.ion_diameter
+            )));
+        }
+        let sep = diagonal() * d;
+        let mut nearest_other = f64::INFINITY;
+        for n in 0..27 {
+            let s = Vec3::new((n % 3) as f64 - 1.0, ((n / 3) % 3) as f64 - 1.0, (n / 9) as f64 - 1.0);
+            if s != Vec3::ZERO {
+                nearest_other = nearest_other.min((sep + s * l).norm());
+            }
+        }
+        if d / 3f64.sqrt() >= l / 2.0 || nearest_other < self.macro_diameter.max(d) {
+            return Err(Error::new(format!(
+                "ionic-mc: box {l} nm too small for two {} nm macro-ions at gap {} nm: a \
+                 periodic image of the partner is as close as {:.3} nm",
+                self.macro_diameter,
+                self.gap,
+                nearest_other.min(min_image(sep, l).norm())
+            )));
+        }
+        if self.free_volume() <= 0.0 {
+            return Err(Error::new("ionic-mc: the macro-ions fill the box"));
+        }
+        Ok(())
+    }
+}
+
+/// Unit vector of the body diagonal.
+fn diagonal() -> Vec3 {
+    Vec3::new(1.0, 1.0, 1.0) * (1.0 / 3f64.sqrt())
+}
+
+/// Run-length and numerical settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSettings {
+    pub equilibration_sweeps: usize,
+    pub production_sweeps: usize,
+    pub blocks: usize,
+    /// Virtual displacement of the macro-ion for the contact term [nm].
+    pub dr: f64,
+    /// Target rms Ewald force error (Kolafa-Perram) [pN].
+    pub accuracy_pn: f64,
+    /// Real-space cutoff [nm] (default L/2).
+    pub rc: Option<f64>,
+    /// Initial maximum displacement [nm].
+    pub delta: f64,
+    pub seed: u64,
+}
+
+impl Default for RunSettings {
+    fn default() -> RunSettings {
+        RunSettings {
+            equilibration_sweeps: 200,
+            production_sweeps: 1000,
+            blocks: 20,
+            dr: 0.02,
+            accuracy_pn: 0.05,
+            rc: None,
+            delta: 0.5,
+            seed: 1,
+        }
+    }
+}
+
+/// Cubic-Hermite table of the real-space kernel erfc(alpha r)/r on a uniform grid.
+#[derive(Clone, Debug)]
+struct KernelTable {
+    h: f64,
+    rc: f64,
+    f: Vec<f64>,
+    df: Vec<f64>,
+    exact: Ewald,
+}
+
+impl KernelTable {
+    fn new(ew: &Ewald) -> KernelTable {
+        let h = 5e-4;
+        let n = (ew.p.rc / h).ceil() as usize + 2;
+        let mut f = vec![0.0; n];
+        let mut df = vec![0.0; n];
+        for i in 1..n {
+            let r = i as f64 * h;
+            // evaluate beyond rc too, so the last interval interpolates smoothly up to rc
+            let e = Ewald {
+                p: EwaldParams {
+                    rc: f64::INFINITY,
+                    ..ew.p
+                },
+                ..ew.clone()
+            };
+            f[i] = e.real_kernel(r);
+            df[i] = -e.real_force_kernel(r);
+        }
+        KernelTable {
+            h,
+            rc: ew.p.rc,
+            f,
+            df,
+            exact: ew.clone(),
+        }
+    }
+    #[inline(always)]
+    fn eval(&self, r: f64) -> f64 {
+        if r >= self.rc {
+            return 0.0;
+        }
+        let x = r / self.h;
+        let i = x as usize;
+        if i < 40 {
+            return self.exact.real_kernel(r);
+        }
+        let t = x - i as f64;
+        let (f0, f1) = (self.f[i], self.f[i + 1]);
+        let (d0, d1) = (self.df[i] * self.h, self.df[i + 1] * self.h);
+        let t2 = t * t;
+        let t3 = t2 * t;
+        (2.0 * t3 - 3.0 * t2 + 1.0) * f0
+            + (t3 - 2.0 * t2 + t) * d0
+            + (-2.0 * t3 + 3.0 * t2) * f1
+            + (t3 - t2) * d1
+    }
+}
+
+/// Cell list of the ions for the hard-sphere overlap test.
+#[derive(Clone, Debug)]
+struct Cells {
+    n: usize,
+    side: f64,
+    cells: Vec<Vec<u32>>,
+    of: Vec<usize>,
+}
+
+impl Cells {
+    fn new(l: f64, d: f64, npart: usize) -> Cells {
+        let n = if d > 0.0 {
+            ((l / d).floor() as usize).clamp(1, 64)
+        } else {
+            1
+        };
+        Cells {
+            n,
+            side: l / n as f64,
+            cells: vec![Vec::new(); n * n * n],
+            of: vec![usize::MAX; npart],
+        }
+    }
+    #[inline]
+    fn index(&self, r: Vec3) -> usize {
+        let c = |x: f64| ((x / self.side) as usize).min(self.n - 1);
+        (c(r.x) * self.n + c(r.y)) * self.n + c(r.z)
+    }
+    fn insert(&mut self, i: usize, r: Vec3) {
+        let c = self.index(r);
+        self.cells[c].push(i as u32);
+        self.of[i] = c;
+    }
+    fn relocate(&mut self, i: usize, r: Vec3) {
+        let c = self.index(r);
+        let old = self.of[i];
+        if c != old {
+            let v = &mut self.cells[old];
+            let k = v.iter().position(|&j| j as usize == i).unwrap();
+            v.swap_remove(k);
+            self.cells[c].push(i as u32);
+            self.of[i] = c;
+        }
+    }
+}
+
+/// A live configuration with its Ewald state.
+pub struct System {
+    pub model: Model,
+    pub ewald: Ewald,
+    pub lb: f64,
+    pub pos: Vec<Vec3>,
+    pub q: Vec<f64>,
+    recip: Recip,
+    /// Structure factor of the two macro-ions alone (fixed).
+    macro_s: (Vec<f64>, Vec<f64>),
+    table: KernelTable,
+    cells: Cells,
+    contact2: f64,
+    ion_d2: f64,
+    rng: Rng,
+    /// Unit vector from macro-ion 0 to macro-ion 1.
+    pub axis: Vec3,
+}
+
+/// The result of one state point. Forces in pN, positive = repulsion.
+#[derive(Clone, Debug)]
+pub struct PointResult {
+    pub model: Model,
+    pub macro_charge: i64,
+    pub species: Vec<(i32, usize)>,
+    pub ewald: EwaldParams,
+    pub n_k: usize,
+    pub direct: f64,
+    pub electrostatic: Estimate,
+    pub contact: Estimate,
+    pub total: Estimate,
+    pub acceptance: f64,
+    pub delta: f64,
+    pub samples: usize,
+    pub moves_per_second: f64,
+}
+
+impl System {
+    /// Place the macro-ions and insert the ions at random without overlaps.
+    pub fn new(model: &Model, run: &RunSettings) -> Result<System> {
+        model.validate()?;
+        let l = model.box_l;
+        let lb = model.bjerrum();
+        let axis = diagonal();
+        let c = Vec3::new(l, l, l) * 0.5;
+        let d = model.centre_distance();
+        let mut pos = vec![c - axis * (d / 2.0), c + axis * (d / 2.0)];
+        let zm = model.macro_charge() as f64;
+        let mut q = vec![zm, zm];
+        let species = model.species();
+        let n_ions: usize = species.iter().map(|s| s.1).sum();
+        let mut rng = Rng::new(run.seed);
+        let contact2 = model.contact().powi(2);
+        let ion_d2 = model.ion_diameter.powi(2);
+        let mut cells = Cells::new(l, model.ion_diameter, n_ions + 2);
+        for &(z, count) in &species {
+            for _ in 0..count {
+                let mut placed = false;
+                for _ in 0..100_000 {
+                    let r = Vec3::new(rng.uniform(), rng.uniform(), rng.uniform()) * l;
+                    let i = pos.len();
+                    pos.push(r);
+                    let ok = !overlaps_macro(&pos, r, l, contact2)
+                        && !overlaps_ion(&cells, &pos, i, r, l, ion_d2);
+                    pos.pop();
+                    if ok {
+                        cells.insert(pos.len(), r);
+                        pos.push(r);
+                        q.push(z as f64);
+                        placed = true;
+                        break;
+                    }
+                }
+                if !placed {
+                    return Err(Error::new(format!(
+                        "ionic-mc: cannot insert {n_ions} ions of diameter {} nm without \
+                         overlaps: lower the concentrations or enlarge the box",
+                        model.ion_diameter
+                    )));
+                }
+            }
+        }
+        let rc = run.rc.unwrap_or(l / 2.0);
+        if !(rc > 0.0 && rc <= l / 2.0 + 1e-12) {
+            return Err(Error::new(format!(
+                "ionic-mc: --rc must be in (0, L/2 = {}], got {rc}",
+                l / 2.0
+            )));
+        }
+        let q2: f64 = q.iter().map(|x| x * x).sum();
+        let acc_kt = run.accuracy_pn / model.kt_per_nm_pn();
+        let p = EwaldParams::choose(acc_kt, rc, lb.max(1e-300), q2, q.len(), l);
+        let ewald = Ewald { p, l, lb };
+        let kv = KVectors::new(&p, l, lb);
+        let recip = Recip::new(kv.clone(), &pos, &q);
+        let m = Recip::new(kv, &pos[..2], &q[..2]);
+        let macro_s = (m.s_re.clone(), m.s_im.clone());
+        let table = KernelTable::new(&ewald);
+        Ok(System {
+            model: model.clone(),
+            ewald,
+            lb,
+            pos,
+            q,
+            recip,
+            macro_s,
+            table,
+            cells,
+            contact2,
+            ion_d2,
+            rng,
+            axis,
+        })
+    }
+
+    pub fn n_k(&self) -> usize {
+        self.recip.kv.len()
+    }
+
+    /// Total energy [kT] from scratch.
+    pub fn energy(&self) -> f64 {
+        self.ewald.energy(&self.pos, &self.q)
+    }
+    /// Total energy [kT] from the stored structure factors and the exact real-space sum.
+    pub fn energy_stored(&self) -> f64 {
+        let mut real = 0.0;
+        for i in 0..self.pos.len() {
+            for j in i + 1..self.pos.len() {
+                let r = min_image(self.pos[i] - self.pos[j], self.model.box_l).norm();
+                real += self.q[i] * self.q[j] * self.ewald.real_kernel(r);
+            }
+        }
+        let q2: f64 = self.q.iter().map(|x| x * x).sum();
+        self.lb * real + self.recip.energy() - self.lb * self.ewald.p.alpha / PI.sqrt() * q2
+    }
+
+    /// Energy change [kT] of moving ion i to `to` (the reciprocal change is kept for accept).
+    #[inline]
+    pub fn trial_energy(&mut self, i: usize, to: Vec3) -> f64 {
+        if self.lb == 0.0 || self.q[i] == 0.0 {
+            return 0.0;
+        }
+        let l = self.model.box_l;
+        let from = self.pos[i];
+        let mut real = 0.0;
+        for (j, (&rj, &qj)) in self.pos.iter().zip(&self.q).enumerate() {
+            if j == i {
+                continue;
+            }
+            let rn = min_image(to - rj, l).norm();
+            let ro = min_image(from - rj, l).norm();
+            real += qj * (self.table.eval(rn) - self.table.eval(ro));
+        }
+        self.lb * self.q[i] * real + self.recip.delta(self.q[i], from, to)
+    }
+
+    /// One Metropolis trial move of a random ion; returns whether it was accepted.
+    #[inline]
+    pub fn try_move(&mut self, delta: f64) -> bool {
+        let n = self.pos.len() - 2;
+        let i = 2 + self.rng.below(n);
+        let l = self.model.box_l;
+        let mut to = self.pos[i]
+            + Vec3::new(
+                self.rng.uniform() - 0.5,
+                self.rng.uniform() - 0.5,
+                self.rng.uniform() - 0.5,
+            ) * (2.0 * delta);
+        to.x = to.x.rem_euclid(l);
+        to.y = to.y.rem_euclid(l);
+        to.z = to.z.rem_euclid(l);
+        // rem_euclid can round up to l itself
+        for a in 0..3 {
+            if to[a] >= l {
+                to[a] = 0.0;
+            }
+        }
+        if overlaps_macro(&self.pos, to, l, self.contact2)
+            || overlaps_ion(&self.cells, &self.pos, i, to, l, self.ion_d2)
+        {
+            return false;
+        }
+        let de = self.trial_energy(i, to);
+        let charged = self.lb != 0.0 && self.q[i] != 0.0;
+        if de <= 0.0 || self.rng.uniform() < (-de).exp() {
+            if charged {
+                self.recip.accept();
+            }
+            self.pos[i] = to;
+            self.cells.relocate(i, to);
+            true
+        } else {
+            false
+        }
+    }
+
+    /// Rebuild the cell list from the positions (after editing `pos` directly).
+    pub fn rebuild_cells(&mut self) {
+        self.cells = Cells::new(self.model.box_l, self.model.ion_diameter, self.pos.len());
+        for i in 2..self.pos.len() {
+            self.cells.insert(i, self.pos[i]);
+        }
+    }
+
+    /// Re-sum the structure factors from the positions (round-off hygiene).
+    pub fn refresh(&mut self) {
+        self.recip.rebuild(&self.pos, &self.q);
+    }
+
+    /// Ewald force [kT/nm] of macro-ion 0's charge on macro-ion 1 (with images), along the axis.
+    pub fn direct_force(&self) -> f64 {
+        if self.lb == 0.0 {
+            return 0.0;
+        }
+        let mut m = Recip::new(self.recip.kv.clone(), &self.pos[..2], &self.q[..2]);
+        let fr = m.force_on(self.q[1], self.pos[1], None);
+        let d = min_image(self.pos[1] - self.pos[0], self.model.box_l);
+        let r = d.norm();
+        let freal = d * (self.lb * self.q[0] * self.q[1] * self.ewald.real_force_kernel(r) / r);
+        (fr + freal).dot(self.axis)
+    }
+
+    /// The fluctuating parts of the mean force in the current configuration [kT/nm].
+    pub fn sample(&mut self, dr: f64) -> Sample {
+        let l = self.model.box_l;
+        let mut el = 0.0;
+        if self.lb != 0.0 {
+            for (m, sign) in [(0usize, -1.0), (1, 1.0)] {
+                let rm = self.pos[m];
+                let mut f = self.recip.force_on(
+                    self.q[m],
+                    rm,
+                    Some((&self.macro_s.0, &self.macro_s.1)),
+                );
+                for j in 2..self.pos.len() {
+                    let d = min_image(rm - self.pos[j], l);
+                    let r = d.norm();
+                    f += d * (self.lb
+                        * self.q[m]
+                        * self.q[j]
+                        * self.ewald.real_force_kernel(r)
+                        / r);
+                }
+                el += 0.5 * sign * f.dot(self.axis);
+            }
+        }
+        // virtual displacements: macro-ion 1 inward is -axis, macro-ion 0 inward is +axis
+        let mut hs = 0.0;
+        for (m, sign) in [(0usize, -1.0), (1, 1.0)] {
+            let out = self.axis * sign;
+            let r_in = self.pos[m] - out * dr;
+            let r_out = self.pos[m] + out * dr;
+            let (mut n_in, mut n_out) = (0, 0);
+            for j in 2..self.pos.len() {
+                if min_image(self.pos[j] - r_in, l).norm2() < self.contact2 {
+                    n_in += 1;
+                }
+                if min_image(self.pos[j] - r_out, l).norm2() < self.contact2 {
+                    n_out += 1;
+                }
+            }
+            hs += 0.5 * contact_force(n_in, n_out, dr);
+        }
+        Sample {
+            electrostatic: el,
+            contact: hs,
+        }
+    }
+
+    /// Equilibrate (tuning delta), then sample every sweep; `tick` is called once per sweep.
+    pub fn run(&mut self, run: &RunSettings, tick: &(dyn Fn() + Sync)) -> PointResult {
+        let n = self.pos.len() - 2;
+        let mut delta = run.delta.min(self.model.box_l / 2.0);
+        let t0 = std::time::Instant::now();
+        let mut moves = 0usize;
+        for sweep in 0..run.equilibration_sweeps {
+            let mut acc = 0;
+            for _ in 0..n {
+                acc += self.try_move(delta) as usize;
+            }
+            moves += n;
+            let rate = acc as f64 / n.max(1) as f64;
+            delta = (delta * if rate > 0.4 { 1.05 } else { 0.95 }).clamp(0.01, self.model.box_l / 2.0);
+            if sweep % 50 == 49 {
+                self.refresh();
+            }
+            tick();
+        }
+        let mut samples = Vec::with_capacity(run.production_sweeps);
+        let mut accepted = 0usize;
+        for sweep in 0..run.production_sweeps {
+            for _ in 0..n {
+                accepted += self.try_move(delta) as usize;
+            }
+            moves += n;
+            if sweep % 50 == 49 {
+                self.refresh();
+            }
+            samples.push(self.sample(run.dr));
+            tick();
+        }
+        let secs = t0.elapsed().as_secs_f64();
+        let s = self.model.kt_per_nm_pn();
+        let direct = self.direct_force();
+        let el: Vec<f64> = samples.iter().map(|x| x.electrostatic).collect();
+        let hs: Vec<f64> = samples.iter().map(|x| x.contact).collect();
+        let tot: Vec<f64> = samples
+            .iter()
+            .map(|x| direct + x.electrostatic + x.contact)
+            .collect();
+        PointResult {
+            model: self.model.clone(),
+            macro_charge: self.model.macro_charge(),
+            species: self.model.species(),
+            ewald: self.ewald.p,
+            n_k: self.n_k(),
+            direct: direct * s,
+            electrostatic: block_average(&el, run.blocks).scaled(s),
+            contact: block_average(&hs, run.blocks).scaled(s),
+            total: block_average(&tot, run.blocks).scaled(s),
+            acceptance: accepted as f64 / (run.production_sweeps * n).max(1) as f64,
+            delta,
+            samples: samples.len(),
+            moves_per_second: moves as f64 / secs.max(1e-9),
+        }
+    }
+}
+
+#[inline]
+fn overlaps_macro(pos: &[Vec3], r: Vec3, l: f64, contact2: f64) -> bool {
+    min_image(r - pos[0], l).norm2() < contact2 || min_image(r - pos[1], l).norm2() < contact2
+}
+
+#[inline]
+fn overlaps_ion(cells: &Cells, pos: &[Vec3], i: usize, r: Vec3, l: f64, d2: f64) -> bool {
+    if d2 == 0.0 {
+        return false;
+    }
+    let n = cells.n as i64;
+    let c = cells.index(r);
+    let (cx, cy, cz) = ((c / (cells.n * cells.n)) as i64, ((c / cells.n) % cells.n) as i64, (c % cells.n) as i64);
+    let span: &[i64] = if n >= 3 { &[-1, 0, 1] } else { &[0] };
+    let all = n < 3;
+    for &dx in span {
+        for &dy in span {
+            for &dz in span {
+                let k = if all {
+                    0
+                } else {
+                    let w = |a: i64| a.rem_euclid(n) as usize;
+                    (w(cx + dx) * cells.n + w(cy + dy)) * cells.n + w(cz + dz)
+                };
+                for &j in &cells.cells[k] {
+                    let j = j as usize;
+                    if j != i && min_image(r - pos[j], l).norm2() < d2 {
+                        return true;
+                    }
+                }
+            }
+        }
+    }
+    false
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn small_model() -> Model {
+        Model {
+            box_l: 10.0,
+            macro_diameter: 3.0,
+            sigma: 0.1,
+            gap: 0.6,
+            c_cation: 100.0,
+            c_anion: 200.0,
+            ..Model::default()
+        }
+    }
+
+    #[test]
+    fn bjerrum_length_of_water_at_room_temperature() {
+        let m = Model::default();
+        assert!((m.bjerrum() - 0.7137).abs() < 5e-4, "{}", m.bjerrum());
+        assert!((m.kt_per_nm_pn() - 4.1164).abs() < 1e-3);
+        // 0.57 C/m2 on a 5 nm sphere: 279.4 e
+        assert_eq!(m.macro_charge(), -279);
+    }
+
+    #[test]
+    fn the_box_is_neutral_and_has_the_bulk_concentrations() {
+        for sigma in [0.16, 0.3, 0.57] {
+            let m = Model {
+                sigma,
+                ..Model::default()
+            };
+            let s = m.species();
+            let net: i64 = 2 * m.macro_charge()
+                + s.iter().map(|&(z, n)| z as i64 * n as i64).sum::<i64>();
+            assert_eq!(net, 0);
+            // OH-: 40 mM over the free volume, within rounding
+            let want = 40.0 * 6.02214076e-4 * m.free_volume();
+            // (one more OH- when the counter-ion charge is odd)
+            assert!((s[1].1 as f64 - want).abs() <= 1.5, "{} vs {want}", s[1].1);
+            // counter-ions on top of the salt calcium
+            let ca = want / 2.0 - m.macro_charge() as f64;
+            assert!((s[0].1 as f64 - ca).abs() <= 1.0, "{} vs {ca}", s[0].1);
+        }
+    }
+
+    #[test]
+    fn bad_models_are_rejected() {
+        let ok = Model::default();
+        assert!(ok.validate().is_ok());
+        for bad in [
+            Model { gap: -0.1, ..ok.clone() },
+            Model { box_l: -1.0, ..ok.clone() },
+            Model { box_l: 5.0, ..ok.clone() },
+            Model { box_l: 6.0, ..ok.clone() },
+            Model { ion_diameter: -0.4, ..ok.clone() },
+            Model { eps_r: 0.0, ..ok.clone() },
+        ] {
+            assert!(bad.validate().is_err(), "{bad:?}");
+        }
+    }
+
+    #[test]
+    fn incremental_energy_follows_the_moves() {
+        let m = small_model();
+        let run = RunSettings {
+            accuracy_pn: 1e-3,
+            ..RunSettings::default()
+        };
+        let mut s = System::new(&m, &run).unwrap();
+        let e0 = s.energy();
+        assert!((s.energy_stored() - e0).abs() < 1e-9 * e0.abs());
+        let n = s.pos.len() - 2;
+        let acc = (0..3 * n).filter(|_| s.try_move(0.3)).count();
+        let e1 = s.energy();
+        let stored = s.energy_stored();
+        assert!(acc > n / 4, "acceptance {acc}/{}", 3 * n);
+        assert!((stored - e1).abs() < 1e-8 * e1.abs().max(1.0), "{stored} {e1}");
+    }
+
+    #[test]
+    fn accepted_moves_have_the_priced_energy_change() {
+        let m = small_model();
+        let run = RunSettings::default();
+        let mut s = System::new(&m, &run).unwrap();
+        let tol = 1e-5;
+        let mut checked = 0;
+        for k in 0..400 {
+            let i = 2 + k % (s.pos.len() - 2);
+            let to = s.pos[i] + Vec3::new(0.2, -0.1, 0.15);
+            let to = Vec3::new(
+                to.x.rem_euclid(m.box_l),
+                to.y.rem_euclid(m.box_l),
+                to.z.rem_euclid(m.box_l),
+            );
+            if overlaps_macro(&s.pos, to, m.box_l, s.contact2)
+                || overlaps_ion(&s.cells, &s.pos, i, to, m.box_l, s.ion_d2)
+            {
+                continue;
+            }
+            let e0 = s.energy();
+            let de = s.trial_energy(i, to);
+            s.recip.accept();
+            s.pos[i] = to;
+            s.cells.relocate(i, to);
+            let e1 = s.energy();
+            assert!((e1 - e0 - de).abs() < tol, "dE {de} vs {}", e1 - e0);
+            checked += 1;
+            if checked == 20 {
+                break;
+            }
+        }
+        assert_eq!(checked, 20);
+    }
+
+    #[test]
+    fn no_overlaps_after_many_moves() {
+        let m = small_model();
+        let mut s = System::new(&m, &RunSettings::default()).unwrap();
+        for _ in 0..20_000 {
+            s.try_move(0.5);
+        }
+        let l = m.box_l;
+        for i in 2..s.pos.len() {
+            assert!(!overlaps_macro(&s.pos, s.pos[i], l, s.contact2));
+            for j in i + 1..s.pos.len() {
+                assert!(min_image(s.pos[i] - s.pos[j], l).norm2() >= s.ion_d2);
+            }
+        }
+    }
+
+    #[test]
+    fn acceptance_falls_with_step_size_and_is_one_for_tiny_steps_in_an_ideal_gas() {
+        let ideal = Model {
+            sigma: 0.0,
+            ion_diameter: 0.0,
+            ..small_model()
+        };
+        let mut s = System::new(&ideal, &RunSettings::default()).unwrap();
+        s.lb = 0.0;
+        let rate = |s: &mut System, d: f64| (0..20_000).filter(|_| s.try_move(d)).count() as f64 / 2e4;
+        assert_eq!(rate(&mut s, 1e-9), 1.0);
+        let m = small_model();
+        let mut s = System::new(&m, &RunSettings::default()).unwrap();
+        let (a1, a2) = (rate(&mut s, 0.1), rate(&mut s, 2.0));
+        assert!(a1 > a2 + 0.1, "{a1} {a2}");
+    }
+
+    /// Ideal point ions around two neutral hard spheres: uniform density rho outside the
+    /// excluded spheres (radius Rc), so the mean force is the exact depletion force
+    /// -kT rho pi (Rc^2 - r^2/4) for centre distance r < 2 Rc.
+    #[test]
+    fn ideal_gas_contact_term_is_the_depletion_force() {
+        let m = Model {
+            box_l: 12.0,
+            macro_diameter: 5.0,
+            ion_diameter: 0.0,
+            sigma: 0.0,
+            gap: 0.5,
+            c_cation: 0.0,
+            c_anion: 0.0,
+            ..Model::default()
+        };
+        let run = RunSettings {
+            dr: 0.02,
+            ..RunSettings::default()
+        };
+        let mut s = System::new(&m, &run).unwrap();
+        s.lb = 0.0;
+        // 2000 neutral ideal particles; widen the exclusion to Rc = 3.5 nm for a large lens
+        let rc_ex: f64 = 3.5;
+        s.contact2 = rc_ex * rc_ex;
+        let l = m.box_l;
+        let mut rng = Rng::new(9);
+        s.pos.truncate(2);
+        s.q.truncate(2);
+        while s.pos.len() < 2002 {
+            let r = Vec3::new(rng.uniform(), rng.uniform(), rng.uniform()) * l;
+            if !overlaps_macro(&s.pos, r, l, s.contact2) {
+                s.pos.push(r);
+                s.q.push(0.0);
+            }
+        }
+        s.rebuild_cells();
+        let v_excl = {
+            // two spheres of radius Rc overlapping in a lens at centre distance r
+            let r = m.centre_distance();
+            let lens = PI * (4.0 * rc_ex + r) * (2.0 * rc_ex - r).powi(2) / 12.0;
+            2.0 * 4.0 / 3.0 * PI * rc_ex.powi(3) - lens
+        };
+        let rho = 2000.0 / (l.powi(3) - v_excl);
+        let r = m.centre_distance();
+        let want = -rho * PI * (rc_ex * rc_ex - r * r / 4.0);
+        let mut hs = Vec::new();
+        for _ in 0..6000 {
+            for _ in 0..2000 {
+                s.try_move(3.0);
+            }
+            hs.push(s.sample(run.dr).contact);
+        }
+        let e = block_average(&hs, 20);
+        assert!(
+            (e.mean - want).abs() < 0.05 * want.abs() + 3.0 * e.err,
+            "contact force {} +- {} kT/nm, depletion {want}",
+            e.mean,
+            e.err
+        );
+        assert!(e.err < 0.05 * want.abs(), "too noisy: {}", e.err);
+    }
+}

@@ -1,0 +1,17 @@
+//! Ionic-correlation forces between two charged C-S-H spheres from Monte Carlo of the primitive
+//! model (report section 2.5.1.2, eq 9-11; DESIGN.md section 2), feeding the cohesion law.
+//!
+//! * [`ewald`]: Ewald sums with Kolafa-Perram parameter choice and stored structure factors;
+//! * [`mc`]: the model, the configuration and the Metropolis moves, one state point;
+//! * [`force`]: the mean-force estimators (direct, electrostatic, contact) and block errors;
+//! * [`sweep`]: gap x sigma sweeps in parallel, force-gap tables and the Figure 7 plot;
+//! * [`rng`]: the seeded generator.
+//!
+//! Units inside: nm, elementary charges, kT. Results leave in pN (tables for the cohesion law
+//! in nN, as `cohesion::ionic::IonicCurve` reads them). See docs/ionic-mc.md.
+
+pub mod ewald;
+pub mod force;
+pub mod mc;
+pub mod rng;
+pub mod sweep;

@@ -1,0 +1,248 @@
+//! `csh-dem ionic-mc`: Monte Carlo of the primitive model for the ionic-correlation force between
+//! two charged C-S-H spheres (report section 2.5.1.2), swept over gaps and surface charge
+//! densities, written as force-gap tables for `csh-dem cohesion-table --ionic FILE`, a detailed
+//! table of every term, and a Figure 7 style plot. See docs/ionic-mc.md.
+
+use crate::error::{Error, Result};
+use crate::ionic::mc::{Model, RunSettings};
+use crate::ionic::sweep::{curve_text, details_text, figure, Sweep};
+use crate::plot::{write_png, write_svg};
+use crate::screen::Screen;
+use clap::Parser;
+use std::path::PathBuf;
+
+/// Monte Carlo of two charged hard spheres in an electrolyte: ionic-correlation force vs gap.
+#[derive(Parser, Debug)]
+#[command(
+    about = "Primitive-model Monte Carlo of the ionic-correlation force between two charged spheres",
+    after_help = "Writes DIR/PREFIX-sigmaS.txt (gap nm, force nN: input of cohesion-table --ionic), \
+        DIR/PREFIX.tsv (every term, pN) and DIR/PREFIX.svg/.png (Figure 7)."
+)]
+pub struct Args {
+    /// Surface gaps [nm], comma separated, increasing.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true,
+          default_values_t = [0.3, 0.5, 0.8, 1.2, 2.0])]
+    pub gaps: Vec<f64>,
+    /// Surface charge densities [C/m2] (magnitude; the spheres are negative), comma separated.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true,
+          default_values_t = [0.16, 0.57])]
+    pub sigmas: Vec<f64>,
+    /// Periodic cube side [nm].
+    #[arg(long = "box", default_value_t = 20.0, allow_negative_numbers = true)]
+    pub box_l: f64,
+    /// Macro-ion diameter [nm].
+    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
+    pub macro_diameter: f64,
+    /// Hard-sphere diameter of the small ions [nm].
+    #[arg(long, default_value_t = 0.4, allow_negative_numbers = true)]
+    pub ion_diameter: f64,
+    /// Salt cation concentration [mM] (Ca2+), averaged over the volume open to ions.
+    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
+    pub c_cation: f64,
+    /// Salt anion concentration [mM] (OH-).
+    #[arg(long, default_value_t = 40.0, allow_negative_numbers = true)]
+    pub c_anion: f64,
+    /// Cation valence (also the counter-ions).
+    #[arg(long, default_value_t = 2, allow_negative_numbers = true)]
+    pub z_cation: i32,
+    /// Anion valence.
+    #[arg(long, default_value_t = -1, allow_negative_numbers = true)]
+    pub z_anion: i32,
+    /// Relative permittivity of water.
+    #[arg(long, default_value_t = 78.5, allow_negative_numbers = true)]
+    pub eps_r: f64,
+    /// Temperature [K].
+    #[arg(long, default_value_t = 298.15, allow_negative_numbers = true)]
+    pub temperature: f64,
+    /// Equilibration sweeps per point (one sweep = one trial move per ion).
+    #[arg(long, default_value_t = 300)]
+    pub equilibration: usize,
+    /// Production sweeps per point (one sample each).
+    #[arg(long, default_value_t = 1000)]
+    pub sweeps: usize,
+    /// Blocks for the error estimate.
+    #[arg(long, default_value_t = 20)]
+    pub blocks: usize,
+    /// Virtual displacement of the macro-ion for the contact term [nm].
+    #[arg(long, default_value_t = 0.02, allow_negative_numbers = true)]
+    pub dr: f64,
+    /// Target rms Ewald force error per charge [pN] (Kolafa-Perram estimate).
+    #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
+    pub accuracy: f64,
+    /// Real-space cutoff [nm] (default: half the box).
+    #[arg(long, allow_negative_numbers = true)]
+    pub rc: Option<f64>,
+    /// Initial maximum displacement of a trial move [nm] (tuned during equilibration).
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    pub delta: f64,
+    /// Random seed: the same seed gives the same results.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output directory.
+    #[arg(short, long, default_value = ".")]
+    pub output_dir: PathBuf,
+    /// File name prefix.
+    #[arg(long, default_value = "ionic")]
+    pub prefix: String,
+    /// Skip the PNG (the SVG is always written).
+    #[arg(long)]
+    pub no_png: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+impl Args {
+    pub fn sweep(&self) -> Sweep {
+        Sweep {
+            base: Model {
+                box_l: self.box_l,
+                macro_diameter: self.macro_diameter,
+                ion_diameter: self.ion_diameter,
+                sigma: 0.0,
+                gap: 0.0,
+                c_cation: self.c_cation,
+                c_anion: self.c_anion,
+                z_cation: self.z_cation,
+                z_anion: self.z_anion,
+                eps_r: self.eps_r,
+                temperature: self.temperature,
+            },
+            gaps: self.gaps.clone(),
+            sigmas: self.sigmas.clone(),
+            run: RunSettings {
+                equilibration_sweeps: self.equilibration,
+                production_sweeps: self.sweeps,
+                blocks: self.blocks,
+                dr: self.dr,
+                accuracy_pn: self.accuracy,
+                rc: self.rc,
+                delta: self.delta,
+                seed: self.seed,
+            },
+        }
+    }
+}
+
+pub fn main(argv: &[String]) -> Result<()> {
+    let Some(args) = super::parse_args::<Args>("ionic-mc", argv)? else {
+        return Ok(());
+    };
+    let sweep = args.sweep();
+    sweep.validate()?;
+    if args.sigmas.iter().any(|s| !(*s > 0.0)) {
+        return Err(Error::new("ionic-mc: --sigmas must be positive"));
+    }
+    if args.prefix.is_empty() || args.prefix.contains('/') {
+        return Err(Error::new("ionic-mc: --prefix must be a plain file name stem"));
+    }
+    if let Some(rc) = args.rc {
+        if !(rc > 0.0 && rc <= args.box_l / 2.0) {
+            return Err(Error::new(format!(
+                "ionic-mc: --rc must be in (0, box/2 = {}]",
+                args.box_l / 2.0
+            )));
+        }
+    }
+    std::fs::create_dir_all(&args.output_dir).map_err(|e| {
+        Error::new(format!(
+            "ionic-mc: cannot create {}: {e}",
+            args.output_dir.display()
+        ))
+    })?;
+    let command = format!("csh-dem ionic-mc {}", argv.join(" "));
+    let screen = Screen::stdout();
+    screen.line(&format!(
+        "ionic-mc: {} points ({} gaps x {} sigmas), {} + {} sweeps each",
+        args.gaps.len() * args.sigmas.len(),
+        args.gaps.len(),
+        args.sigmas.len(),
+        args.equilibration,
+        args.sweeps
+    ));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| Error::new(format!("ionic-mc: thread pool: {e}")))?;
+    let t0 = std::time::Instant::now();
+    let results = pool.install(|| sweep.run(&screen))?;
+    screen.line(&format!(
+        "{:>6} {:>6} {:>5} {:>10} {:>16} {:>16} {:>16}  acc",
+        "sigma", "gap", "Z", "direct", "electrostatic", "contact", "total [pN]"
+    ));
+    for p in &results {
+        screen.line(&format!(
+            "{:>6} {:>6} {:>5} {:>10.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:.2}",
+            p.model.sigma,
+            p.model.gap,
+            p.macro_charge,
+            p.direct,
+            p.electrostatic.mean,
+            p.electrostatic.err,
+            p.contact.mean,
+            p.contact.err,
+            p.total.mean,
+            p.total.err,
+            p.acceptance
+        ));
+    }
+    let write = |name: String, text: String| -> Result<()> {
+        let path = args.output_dir.join(name);
+        crate::plot::write_atomic(&path, text.as_bytes())?;
+        screen.line(&format!("wrote {}", path.display()));
+        Ok(())
+    };
+    for &sigma in &args.sigmas {
+        write(
+            format!("{}-sigma{sigma}.txt", args.prefix),
+            curve_text(&results, sigma, &command),
+        )?;
+    }
+    write(format!("{}.tsv", args.prefix), details_text(&results, &command))?;
+    let fig = figure(&results, &args.sigmas);
+    let svg = args.output_dir.join(format!("{}.svg", args.prefix));
+    write_svg(&fig, &svg)?;
+    screen.line(&format!("wrote {}", svg.display()));
+    if !args.no_png {
+        let png = args.output_dir.join(format!("{}.png", args.prefix));
+        write_png(&fig, &png)?;
+        screen.line(&format!("wrote {}", png.display()));
+    }
+    let mps: f64 = results.iter().map(|p| p.moves_per_second).sum::<f64>() / results.len() as f64;
+    screen.line(&format!(
+        "ionic-mc: done in {:.1} s ({:.0} trial moves/s per thread on average)",
+        t0.elapsed().as_secs_f64(),
+        mps
+    ));
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(extra: &[&str]) -> Result<Option<Args>> {
+        let v: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+        super::super::parse_args::<Args>("ionic-mc", &v)
+    }
+
+    #[test]
+    fn bad_options_are_rejected_before_work() {
+        for bad in [
+            vec!["--gaps", "-0.1,0.5"],
+            vec!["--box", "-20"],
+            vec!["--box", "6"],
+            vec!["--ion-diameter", "-0.4"],
+            vec!["--gaps", "0.5,0.3"],
+            vec!["--sweeps", "1"],
+            vec!["--sigmas", "0"],
+            vec!["--rc", "11"],
+        ] {
+            let v: Vec<String> = bad.iter().map(|s| s.to_string()).collect();
+            let t0 = std::time::Instant::now();
+            assert!(main(&v).is_err(), "{bad:?} accepted");
+            assert!(t0.elapsed().as_secs_f64() < 1.0, "{bad:?} did work first");
+        }
+        assert!(parse(&["--gaps", "0.2,0.4"]).unwrap().is_some());
+    }
+}
