@@ -10,9 +10,27 @@ use std::process::Command;
 fn ionic_mc(dir: &std::path::Path, seed: &str) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_csh-dem"))
         .args([
-            "ionic-mc", "--box", "10", "--macro-diameter", "3", "--sigmas", "0.1", "--gaps",
-            "0.4,0.8,1.6", "--equilibration", "5", "--sweeps", "20", "--blocks", "4",
-            "--accuracy", "1", "--no-png", "--seed", seed, "--output-dir",
+            "ionic-mc",
+            "--box",
+            "10",
+            "--macro-diameter",
+            "3",
+            "--sigmas",
+            "0.1",
+            "--gaps",
+            "0.4,0.8,1.6",
+            "--equilibration",
+            "5",
+            "--sweeps",
+            "20",
+            "--blocks",
+            "4",
+            "--accuracy",
+            "1",
+            "--no-png",
+            "--seed",
+            seed,
+            "--output-dir",
         ])
         .arg(dir)
         .output()
@@ -39,7 +57,12 @@ fn short_sweep_table_feeds_cohesion_table() {
     assert!(ionic_mc(&dir2, "5").status.success());
     let again = std::fs::read_to_string(dir2.join("ionic-sigma0.1.txt")).unwrap();
     let first = std::fs::read_to_string(&file).unwrap();
-    let body = |s: &str| s.lines().filter(|l| !l.starts_with('#')).map(String::from).collect::<Vec<_>>();
+    let body = |s: &str| {
+        s.lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
     assert_eq!(body(&first), body(&again));
 
     let table = dir.join("cohesion.table");
@@ -55,7 +78,9 @@ fn short_sweep_table_feeds_cohesion_table() {
         "cohesion-table rejected the MC table: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    assert!(std::fs::read_to_string(&table).unwrap().contains("CSH_COHESION"));
+    assert!(std::fs::read_to_string(&table)
+        .unwrap()
+        .contains("CSH_COHESION"));
 }
 
 #[test]

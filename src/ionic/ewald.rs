@@ -212,7 +212,11 @@ impl PhaseTable {
     #[inline(always)]
     pub fn phase(&self, n: [i32; 3]) -> (f64, f64) {
         let m = self.m as i32;
-        let (ix, iy, iz) = ((n[0] + m) as usize, (n[1] + m) as usize, (n[2] + m) as usize);
+        let (ix, iy, iz) = (
+            (n[0] + m) as usize,
+            (n[1] + m) as usize,
+            (n[2] + m) as usize,
+        );
         let (ar, ai) = (self.re[0][ix], self.im[0][ix]);
         let (br, bi) = (self.re[1][iy], self.im[1][iy]);
         let (cr, ci) = (self.re[2][iz], self.im[2][iz]);
@@ -459,7 +463,11 @@ mod tests {
         for i in 0..n {
             let r = Vec3::new(rng.uniform(), rng.uniform(), rng.uniform()) * l;
             let qi = if i % 2 == 0 { 2.0 } else { -2.0 } * (0.5 + rng.uniform());
-            let qi = if i == n - 1 { -q.iter().sum::<f64>() / 2.0 } else { qi };
+            let qi = if i == n - 1 {
+                -q.iter().sum::<f64>() / 2.0
+            } else {
+                qi
+            };
             pos.push(r);
             q.push(qi);
             pos.push(c * 2.0 - r);
@@ -510,7 +518,10 @@ mod tests {
             energies.push(ew.energy(&pos, &q));
         }
         for e in &energies {
-            assert!((e - energies[0]).abs() < 1e-7 * energies[0].abs(), "{energies:?}");
+            assert!(
+                (e - energies[0]).abs() < 1e-7 * energies[0].abs(),
+                "{energies:?}"
+            );
         }
         let brute = brute_energy(&pos, &q, l, 40);
         assert!(
@@ -542,7 +553,11 @@ mod tests {
                 p1[i][a] += h;
                 p2[i][a] -= h;
                 let fd = -(ew.energy(&p1, &q) - ew.energy(&p2, &q)) / (2.0 * h);
-                assert!((fd - f[i][a]).abs() < 1e-6 * (1.0 + fd.abs()), "{fd} {}", f[i][a]);
+                assert!(
+                    (fd - f[i][a]).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "{fd} {}",
+                    f[i][a]
+                );
             }
         }
     }

@@ -51,7 +51,12 @@ pub fn block_average(x: &[f64], blocks: usize) -> Estimate {
     let len = n / b;
     let start = n - b * len;
     let means: Vec<f64> = (0..b)
-        .map(|k| x[start + k * len..start + (k + 1) * len].iter().sum::<f64>() / len as f64)
+        .map(|k| {
+            x[start + k * len..start + (k + 1) * len]
+                .iter()
+                .sum::<f64>()
+                / len as f64
+        })
         .collect();
     let mean = means.iter().sum::<f64>() / b as f64;
     let err = if b > 1 {

@@ -119,7 +119,10 @@ impl Model {
                 net += za;
             }
         }
-        vec![(self.z_cation, n_cat as usize), (self.z_anion, n_an as usize)]
+        vec![
+            (self.z_cation, n_cat as usize),
+            (self.z_anion, n_an as usize),
+        ]
     }
 
     /// Reject impossible or meaningless models before any work.
@@ -128,7 +131,9 @@ impl Model {
             if v > 0.0 && v.is_finite() {
                 Ok(())
             } else {
-                Err(Error::new(format!("ionic-mc: {name} must be positive, got {v}")))
+                Err(Error::new(format!(
+                    "ionic-mc: {name} must be positive, got {v}"
+                )))
             }
         };
         pos(self.box_l, "--box")?;
@@ -166,7 +171,11 @@ impl Model {
         let sep = diagonal() * d;
         let mut nearest_other = f64::INFINITY;
         for n in 0..27 {
-            let s = Vec3::new((n % 3) as f64 - 1.0, ((n / 3) % 3) as f64 - 1.0, (n / 9) as f64 - 1.0);
+            let s = Vec3::new(
+                (n % 3) as f64 - 1.0,
+                ((n / 3) % 3) as f64 - 1.0,
+                (n / 9) as f64 - 1.0,
+            );
             if s != Vec3::ZERO {
                 nearest_other = nearest_other.min((sep + s * l).norm());
             }
@@ -473,14 +482,23 @@ impl System {
         }
         let l = self.model.box_l;
         let from = self.pos[i];
+        let rc2 = self.table.rc * self.table.rc;
         let mut real = 0.0;
         for (j, (&rj, &qj)) in self.pos.iter().zip(&self.q).enumerate() {
             if j == i {
                 continue;
             }
-            let rn = min_image(to - rj, l).norm();
-            let ro = min_image(from - rj, l).norm();
-            real += qj * (self.table.eval(rn) - self.table.eval(ro));
+            // positions live in [0, L): one conditional shift per component is the minimum image
+            let rn2 = wrap(to - rj, l).norm2();
+            let ro2 = wrap(from - rj, l).norm2();
+            let mut k = 0.0;
+            if rn2 < rc2 {
+                k += self.table.eval(rn2.sqrt());
+            }
+            if ro2 < rc2 {
+                k -= self.table.eval(ro2.sqrt());
+            }
+            real += qj * k;
         }
         self.lb * self.q[i] * real + self.recip.delta(self.q[i], from, to)
     }
@@ -558,19 +576,14 @@ impl System {
         if self.lb != 0.0 {
             for (m, sign) in [(0usize, -1.0), (1, 1.0)] {
                 let rm = self.pos[m];
-                let mut f = self.recip.force_on(
-                    self.q[m],
-                    rm,
-                    Some((&self.macro_s.0, &self.macro_s.1)),
-                );
+                let mut f =
+                    self.recip
+                        .force_on(self.q[m], rm, Some((&self.macro_s.0, &self.macro_s.1)));
                 for j in 2..self.pos.len() {
                     let d = min_image(rm - self.pos[j], l);
                     let r = d.norm();
-                    f += d * (self.lb
-                        * self.q[m]
-                        * self.q[j]
-                        * self.ewald.real_force_kernel(r)
-                        / r);
+                    f +=
+                        d * (self.lb * self.q[m] * self.q[j] * self.ewald.real_force_kernel(r) / r);
                 }
                 el += 0.5 * sign * f.dot(self.axis);
             }
@@ -611,7 +624,8 @@ impl System {
             }
             moves += n;
             let rate = acc as f64 / n.max(1) as f64;
-            delta = (delta * if rate > 0.4 { 1.05 } else { 0.95 }).clamp(0.01, self.model.box_l / 2.0);
+            delta =
+                (delta * if rate > 0.4 { 1.05 } else { 0.95 }).clamp(0.01, self.model.box_l / 2.0);
             if sweep % 50 == 49 {
                 self.refresh();
             }
@@ -657,6 +671,20 @@ impl System {
     }
 }
 
+/// Minimum image of a difference of two positions inside [0, L).
+#[inline(always)]
+fn wrap(mut d: Vec3, l: f64) -> Vec3 {
+    let h = 0.5 * l;
+    for a in 0..3 {
+        if d[a] > h {
+            d[a] -= l;
+        } else if d[a] < -h {
+            d[a] += l;
+        }
+    }
+    d
+}
+
 #[inline]
 fn overlaps_macro(pos: &[Vec3], r: Vec3, l: f64, contact2: f64) -> bool {
     min_image(r - pos[0], l).norm2() < contact2 || min_image(r - pos[1], l).norm2() < contact2
@@ -669,7 +697,11 @@ fn overlaps_ion(cells: &Cells, pos: &[Vec3], i: usize, r: Vec3, l: f64, d2: f64)
     }
     let n = cells.n as i64;
     let c = cells.index(r);
-    let (cx, cy, cz) = ((c / (cells.n * cells.n)) as i64, ((c / cells.n) % cells.n) as i64, (c % cells.n) as i64);
+    let (cx, cy, cz) = (
+        (c / (cells.n * cells.n)) as i64,
+        ((c / cells.n) % cells.n) as i64,
+        (c % cells.n) as i64,
+    );
     let span: &[i64] = if n >= 3 { &[-1, 0, 1] } else { &[0] };
     let all = n < 3;
     for &dx in span {
@@ -726,8 +758,8 @@ mod tests {
                 ..Model::default()
             };
             let s = m.species();
-            let net: i64 = 2 * m.macro_charge()
-                + s.iter().map(|&(z, n)| z as i64 * n as i64).sum::<i64>();
+            let net: i64 =
+                2 * m.macro_charge() + s.iter().map(|&(z, n)| z as i64 * n as i64).sum::<i64>();
             assert_eq!(net, 0);
             // OH-: 40 mM over the free volume, within rounding
             let want = 40.0 * 6.02214076e-4 * m.free_volume();
@@ -744,12 +776,30 @@ mod tests {
         let ok = Model::default();
         assert!(ok.validate().is_ok());
         for bad in [
-            Model { gap: -0.1, ..ok.clone() },
-            Model { box_l: -1.0, ..ok.clone() },
-            Model { box_l: 5.0, ..ok.clone() },
-            Model { box_l: 6.0, ..ok.clone() },
-            Model { ion_diameter: -0.4, ..ok.clone() },
-            Model { eps_r: 0.0, ..ok.clone() },
+            Model {
+                gap: -0.1,
+                ..ok.clone()
+            },
+            Model {
+                box_l: -1.0,
+                ..ok.clone()
+            },
+            Model {
+                box_l: 5.0,
+                ..ok.clone()
+            },
+            Model {
+                box_l: 6.0,
+                ..ok.clone()
+            },
+            Model {
+                ion_diameter: -0.4,
+                ..ok.clone()
+            },
+            Model {
+                eps_r: 0.0,
+                ..ok.clone()
+            },
         ] {
             assert!(bad.validate().is_err(), "{bad:?}");
         }
@@ -770,7 +820,10 @@ mod tests {
         let e1 = s.energy();
         let stored = s.energy_stored();
         assert!(acc > n / 4, "acceptance {acc}/{}", 3 * n);
-        assert!((stored - e1).abs() < 1e-8 * e1.abs().max(1.0), "{stored} {e1}");
+        assert!(
+            (stored - e1).abs() < 1e-8 * e1.abs().max(1.0),
+            "{stored} {e1}"
+        );
     }
 
     #[test]
@@ -833,7 +886,8 @@ mod tests {
         };
         let mut s = System::new(&ideal, &RunSettings::default()).unwrap();
         s.lb = 0.0;
-        let rate = |s: &mut System, d: f64| (0..20_000).filter(|_| s.try_move(d)).count() as f64 / 2e4;
+        let rate =
+            |s: &mut System, d: f64| (0..20_000).filter(|_| s.try_move(d)).count() as f64 / 2e4;
         assert_eq!(rate(&mut s, 1e-9), 1.0);
         let m = small_model();
         let mut s = System::new(&m, &RunSettings::default()).unwrap();

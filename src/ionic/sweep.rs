@@ -115,8 +115,15 @@ pub fn curve_text(results: &[PointResult], sigma: f64, command: &str) -> String 
             s,
             "# box {} nm, ions {} nm, {} mM (z={}) / {} mM (z={}), eps_r {}, T {} K; \
              ions (z, N): {:?}",
-            m.box_l, m.ion_diameter, m.c_cation, m.z_cation, m.c_anion, m.z_anion, m.eps_r,
-            m.temperature, p.species
+            m.box_l,
+            m.ion_diameter,
+            m.c_cation,
+            m.z_cation,
+            m.c_anion,
+            m.z_anion,
+            m.eps_r,
+            m.temperature,
+            p.species
         );
         let _ = writeln!(
             s,
@@ -124,7 +131,10 @@ pub fn curve_text(results: &[PointResult], sigma: f64, command: &str) -> String 
             p.samples
         );
     }
-    let _ = writeln!(s, "# gap [nm]   force [nN] (negative = attraction)   # +- error [nN]");
+    let _ = writeln!(
+        s,
+        "# gap [nm]   force [nN] (negative = attraction)   # +- error [nN]"
+    );
     for p in pts {
         let _ = writeln!(
             s,

@@ -134,7 +134,9 @@ pub fn main(argv: &[String]) -> Result<()> {
         return Err(Error::new("ionic-mc: --sigmas must be positive"));
     }
     if args.prefix.is_empty() || args.prefix.contains('/') {
-        return Err(Error::new("ionic-mc: --prefix must be a plain file name stem"));
+        return Err(Error::new(
+            "ionic-mc: --prefix must be a plain file name stem",
+        ));
     }
     if let Some(rc) = args.rc {
         if !(rc > 0.0 && rc <= args.box_l / 2.0) {
@@ -198,7 +200,10 @@ pub fn main(argv: &[String]) -> Result<()> {
             curve_text(&results, sigma, &command),
         )?;
     }
-    write(format!("{}.tsv", args.prefix), details_text(&results, &command))?;
+    write(
+        format!("{}.tsv", args.prefix),
+        details_text(&results, &command),
+    )?;
     let fig = figure(&results, &args.sigmas);
     let svg = args.output_dir.join(format!("{}.svg", args.prefix));
     write_svg(&fig, &svg)?;
