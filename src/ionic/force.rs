@@ -95,7 +95,7 @@ mod tests {
         let mut x = Vec::new();
         for _ in 0..400 {
             let v = r.uniform();
-            x.extend(std::iter::repeat(v).take(100));
+            x.extend(std::iter::repeat_n(v, 100));
         }
         let e = block_average(&x, 20);
         let want = (1.0f64 / 12.0 / 400.0).sqrt();

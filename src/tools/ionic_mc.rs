@@ -130,7 +130,7 @@ pub fn main(argv: &[String]) -> Result<()> {
     };
     let sweep = args.sweep();
     sweep.validate()?;
-    if args.sigmas.iter().any(|s| !(*s > 0.0)) {
+    if args.sigmas.iter().any(|s| s.is_nan() || *s <= 0.0) {
         return Err(Error::new("ionic-mc: --sigmas must be positive"));
     }
     if args.prefix.is_empty() || args.prefix.contains('/') {
