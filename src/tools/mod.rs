@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 pub mod analyze;
 pub mod berkovich;
 pub mod cohesion_table;
+pub mod ionic_mc;
 pub mod pack;
 pub mod render;
 pub mod study;
@@ -54,6 +55,11 @@ pub const SUBCOMMANDS: &[Subcommand] = &[
         about:
             "PNG snapshots of dump custom frames: a slab cut coloured by a column, indenter outline",
         main: render::main,
+    },
+    Subcommand {
+        name: "ionic-mc",
+        about: "Monte Carlo of the ionic-correlation force between two charged spheres (Figure 7)",
+        main: ionic_mc::main,
     },
 ];
 
