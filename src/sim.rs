@@ -325,6 +325,17 @@ impl Simulation {
             if let Some(e) = pair.take_error() {
                 return Err(e);
             }
+            if let Some(p) = self.pair_forces.blowup_pair() {
+                let i = self.list.first[p] as usize;
+                let j = self.list.partner[p] as usize;
+                let a = &self.atoms;
+                return Err(Error::new(format!(
+                    "step {}: particles {} and {} (radii {} and {}) overlap by more than the \
+                     smaller radius: the run blew up (a timestep too large for the contact \
+                     stiffness, or a particle driven into another)",
+                    self.step, a.tag[i], a.tag[j], a.radius[i], a.radius[j]
+                )));
+            }
         }
         Ok(())
     }

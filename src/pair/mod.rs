@@ -29,10 +29,23 @@ pub struct JSlot {
 
 /// Per-pair and per-chunk scratch of [`Pair::compute`], kept across steps (no allocation in
 /// the step loop once the list stops growing).
-#[derive(Clone, Debug, Default)]
+#[derive(Debug, Default)]
 pub struct PairBuffers {
     slots: Vec<JSlot>,
     virial: Vec<[f64; 6]>,
+    /// 1 + the first pair (list order) whose overlap exceeded the smaller radius, 0 if none:
+    /// a blown-up run (the timestep too large for the stiffness, or a particle shot in).
+    blowup: std::sync::atomic::AtomicUsize,
+}
+
+impl Clone for PairBuffers {
+    fn clone(&self) -> Self {
+        PairBuffers {
+            slots: self.slots.clone(),
+            virial: self.virial.clone(),
+            blowup: std::sync::atomic::AtomicUsize::new(self.blowup_pair().map_or(0, |p| p + 1)),
+        }
+    }
 }
 
 impl PairBuffers {
@@ -43,10 +56,30 @@ impl PairBuffers {
     pub fn is_empty(&self) -> bool {
         self.slots.is_empty()
     }
+    /// The pair (list order) whose overlap exceeded the smaller radius in the last force
+    /// computation, if any.
+    pub fn blowup_pair(&self) -> Option<usize> {
+        match self.blowup.load(std::sync::atomic::Ordering::Relaxed) {
+            0 => None,
+            p => Some(p - 1),
+        }
+    }
     /// Force on the first particle of pair `p` (list order) in the last force computation.
     #[inline]
     pub fn force(&self, p: usize) -> Vec3 {
         self.slots[p].f
+    }
+}
+
+/// `fetch_min` that treats 0 as "none yet".
+trait FetchMinNonzero {
+    fn fetch_min_nonzero(&self, v: usize);
+}
+
+impl FetchMinNonzero for std::sync::atomic::AtomicUsize {
+    fn fetch_min_nonzero(&self, v: usize) {
+        use std::sync::atomic::Ordering::Relaxed;
+        let _ = self.fetch_update(Relaxed, Relaxed, |old| (old == 0 || v < old).then_some(v));
     }
 }
 
@@ -92,7 +125,10 @@ pub enum SubStyle {
     /// `pair_style granular`: a ContactModel per type pair from pair_coeff.
     Granular { models: TypeTable<ContactModel> },
     /// `gran/hooke`, `gran/hooke/history`, `gran/hertz/history`: one law for all types.
-    Gran { name: String, model: ContactModel },
+    Gran {
+        name: String,
+        model: Box<ContactModel>,
+    },
     /// `zero cutoff`: a neighbor range and no force.
     Zero { cutoff: f64 },
     /// `table style N`: tabulated central force (src/pair/table.rs).
@@ -227,7 +263,7 @@ impl Pair {
             }
             "gran/hooke" | "gran/hooke/history" | "gran/hertz/history" => SubStyle::Gran {
                 name: w.text.clone(),
-                model: ContactModel::parse_gran(&w.text, args)?,
+                model: Box::new(ContactModel::parse_gran(&w.text, args)?),
             },
             "zero" => {
                 let cutoff = args.positive("cutoff")?;
@@ -498,6 +534,8 @@ impl Pair {
         let shifts = &list.shifts;
         let slots = SyncPtr(buf.slots.as_mut_ptr());
         let hist = SyncPtr(list.history.as_mut_ptr());
+        let blowup = &buf.blowup;
+        blowup.store(0, std::sync::atomic::Ordering::Relaxed);
         buf.virial.par_iter_mut().enumerate().for_each(|(c, w)| {
             let mut wc = [0.0; 6];
             for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
@@ -536,6 +574,10 @@ impl Pair {
                         std::slice::from_raw_parts_mut(hist.get().add(p * hist_stride), nh)
                     };
                     let o = eval(ti, a.type_[j], &c, h);
+                    if o.touching && o.overlap > ri.min(c.rj) {
+                        // keep the lowest pair index, whatever the thread order
+                        blowup.fetch_min_nonzero(p + 1);
+                    }
                     unsafe {
                         *slots.get().add(p) = JSlot {
                             f: o.f,
