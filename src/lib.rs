@@ -44,5 +44,6 @@ pub mod study;
 pub mod thermo;
 pub mod tools;
 pub mod units;
+pub mod xoshiro;
 
 pub use error::{Error, Result};

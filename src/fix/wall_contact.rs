@@ -125,6 +125,22 @@ impl WallLoad {
     }
 }
 
+/// The `contacts` per-atom array of wall/gran and wall/gran/region (LAMMPS's 8 columns):
+/// flag, force on the particle, contact point, particle radius.
+pub type ContactRow = [f64; 8];
+
+/// One row of the `contacts` array: the particle of radius `r` touched at `point` with force `f`.
+#[inline]
+pub fn contact_row(f: Vec3, point: Vec3, r: f64) -> ContactRow {
+    [1.0, f.x, f.y, f.z, point.x, point.y, point.z, r]
+}
+
+/// Column `col` (1-based) of a `contacts` array for `n` particles (0 past its end).
+pub fn contacts_column(store: &[ContactRow], n: usize, col: Option<usize>) -> Option<Vec<f64>> {
+    let k = col?.checked_sub(1).filter(|&k| k < 8)?;
+    Some((0..n).map(|i| store.get(i).map_or(0.0, |r| r[k])).collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -67,7 +67,7 @@ pub struct WallGran {
     /// Per-atom contact history, `nhist` doubles per local particle.
     history: Vec<f64>,
     /// `contacts` keyword: per-atom [touching, fx, fy, fz, px, py, pz, radius].
-    contacts: Option<Vec<[f64; 8]>>,
+    contacts: Option<Vec<super::wall_contact::ContactRow>>,
     setup: bool,
     /// Force and torque on the wall at the last force computation.
     load: WallLoad,
@@ -337,8 +337,7 @@ impl Fix for WallGran {
                 load.add(x, reference, cf.f, cf.torque_i);
             }
             if let Some(store) = &mut self.contacts {
-                let p = x - dx;
-                store[i] = [1.0, cf.f.x, cf.f.y, cf.f.z, p.x, p.y, p.z, ri];
+                store[i] = super::wall_contact::contact_row(cf.f, x - dx, ri);
             }
         }
         self.load = load;
@@ -352,10 +351,7 @@ impl Fix for WallGran {
         }
     }
     fn per_atom(&self, sim: &Simulation, col: Option<usize>) -> Option<Vec<f64>> {
-        let store = self.contacts.as_ref()?;
-        let k = col?.checked_sub(1).filter(|&k| k < 8)?;
-        let n = sim.atoms.len();
-        Some((0..n).map(|i| store.get(i).map_or(0.0, |r| r[k])).collect())
+        super::wall_contact::contacts_column(self.contacts.as_ref()?, sim.atoms.len(), col)
     }
     fn permute(&mut self, order: &[usize]) {
         let nh = self.nhist;

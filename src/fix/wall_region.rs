@@ -43,7 +43,7 @@ pub struct WallGranRegion {
     ncontact: Vec<usize>,
     walls: Vec<usize>,
     history: Vec<f64>,
-    contacts: Option<Vec<[f64; 8]>>,
+    contacts: Option<Vec<super::wall_contact::ContactRow>>,
     setup: bool,
     /// The start-inside check ran (first run only).
     checked: bool,
@@ -236,8 +236,7 @@ impl Fix for WallGranRegion {
                 a.torque[i] += cf.torque_i;
                 load.add(x, reference, cf.f, cf.torque_i);
                 if let Some(store) = &mut self.contacts {
-                    let p = x - sc.delta;
-                    store[i] = [1.0, cf.f.x, cf.f.y, cf.f.z, p.x, p.y, p.z, ri];
+                    store[i] = super::wall_contact::contact_row(cf.f, x - sc.delta, ri);
                 }
             }
         }
@@ -251,10 +250,7 @@ impl Fix for WallGranRegion {
         }
     }
     fn per_atom(&self, sim: &Simulation, col: Option<usize>) -> Option<Vec<f64>> {
-        let store = self.contacts.as_ref()?;
-        let k = col?.checked_sub(1).filter(|&k| k < 8)?;
-        let n = sim.atoms.len();
-        Some((0..n).map(|i| store.get(i).map_or(0.0, |r| r[k])).collect())
+        super::wall_contact::contacts_column(self.contacts.as_ref()?, sim.atoms.len(), col)
     }
     fn permute(&mut self, order: &[usize]) {
         let (tm, nh) = (self.tmax, self.nhist);

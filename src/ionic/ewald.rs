@@ -454,7 +454,7 @@ mod tests {
     }
 
     fn random_neutral(n: usize, l: f64, seed: u64) -> (Vec<Vec3>, Vec<f64>) {
-        let mut rng = crate::ionic::rng::Rng::new(seed);
+        let mut rng = crate::xoshiro::Rng::new(seed);
         let mut pos = Vec::new();
         let mut q = Vec::new();
         // centrosymmetric pairs of equal charge give zero dipole moment, so the spherical

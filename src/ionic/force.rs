@@ -80,7 +80,7 @@ mod tests {
 
     #[test]
     fn block_average_of_independent_samples_has_the_standard_error() {
-        let mut r = crate::ionic::rng::Rng::new(3);
+        let mut r = crate::xoshiro::Rng::new(3);
         let x: Vec<f64> = (0..40_000).map(|_| r.uniform()).collect();
         let e = block_average(&x, 20);
         let want = (1.0f64 / 12.0 / 40_000.0).sqrt();
@@ -91,7 +91,7 @@ mod tests {
     #[test]
     fn block_average_sees_correlation() {
         // a series that is constant over runs of 100: naive error would be 10x too small
-        let mut r = crate::ionic::rng::Rng::new(4);
+        let mut r = crate::xoshiro::Rng::new(4);
         let mut x = Vec::new();
         for _ in 0..400 {
             let v = r.uniform();

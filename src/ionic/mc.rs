@@ -14,9 +14,9 @@
 
 use super::ewald::{min_image, Ewald, EwaldParams, KVectors, Recip};
 use super::force::{block_average, contact_force, Estimate, Sample};
-use super::rng::Rng;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
+use crate::xoshiro::Rng;
 use std::f64::consts::PI;
 
 const E_CHARGE: f64 = 1.602176634e-19;

@@ -13,5 +13,4 @@
 pub mod ewald;
 pub mod force;
 pub mod mc;
-pub mod rng;
 pub mod sweep;

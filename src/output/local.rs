@@ -15,13 +15,12 @@
 
 use super::columns::{ColumnRef, RefKind};
 use super::dump::Formats;
-use super::{check_file_name, frame_name, Frame, GroupLookup, Schedule};
+use super::{check_file_name, Frame, GroupLookup, Schedule};
 use crate::error::{Error, Result};
 use crate::input::words::{unknown, Args, Command};
 use crate::printf::{format_int, format_number};
 use std::fmt::Write as _;
-use std::fs::{File, OpenOptions};
-use std::io::Write as _;
+use std::fs::File;
 
 pub const MODIFY_KEYWORDS: &[&str] = &[
     "append", "delay", "every", "first", "flush", "format", "label", "pad",
@@ -156,28 +155,15 @@ impl DumpLocal {
     }
 
     fn emit(&mut self, step: i64, text: &str) -> Result<()> {
-        let multi = self.file.contains('*');
-        let name = frame_name(&self.file, step, self.pad);
-        let io =
-            |e: std::io::Error| Error::new(format!("dump {}: cannot write '{name}': {e}", self.id));
-        if multi || self.out.is_none() {
-            let f = OpenOptions::new()
-                .create(true)
-                .write(true)
-                .append(self.append)
-                .truncate(!self.append)
-                .open(&name)
-                .map_err(io)?;
-            self.out = Some(f);
-        }
-        let f = self.out.as_mut().unwrap();
-        f.write_all(text.as_bytes())
-            .and_then(|_| f.flush())
-            .map_err(io)?;
-        if multi {
-            self.out = None;
-        }
-        Ok(())
+        super::emit_frame(
+            &mut self.out,
+            &self.id,
+            &self.file,
+            self.pad,
+            self.append,
+            step,
+            text,
+        )
     }
 
     fn fmt_err(&self, e: String) -> Error {

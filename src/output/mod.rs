@@ -146,6 +146,43 @@ pub fn frame_name(file: &str, step: i64, pad: usize) -> String {
     file.replacen('*', &format!("{step:0pad$}"), 1)
 }
 
+/// Write one dump frame's text: to `pattern` with `*` replaced by the step (a file per frame),
+/// or appended to the file kept open in `out` (opened on first use, truncated unless `append`).
+pub fn emit_frame(
+    out: &mut Option<std::fs::File>,
+    id: &str,
+    pattern: &str,
+    pad: usize,
+    append: bool,
+    step: i64,
+    text: &str,
+) -> crate::error::Result<()> {
+    use std::io::Write as _;
+    let multi = pattern.contains('*');
+    let name = frame_name(pattern, step, pad);
+    let io = |e: std::io::Error| {
+        crate::error::Error::new(format!("dump {id}: cannot write '{name}': {e}"))
+    };
+    if multi || out.is_none() {
+        let f = std::fs::OpenOptions::new()
+            .create(true)
+            .write(true)
+            .append(append)
+            .truncate(!append)
+            .open(&name)
+            .map_err(io)?;
+        *out = Some(f);
+    }
+    let f = out.as_mut().expect("opened above");
+    f.write_all(text.as_bytes())
+        .and_then(|_| f.flush())
+        .map_err(io)?;
+    if multi {
+        *out = None;
+    }
+    Ok(())
+}
+
 /// Refuse file names we cannot honour, at the file word.
 pub fn check_file_name(w: &Word) -> Result<()> {
     let f = &w.text;

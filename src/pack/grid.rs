@@ -151,7 +151,7 @@ mod tests {
 
     #[test]
     fn finds_every_pair_within_cutoff_as_brute_force() {
-        let mut r = super::super::rng::Rng::new(5);
+        let mut r = crate::xoshiro::Rng::new(5);
         let len = Vec3::new(10.0, 7.0, 3.0);
         let per = [true, false, true];
         let x: Vec<Vec3> = (0..300)

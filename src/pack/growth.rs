@@ -8,10 +8,10 @@
 //! the pocket is made). The ratio is what the construction gives; Bennett reports ~0.61 for
 //! the cluster core. Cost grows like N times the ~40 neighbours squared: fine to ~1e5 spheres.
 
-use super::rng::Rng;
 use super::sizes::Sizes;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
+use crate::xoshiro::Rng;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 

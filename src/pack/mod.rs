@@ -18,7 +18,6 @@ pub mod growth;
 pub mod lattice;
 pub mod measure;
 pub mod random;
-pub mod rng;
 pub mod sizes;
 pub mod write;
 
@@ -173,7 +172,7 @@ pub fn generate(spec: &Spec) -> Result<(Packing, Option<random::Stats>)> {
     spec.validate()?;
     let lo = Vec3::ZERO;
     let mut hi = spec.len;
-    let mut rng = rng::Rng::new(spec.seed);
+    let mut rng = crate::xoshiro::Rng::new(spec.seed);
     let mut stats = None;
     let (x, d) = match spec.method {
         Method::Fcc | Method::Hcp => {

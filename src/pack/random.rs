@@ -19,9 +19,9 @@
 //! Tuning knobs are the constants below; change them only with the tests in tests/pack.rs.
 
 use super::grid::{wrap, Grid};
-use super::rng::Rng;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
+use crate::xoshiro::Rng;
 use rayon::prelude::*;
 
 /// Highest target accepted for one size (random close packing; above it the minimiser jams).

@@ -8,8 +8,8 @@
 //! To add a distribution: a variant, its arm in [`Sizes::sample`] and [`Sizes::max`], and its
 //! spelling in [`Sizes::parse`].
 
-use super::rng::Rng;
 use crate::error::{Error, Result};
+use crate::xoshiro::Rng;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Sizes {

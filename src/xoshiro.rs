@@ -1,9 +1,8 @@
-//! The packing generator's random stream: xoshiro256** seeded through SplitMix64
-//! (Blackman and Vigna, 2018). Small, fast and fully determined by the 64-bit seed, so a
-//! specimen is reproducible from `--seed` alone on any machine and thread count.
-//!
-//! Every method draws from one sequential stream before (or outside) its parallel loops;
-//! nothing random happens inside a rayon loop.
+//! The random stream of the tools that need not match LAMMPS's generators (`pack`, `ionic-mc`):
+//! xoshiro256** seeded through SplitMix64 (Blackman and Vigna, 2018). Small, fast and fully
+//! determined by the 64-bit seed, so results are reproducible from the seed alone on any
+//! machine and thread count (callers draw from one stream per sequential task; seed + index
+//! gives independent-looking streams). LAMMPS's own generators are in `random.rs`.
 
 /// xoshiro256** generator.
 #[derive(Clone, Debug)]
@@ -44,6 +43,12 @@ impl Rng {
     #[inline]
     pub fn uniform(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform index in 0..n.
+    #[inline]
+    pub fn below(&mut self, n: usize) -> usize {
+        (((self.next_u64() >> 32) * n as u64) >> 32) as usize
     }
 
     /// Standard normal deviate (Box-Muller; one of the pair is discarded to keep it stateless).
