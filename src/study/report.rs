@@ -299,6 +299,48 @@ pub fn markdown(r: &Results, figures: &[PathBuf]) -> String {
         r.records.len() - ok,
         env!("CARGO_PKG_VERSION")
     );
+    if st.sweeps.iter().any(|s| s.role != Role::Other) {
+        table2(r, &mut o);
+        trends_table(r, &mut o);
+    } else {
+        runs_table(r, &mut o);
+    }
+    let failed: Vec<_> = r
+        .records
+        .iter()
+        .filter(|x| x.status != Status::Ok)
+        .collect();
+    if !failed.is_empty() {
+        let _ = writeln!(o, "\n## Failed runs\n");
+        for f in failed {
+            let _ = writeln!(
+                o,
+                "- `{}` ({}): {}",
+                f.id,
+                status_name(f.status),
+                f.error
+                    .as_deref()
+                    .unwrap_or("")
+                    .lines()
+                    .next()
+                    .unwrap_or("")
+            );
+        }
+    }
+    let _ = writeln!(o, "\n## Figures\n");
+    for p in figures
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "svg"))
+    {
+        let rel = p.strip_prefix(&st.out).unwrap_or(p);
+        let _ = writeln!(o, "![{}]({})", rel.display(), rel.display());
+    }
+    o
+}
+
+/// Table 2 of the report beside csh-dem's baseline at each packing.
+fn table2(r: &Results, o: &mut String) {
+    let st = r.study;
     let _ = writeln!(o, "## Table 2: baseline (Table 1 parameters)\n");
     let _ = writeln!(
         o,
@@ -335,6 +377,10 @@ pub fn markdown(r: &Results, figures: &[PathBuf]) -> String {
         s.dedup();
         s.join("; ")
     });
+}
+
+/// The verdict on each trend of sections 3.2-3.6.
+fn trends_table(r: &Results, o: &mut String) {
     let trends = trends::evaluate(r);
     let count = |v: fn(&Verdict) -> bool| trends.iter().filter(|t| v(&t.verdict)).count();
     let _ = writeln!(
@@ -362,37 +408,28 @@ pub fn markdown(r: &Results, figures: &[PathBuf]) -> String {
             t.evidence.replace('|', "/")
         );
     }
-    let failed: Vec<_> = r
-        .records
-        .iter()
-        .filter(|x| x.status != Status::Ok)
-        .collect();
-    if !failed.is_empty() {
-        let _ = writeln!(o, "\n## Failed runs\n");
-        for f in failed {
-            let _ = writeln!(
-                o,
-                "- `{}` ({}): {}",
-                f.id,
-                status_name(f.status),
-                f.error
-                    .as_deref()
-                    .unwrap_or("")
-                    .lines()
-                    .next()
-                    .unwrap_or("")
-            );
-        }
+}
+
+/// A study without the report's roles (e.g. a convergence study): one row per run.
+fn runs_table(r: &Results, o: &mut String) {
+    let _ = writeln!(
+        o,
+        "## Runs\n\n| run | M (GPa) | H (GPa) | pop-ins | P_max | fit R2 | wall (s) |\n|---|---|---|---|---|---|---|"
+    );
+    for x in r.records {
+        let cells = match &x.metrics {
+            Some(m) => format!(
+                "{} | {} | {} | {} | {:.4} ",
+                g(m.modulus),
+                g(m.hardness),
+                m.popins,
+                g(m.p_max),
+                m.r2
+            ),
+            None => format!("{} | | | | ", status_name(x.status)),
+        };
+        let _ = writeln!(o, "| {} | {cells}| {:.0} |", x.id, x.wall_seconds);
     }
-    let _ = writeln!(o, "\n## Figures\n");
-    for p in figures
-        .iter()
-        .filter(|p| p.extension().is_some_and(|e| e == "svg"))
-    {
-        let rel = p.strip_prefix(&st.out).unwrap_or(p);
-        let _ = writeln!(o, "![{}]({})", rel.display(), rel.display());
-    }
-    o
 }
 
 /// Write `results.csv`, the figures and `report.md` under the study's output directory.
