@@ -10,7 +10,9 @@
 //!   now, [6] bonds formed since the reference, [7] newly opened surface = sum over the broken
 //!   reference bonds of A (default pi R_eff^2, R_eff = r_i r_j/(r_i + r_j), from the radii now),
 //!   [8] onset step: the first evaluated step at which item [1] exceeds its reference value
-//!   (-1 until then), [9] the simulated time of that step (-1 until then). Scalar = [5].
+//!   (-1 until then), [9] the simulated time of that step (-1 until then), [10] size of the
+//!   second largest cluster, [11] net opened surface = [7] minus the same sum over the bonds
+//!   formed since the reference. Scalar = [5].
 //! - `compute ID group contact/broken [gap G | cutoff D]` (extension): global vector [1] reference
 //!   contacts broken now, [2] contacts formed since the reference, [3] cumulative breaks and
 //!   [4] cumulative formations counted between successive evaluations, [5] contacts now.
@@ -62,7 +64,7 @@ impl Link {
 }
 
 /// `cutoff D` (or a bare number, LAMMPS syntax) or `gap G`.
-fn parse_link(args: &mut Args, bare_allowed: bool) -> Result<Link> {
+pub(crate) fn parse_link(args: &mut Args, bare_allowed: bool) -> Result<Link> {
     let w = args.peek().ok_or_else(|| args.missing("cutoff or gap"))?;
     match w.text.as_str() {
         "gap" => {
@@ -165,7 +167,64 @@ impl Compute for ClusterAtom {
     }
 }
 
-type Bond = (i64, i64);
+/// A bond: the pair of atom IDs, smaller first.
+pub type Bond = (i64, i64);
+
+/// The bonds of `pairs` as sorted, deduplicated ID pairs (independent of particle order).
+pub fn sorted_bonds(sim: &Simulation, pairs: &[(usize, usize)]) -> Vec<Bond> {
+    let t = &sim.atoms.tag;
+    let mut b: Vec<Bond> = pairs
+        .iter()
+        .map(|&(i, j)| (t[i].min(t[j]), t[i].max(t[j])))
+        .collect();
+    b.sort_unstable();
+    b.dedup();
+    b
+}
+
+/// Elements of sorted `a` missing from sorted `b` (a merge: linear, no hashing, so it stays
+/// cheap at a million bonds).
+pub fn sorted_difference(a: &[Bond], b: &[Bond]) -> Vec<Bond> {
+    let mut out = Vec::new();
+    let mut k = 0;
+    for &x in a {
+        while k < b.len() && b[k] < x {
+            k += 1;
+        }
+        if k >= b.len() || b[k] != x {
+            out.push(x);
+        }
+    }
+    out
+}
+
+/// Surface opened when `bond` breaks: `area` if given, else its contact cross-section
+/// pi R_eff^2 with R_eff = r_i r_j/(r_i + r_j) from the radii now (0 if a particle is gone).
+#[inline]
+pub fn bond_area(sim: &Simulation, bond: Bond, area: Option<f64>) -> f64 {
+    if let Some(v) = area {
+        return v;
+    }
+    let a = &sim.atoms;
+    match (a.index_of(bond.0), a.index_of(bond.1)) {
+        (Some(i), Some(j)) => {
+            let r = a.radius[i] * a.radius[j] / (a.radius[i] + a.radius[j]);
+            std::f64::consts::PI * r * r
+        }
+        _ => 0.0,
+    }
+}
+
+/// Sizes of the clusters of a `cluster_ids` result (0 = outside the group), largest first.
+pub fn cluster_sizes(ids: &[f64]) -> Vec<usize> {
+    let mut sizes = std::collections::HashMap::new();
+    for &c in ids.iter().filter(|&&c| c > 0.0) {
+        *sizes.entry(c as i64).or_insert(0usize) += 1;
+    }
+    let mut s: Vec<usize> = sizes.into_values().collect();
+    s.sort_unstable_by(|a, b| b.cmp(a));
+    s
+}
 
 fn bond_set(sim: &Simulation, pairs: &[(usize, usize)]) -> HashSet<Bond> {
     let t = &sim.atoms.tag;
@@ -248,36 +307,33 @@ impl ClusterStats {
         }
         let pairs = linked_pairs(sim, self.group, self.link);
         let ids = cluster_ids(sim, self.group, &pairs);
-        let mut sizes = std::collections::HashMap::new();
-        for &c in ids.iter().filter(|&&c| c > 0.0) {
-            *sizes.entry(c as i64).or_insert(0usize) += 1;
-        }
-        let nclusters = sizes.values().filter(|&&s| s >= self.minsize).count() as f64;
-        let largest = sizes.values().copied().max().unwrap_or(0) as f64;
+        let sizes = cluster_sizes(&ids);
+        let nclusters = sizes.iter().filter(|&&s| s >= self.minsize).count() as f64;
+        let largest = sizes.first().copied().unwrap_or(0) as f64;
+        let second = sizes.get(1).copied().unwrap_or(0) as f64;
         let now = bond_set(sim, &pairs);
         let first = h.reference.is_none();
-        let (broken, formed) = track(&mut h, &now);
+        let (broken, _) = track(&mut h, &now);
         if first {
             h.ref_clusters = nclusters;
         }
         if h.onset.is_none() && nclusters > h.ref_clusters {
             h.onset = Some((sim.step, sim.time()));
         }
-        let a = &sim.atoms;
-        let opened: f64 = broken
+        let reference = h.reference.as_ref();
+        let formed: Vec<Bond> = now
             .iter()
-            .map(|&(ti, tj)| match self.area {
-                Some(v) => v,
-                None => match (a.index_of(ti), a.index_of(tj)) {
-                    (Some(i), Some(j)) => {
-                        let r = a.radius[i] * a.radius[j] / (a.radius[i] + a.radius[j]);
-                        std::f64::consts::PI * r * r
-                    }
-                    _ => 0.0,
-                },
-            })
-            .sum::<f64>()
-            + 0.0; // an empty sum is -0.0
+            .filter(|b| reference.is_some_and(|r| !r.contains(b)))
+            .copied()
+            .collect();
+        let area = |bs: &[Bond]| {
+            bs.iter()
+                .map(|&b| bond_area(sim, b, self.area))
+                .sum::<f64>()
+        };
+        // + 0.0: an empty sum is -0.0.
+        let opened = area(&broken) + 0.0;
+        let net = opened - area(&formed) + 0.0;
         let (ostep, otime) = h.onset.map(|(s, t)| (s as f64, t)).unwrap_or((-1.0, -1.0));
         let nref = h.reference.as_ref().map(|r| r.len()).unwrap_or(0) as f64;
         let out = vec![
@@ -286,10 +342,12 @@ impl ClusterStats {
             nref,
             now.len() as f64,
             broken.len() as f64,
-            formed,
+            formed.len() as f64,
             opened,
             ostep,
             otime,
+            second,
+            net,
         ];
         h.last_step = Some(sim.step);
         h.last = out.clone();
@@ -311,7 +369,7 @@ impl Compute for ClusterStats {
         let v = self.values(sim);
         v.get(i.wrapping_sub(1)).copied().ok_or_else(|| {
             Error::new(format!(
-                "compute {} (cluster/stats) has 9 values, not {i}",
+                "compute {} (cluster/stats) has 11 values, not {i}",
                 self.id
             ))
         })

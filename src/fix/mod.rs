@@ -13,6 +13,7 @@ use std::any::Any;
 pub mod addforce;
 pub mod ave_time;
 pub mod aveforce;
+pub mod crack_detect;
 pub mod fix_print;
 pub mod freeze;
 pub mod gravity;
@@ -101,6 +102,7 @@ pub const STYLES: &[&str] = &[
     "mesh/surface",
     "mesh/surface/stress",
     "move/mesh",
+    "crack/detect",
 ];
 
 /// Common head of every fix command: `fix ID group style ...`.
@@ -143,6 +145,7 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
             Box::new(mesh_surface::MeshSurface::parse(id, bit, true, sim, args)?)
         }
         "move/mesh" => Box::new(move_mesh::MoveMesh::parse(id, sim, args)?),
+        "crack/detect" => Box::new(crack_detect::CrackDetect::parse(id, bit, sim, args)?),
         _ => return Err(unknown(head.style, "fix style", STYLES)),
     })
 }
