@@ -542,6 +542,20 @@ mod tests {
     }
 
     #[test]
+    fn sorted_difference_and_cluster_sizes() {
+        let a: Vec<Bond> = vec![(1, 2), (1, 3), (2, 5), (4, 9)];
+        let b: Vec<Bond> = vec![(1, 3), (2, 4), (4, 9), (7, 8)];
+        assert_eq!(sorted_difference(&a, &b), vec![(1, 2), (2, 5)]);
+        assert_eq!(sorted_difference(&b, &a), vec![(2, 4), (7, 8)]);
+        assert!(sorted_difference(&a, &a).is_empty());
+        assert_eq!(sorted_difference(&a, &[]), a);
+        // IDs 1 1 1 4 5 5, 0 = outside the group.
+        let ids = [1.0, 1.0, 0.0, 1.0, 4.0, 5.0, 5.0];
+        assert_eq!(cluster_sizes(&ids), vec![3, 2, 1]);
+        assert!(cluster_sizes(&[0.0, 0.0]).is_empty());
+    }
+
+    #[test]
     fn tracking_counts_broken_and_formed() {
         let mut h = History::default();
         let s0: HashSet<Bond> = [(1, 2), (2, 3), (3, 4)].into_iter().collect();

@@ -416,8 +416,13 @@ impl CrackDetect {
             .onset
             .map(|o| vec![(o.depth, format!("crack onset {:.3} {unit}", o.depth))])
             .unwrap_or_default();
+        let hlines = self
+            .surface
+            .map(|t| vec![(t, format!("surface threshold {} {unit}^2", g15(t)))])
+            .unwrap_or_default();
         Figure {
             title: format!("fix {} crack/detect", self.id),
+            hlines,
             xlabel: format!("depth [{unit}]"),
             ylabel: "opened surface, cluster counts (log)".into(),
             series,
@@ -469,10 +474,11 @@ impl Fix for CrackDetect {
         Ok(())
     }
     fn setup(&mut self, sim: &mut Simulation) -> Result<()> {
-        if self.reference.is_none() || sim.step % self.every == 0 {
-            if self.rows.last().map(|r| r.step) != Some(sim.step) {
-                self.record(sim)?;
-            }
+        // The first run's setup fixes the reference; later setups on a multiple of N evaluate
+        // unless the previous run's last step already did.
+        let due = self.reference.is_none() || sim.step % self.every == 0;
+        if due && self.rows.last().map(|r| r.step) != Some(sim.step) {
+            self.record(sim)?;
         }
         Ok(())
     }
