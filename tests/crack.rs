@@ -265,3 +265,20 @@ fn bad_options_are_errors() {
     let err = failing("crack_bad_var", &text);
     assert!(err.contains("nothere"), "{err}");
 }
+
+#[test]
+fn the_crack_deck_validates() {
+    // inputs/in.crack-0.74 parses and validates (csh-dem -check: no run, no files).
+    let dir = out_dir("crack_deck_check");
+    let out = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
+        .args(["-check", "-log", "none", "-in"])
+        .arg(root().join("inputs/in.crack-0.74"))
+        .current_dir(root())
+        .output()
+        .unwrap();
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    std::fs::write(dir.join("check.txt"), &text).unwrap();
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains("validated without errors"), "{text}");
+}
