@@ -23,6 +23,8 @@ pub struct Series {
     pub markers: bool,
     /// Markers only, no connecting line.
     pub scatter: bool,
+    /// Symmetric vertical error bars, one per point (empty: none).
+    pub yerr: Vec<f64>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -222,9 +224,12 @@ pub fn render_svg(fig: &Figure) -> String {
         ys.push(b.1);
     }
     for s in &fig.series {
-        for &(x, y) in &s.points {
+        for (i, &(x, y)) in s.points.iter().enumerate() {
             xs.push(x);
             ys.push(y);
+            if let Some(e) = s.yerr.get(i).filter(|e| e.is_finite()) {
+                ys.extend([y - e, y + e]);
+            }
         }
     }
     let ax = axis(&xs, fig.xlog);
@@ -335,6 +340,18 @@ pub fn render_svg(fig: &Figure) -> String {
                 o,
                 r#"<path d="{d}" fill="none" stroke="{c}" stroke-width="2" stroke-linejoin="round"{dash}/>"#
             );
+        }
+        for (&(x, y), e) in s.points.iter().zip(&s.yerr) {
+            if let (Some((cx, y0)), Some((_, y1))) = (pt(x, y - e), pt(x, y + e)) {
+                let _ = writeln!(
+                    o,
+                    r#"<path d="M{cx:.2},{y0:.2} L{cx:.2},{y1:.2} M{:.2},{y0:.2} L{:.2},{y0:.2} M{:.2},{y1:.2} L{:.2},{y1:.2}" fill="none" stroke="{c}" stroke-width="1.5"/>"#,
+                    cx - 4.0,
+                    cx + 4.0,
+                    cx - 4.0,
+                    cx + 4.0
+                );
+            }
         }
         if s.markers || s.scatter || pts.len() == 1 {
             for (x, y) in &pts {

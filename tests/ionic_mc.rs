@@ -1,10 +1,24 @@
 //! `csh-dem ionic-mc` end to end: a very short sweep through the binary writes a force-gap
 //! table that `IonicCurve` parses and `csh-dem cohesion-table --ionic` accepts, the same seed
 //! gives the same table, and bad options fail before any work.
+//!
+//! Physics of the Monte Carlo (small systems, a few seconds in release):
+//! * a lone macro-ion feels no mean force (symmetry), by both routes;
+//! * Metropolis samples the Boltzmann distribution: an ion pair's distance histogram against
+//!   direct Boltzmann-weighted integration of the same Ewald energy (detailed balance);
+//! * at low coupling (monovalent ions, low sigma) the ion profiles around a lone sphere follow
+//!   the Poisson-Boltzmann cell model of the same volume (`ionic::pb`);
+//! * the force route (direct + electrostatic + contact) and the virtual-displacement
+//!   (free-energy) route give the same mean force between two charged spheres.
 
 mod common;
 use common::*;
 use csh_dem::cohesion::ionic::IonicCurve;
+use csh_dem::ionic::ewald::min_image;
+use csh_dem::ionic::mc::{Model, RunSettings, System};
+use csh_dem::ionic::pb::PbCell;
+use csh_dem::math::Vec3;
+use std::f64::consts::PI;
 use std::process::Command;
 
 fn ionic_mc(dir: &std::path::Path, seed: &str) -> std::process::Output {
@@ -102,4 +116,238 @@ fn bad_options_fail_fast() {
         assert!(!out.status.success(), "{bad:?} accepted");
         assert!(!String::from_utf8_lossy(&out.stderr).is_empty());
     }
+}
+
+/// Monovalent salt around 3 nm spheres in a small box: low coupling (Xi = 2 pi lb^2 sigma ~ 1).
+fn low_coupling(lone: bool, gap: f64) -> Model {
+    Model {
+        box_l: if lone { 8.0 } else { 10.0 },
+        macro_diameter: 3.0,
+        ion_diameter: 0.4,
+        sigma: 0.05,
+        gap,
+        c_cation: 100.0,
+        c_anion: 100.0,
+        z_cation: 1,
+        z_anion: -1,
+        lone,
+        ..Model::default()
+    }
+}
+
+fn settings(eq: usize, prod: usize, seed: u64) -> RunSettings {
+    RunSettings {
+        equilibration_sweeps: eq,
+        production_sweeps: prod,
+        blocks: 20,
+        accuracy_pn: 0.2,
+        seed,
+        ..RunSettings::default()
+    }
+}
+
+#[test]
+fn lone_macro_ion_feels_no_mean_force() {
+    // divalent counter-ions, strongly bound: the hardest case for the contact count
+    let m = Model {
+        box_l: 8.0,
+        macro_diameter: 3.0,
+        sigma: 0.3,
+        c_cation: 50.0,
+        c_anion: 100.0,
+        lone: true,
+        ..Model::default()
+    };
+    let run = settings(100, 1500, 11);
+    let p = System::new(&m, &run).unwrap().run(&run, &|| {});
+    eprintln!(
+        "lone: el {:?} contact {:?} total {:?} virtual {:?}",
+        p.electrostatic, p.contact, p.total, p.virtual_route
+    );
+    assert_eq!(p.direct, 0.0);
+    // the contact term alone is ~kT/dr per collision: it must be resolved, and vanish
+    let kt_dr = m.kt_per_nm_pn() / run.dr;
+    assert!(p.total.err < 0.5 * kt_dr, "too noisy: {:?}", p.total);
+    assert!(p.total.mean.abs() < 3.5 * p.total.err, "{:?}", p.total);
+    assert!(
+        p.virtual_route.mean.abs() < 3.5 * p.virtual_route.err,
+        "{:?}",
+        p.virtual_route
+    );
+}
+
+/// Two ions (+1, -1) and a neutral hard sphere: the pair-distance histogram of the Metropolis
+/// chain equals the Boltzmann-weighted histogram of uniformly drawn configurations, priced by
+/// the same Ewald energy from scratch.
+#[test]
+fn metropolis_samples_the_boltzmann_distribution() {
+    let l = 5.0;
+    let m = Model {
+        box_l: l,
+        macro_diameter: 1.0,
+        ion_diameter: 0.4,
+        sigma: 0.0,
+        // one ion of each: 13.3 mM in 125 nm^3
+        c_cation: 13.8,
+        c_anion: 13.8,
+        z_cation: 1,
+        z_anion: -1,
+        lone: true,
+        ..Model::default()
+    };
+    assert_eq!(m.species(), vec![(1, 1), (-1, 1)]);
+    let run = settings(0, 0, 3);
+    let mut s = System::new(&m, &run).unwrap();
+    let rc = m.contact();
+    let bins = [0.4, 0.6, 0.9, 1.3, 1.8, 2.5];
+    let bin = |r: f64| bins.windows(2).position(|w| r >= w[0] && r < w[1]);
+    // Metropolis
+    let n_mc = 400_000;
+    let mut hist_mc = vec![0.0; bins.len() - 1];
+    let mut e_mc = 0.0;
+    for k in 0..n_mc {
+        s.try_move(1.0);
+        if k % 4 == 0 {
+            let r = min_image(s.pos[2] - s.pos[3], l).norm();
+            if let Some(b) = bin(r) {
+                hist_mc[b] += 1.0;
+            }
+            e_mc += s.energy();
+        }
+    }
+    let n_s = (n_mc / 4) as f64;
+    e_mc /= n_s;
+    // direct integration: uniform pairs outside the sphere and each other, weight exp(-U)
+    let mut rng = csh_dem::xoshiro::Rng::new(17);
+    let mut hist_w = vec![0.0; bins.len() - 1];
+    let (mut wsum, mut ew) = (0.0, 0.0);
+    let centre = s.pos[0];
+    let mut trial = s.pos.clone();
+    let draws = 60_000;
+    let mut kept = 0;
+    while kept < draws {
+        let a = Vec3::new(rng.uniform(), rng.uniform(), rng.uniform()) * l;
+        let b = Vec3::new(rng.uniform(), rng.uniform(), rng.uniform()) * l;
+        if min_image(a - centre, l).norm() < rc
+            || min_image(b - centre, l).norm() < rc
+            || min_image(a - b, l).norm() < m.ion_diameter
+        {
+            continue;
+        }
+        kept += 1;
+        trial[2] = a;
+        trial[3] = b;
+        let u = s.ewald.energy(&trial, &s.q);
+        let w = (-u).exp();
+        wsum += w;
+        ew += w * u;
+        if let Some(k) = bin(min_image(a - b, l).norm()) {
+            hist_w[k] += w;
+        }
+    }
+    ew /= wsum;
+    for k in 0..hist_mc.len() {
+        let (p_mc, p_w) = (hist_mc[k] / n_s, hist_w[k] / wsum);
+        // binomial errors; the chain's samples are correlated (x2 in sigma allowed)
+        let err = 2.0 * (p_mc * (1.0 - p_mc) / n_s).sqrt() + 3.0 * (p_w / draws as f64).sqrt();
+        eprintln!("bin {k}: MC {p_mc:.4} Boltzmann {p_w:.4} +- {err:.4}");
+        assert!((p_mc - p_w).abs() < 4.0 * err, "bin {k}: {p_mc} vs {p_w}");
+    }
+    eprintln!("<U> MC {e_mc:.4} Boltzmann {ew:.4}");
+    // the pair is bound often enough for the test to see the attraction
+    assert!(ew < -0.3, "{ew}");
+    assert!((e_mc - ew).abs() < 0.06, "<U> {e_mc} vs {ew}");
+}
+
+#[test]
+fn ion_profiles_follow_poisson_boltzmann_at_low_coupling() {
+    let m = low_coupling(true, 0.5);
+    let run = settings(200, 0, 5);
+    let mut s = System::new(&m, &run).unwrap();
+    let sp = m.species();
+    let zm = m.macro_charge() as f64;
+    // warm up
+    let n = s.pos.len() - 2;
+    for _ in 0..200 * n {
+        s.try_move(0.6);
+    }
+    let rc = m.contact();
+    let (w, nb) = (0.1, 15);
+    let mut cat = vec![0.0; nb];
+    let mut an = vec![0.0; nb];
+    let sweeps = 5000;
+    for _ in 0..sweeps {
+        for _ in 0..n {
+            s.try_move(0.6);
+        }
+        for j in 2..s.pos.len() {
+            let r = min_image(s.pos[j] - s.pos[0], m.box_l).norm();
+            let b = ((r - rc) / w) as usize;
+            if b < nb {
+                if s.q[j] > 0.0 {
+                    cat[b] += 1.0;
+                } else {
+                    an[b] += 1.0;
+                }
+            }
+        }
+    }
+    let cell = PbCell {
+        rc,
+        r_cell: (3.0 * m.box_l.powi(3) / (4.0 * PI)).cbrt(),
+        z_macro: zm,
+        cation: (1.0, sp[0].1 as f64),
+        anion: (-1.0, sp[1].1 as f64),
+        lb: m.bjerrum(),
+    };
+    let pb = cell.solve(4000).unwrap();
+    let mut worst: f64 = 0.0;
+    for b in 0..nb {
+        let (r0, r1) = (rc + b as f64 * w, rc + (b + 1) as f64 * w);
+        let vol = 4.0 / 3.0 * PI * (r1.powi(3) - r0.powi(3));
+        // PB bin average, volume-weighted
+        let k = 20;
+        let (mut pc, mut pa, mut vw) = (0.0, 0.0, 0.0);
+        for i in 0..k {
+            let r = r0 + (i as f64 + 0.5) * w / k as f64;
+            let (c, a) = pb.density_at(r);
+            pc += c * r * r;
+            pa += a * r * r;
+            vw += r * r;
+        }
+        let (pc, pa) = (pc / vw, pa / vw);
+        let (mc_c, mc_a) = (cat[b] / sweeps as f64 / vol, an[b] / sweeps as f64 / vol);
+        let (ec, ea) = (mc_c / pc - 1.0, mc_a / pa - 1.0);
+        eprintln!(
+            "r {:.2}: cation MC {mc_c:.4} PB {pc:.4} ({ec:+.3}), anion MC {mc_a:.4} PB {pa:.4} ({ea:+.3})",
+            0.5 * (r0 + r1)
+        );
+        worst = worst.max(ec.abs()).max(ea.abs());
+    }
+    // the profiles are structured: counter-ions enriched, co-ions depleted at contact
+    assert!(cat[0] / (cat[nb - 1] + 1.0) > 1.5, "{cat:?}");
+    assert!(worst < 0.08, "worst relative deviation from PB {worst}");
+}
+
+#[test]
+fn force_route_and_virtual_displacement_route_agree() {
+    let m = low_coupling(false, 0.5);
+    let run = RunSettings {
+        dr: 0.03,
+        ..settings(100, 1500, 7)
+    };
+    let p = System::new(&m, &run).unwrap().run(&run, &|| {});
+    eprintln!(
+        "two routes: direct {} el {:?} contact {:?} total {:?} virtual {:?}",
+        p.direct, p.electrostatic, p.contact, p.total, p.virtual_route
+    );
+    let err = (p.total.err.powi(2) + p.virtual_route.err.powi(2)).sqrt();
+    assert!(
+        (p.total.mean - p.virtual_route.mean).abs() < 3.5 * err,
+        "force route {:?} vs virtual route {:?}",
+        p.total,
+        p.virtual_route
+    );
+    // both resolve a clear force (double-layer repulsion plus collisions)
+    assert!(p.total.mean.abs() > 4.0 * err, "{:?}", p.total);
 }

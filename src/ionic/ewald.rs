@@ -208,6 +208,15 @@ impl PhaseTable {
             }
         }
     }
+    /// exp(i (kx x + ky y)) for the integer components (nx, ny).
+    #[inline(always)]
+    pub fn phase_xy(&self, nx: i32, ny: i32) -> (f64, f64) {
+        let m = self.m as i32;
+        let (ix, iy) = ((nx + m) as usize, (ny + m) as usize);
+        let (ar, ai) = (self.re[0][ix], self.im[0][ix]);
+        let (br, bi) = (self.re[1][iy], self.im[1][iy]);
+        (ar * br - ai * bi, ar * bi + ai * br)
+    }
     /// exp(i k.r) for the integer vector n.
     #[inline(always)]
     pub fn phase(&self, n: [i32; 3]) -> (f64, f64) {
@@ -235,6 +244,21 @@ pub struct Recip {
     d_im: Vec<f64>,
     old: PhaseTable,
     new: PhaseTable,
+    /// The k-vectors come in rows of fixed (nx, ny) and consecutive nz:
+    /// (nx, ny, first index, first nz, length). A move then costs one complex product per k.
+    rows: Vec<(i32, i32, usize, i32, usize)>,
+}
+
+/// The rows of consecutive nz at fixed (nx, ny) in the order [`KVectors::new`] makes them.
+fn rows_of(kv: &KVectors) -> Vec<(i32, i32, usize, i32, usize)> {
+    let mut rows: Vec<(i32, i32, usize, i32, usize)> = Vec::new();
+    for (k, n) in kv.n.iter().enumerate() {
+        match rows.last_mut() {
+            Some(r) if r.0 == n[0] && r.1 == n[1] && r.3 + r.4 as i32 == n[2] => r.4 += 1,
+            _ => rows.push((n[0], n[1], k, n[2], 1)),
+        }
+    }
+    rows
 }
 
 impl Recip {
@@ -243,6 +267,7 @@ impl Recip {
         let mut r = Recip {
             old: PhaseTable::new(kv.n_max),
             new: PhaseTable::new(kv.n_max),
+            rows: rows_of(&kv),
             kv,
             s_re: vec![0.0; nk],
             s_im: vec![0.0; nk],
@@ -279,16 +304,34 @@ impl Recip {
     pub fn delta(&mut self, q: f64, from: Vec3, to: Vec3) -> f64 {
         self.old.fill(from, self.kv.l);
         self.new.fill(to, self.kv.l);
+        let m = self.old.m;
+        let (o, nw) = (&self.old, &self.new);
+        let (ozr, ozi) = (&o.re[2], &o.im[2]);
+        let (nzr, nzi) = (&nw.re[2], &nw.im[2]);
         let mut de = 0.0;
-        for k in 0..self.kv.len() {
-            let n = self.kv.n[k];
-            let (oc, os) = self.old.phase(n);
-            let (nc, ns) = self.new.phase(n);
-            let (dr, di) = (q * (nc - oc), q * (ns - os));
-            self.d_re[k] = dr;
-            self.d_im[k] = di;
-            let (sr, si) = (self.s_re[k], self.s_im[k]);
-            de += self.kv.weight[k] * (2.0 * (sr * dr + si * di) + dr * dr + di * di);
+        for &(nx, ny, k0, nz0, len) in &self.rows {
+            // exp(i (kx x + ky y)) once per row, then one complex product per k
+            let (oxr, oxi) = o.phase_xy(nx, ny);
+            let (nxr, nxi) = nw.phase_xy(nx, ny);
+            let z0 = (nz0 + m as i32) as usize;
+            let w = &self.kv.weight[k0..k0 + len];
+            let (sr, si) = (&self.s_re[k0..k0 + len], &self.s_im[k0..k0 + len]);
+            let (dre, dim) = (
+                &mut self.d_re[k0..k0 + len],
+                &mut self.d_im[k0..k0 + len],
+            );
+            let (ozr, ozi) = (&ozr[z0..z0 + len], &ozi[z0..z0 + len]);
+            let (nzr, nzi) = (&nzr[z0..z0 + len], &nzi[z0..z0 + len]);
+            for j in 0..len {
+                let oc = oxr * ozr[j] - oxi * ozi[j];
+                let os = oxr * ozi[j] + oxi * ozr[j];
+                let nc = nxr * nzr[j] - nxi * nzi[j];
+                let ns = nxr * nzi[j] + nxi * nzr[j];
+                let (dr, di) = (q * (nc - oc), q * (ns - os));
+                dre[j] = dr;
+                dim[j] = di;
+                de += w[j] * (2.0 * (sr[j] * dr + si[j] * di) + dr * dr + di * di);
+            }
         }
         de
     }

@@ -13,7 +13,7 @@
 //! keep the cell list and [`Recip`] in step on acceptance, as [`System::try_move`] does.
 
 use super::ewald::{min_image, Ewald, EwaldParams, KVectors, Recip};
-use super::force::{block_average, contact_force, Estimate, Sample};
+use super::force::{block_average, contact_force, virtual_force, Estimate, Sample};
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::xoshiro::Rng;
@@ -46,6 +46,9 @@ pub struct Model {
     pub eps_r: f64,
     /// Temperature [K].
     pub temperature: f64,
+    /// One macro-ion only (the partner is absent: no charge, no excluded volume). Its mean
+    /// force must vanish by symmetry; used by the tests and the Poisson-Boltzmann check.
+    pub lone: bool,
 }
 
 impl Default for Model {
@@ -62,6 +65,7 @@ impl Default for Model {
             z_anion: -1,
             eps_r: 78.5,
             temperature: 298.15,
+            lone: false,
         }
     }
 }
@@ -90,7 +94,15 @@ impl Model {
     }
     /// Volume open to ion centres (box minus the two excluded spheres) [nm^3].
     pub fn free_volume(&self) -> f64 {
-        self.box_l.powi(3) - 2.0 * 4.0 / 3.0 * PI * self.contact().powi(3)
+        self.box_l.powi(3) - self.n_macro() as f64 * 4.0 / 3.0 * PI * self.contact().powi(3)
+    }
+    /// Number of macro-ions present (1 when `lone`).
+    pub fn n_macro(&self) -> i64 {
+        if self.lone {
+            1
+        } else {
+            2
+        }
     }
 
     /// Ion species as (valence, count): salt from the concentrations over the free volume, plus
@@ -101,7 +113,7 @@ impl Model {
         let mut n_cat = (self.c_cation * per_nm3 * v).round() as i64;
         let mut n_an = (self.c_anion * per_nm3 * v).round() as i64;
         let (zc, za) = (self.z_cation as i64, self.z_anion as i64);
-        let mut net = 2 * self.macro_charge() + zc * n_cat + za * n_an;
+        let mut net = self.n_macro() * self.macro_charge() + zc * n_cat + za * n_an;
         while net < 0 {
             n_cat += 1;
             net += zc;
@@ -215,6 +227,8 @@ pub struct RunSettings {
     pub rc: Option<f64>,
     /// Initial maximum displacement [nm].
     pub delta: f64,
+    /// Samples per sweep (one every N/k trial moves); block averaging absorbs the correlation.
+    pub samples_per_sweep: usize,
     pub seed: u64,
 }
 
@@ -228,45 +242,53 @@ impl Default for RunSettings {
             accuracy_pn: 0.05,
             rc: None,
             delta: 0.5,
+            samples_per_sweep: 4,
             seed: 1,
         }
     }
 }
 
-/// Cubic-Hermite table of the real-space kernel erfc(alpha r)/r on a uniform grid.
+/// Cubic-Hermite table of the real-space kernel erfc(alpha r)/r on a uniform grid, one
+/// interval (f0, h f0', f1, h f1') per 32 bytes so an evaluation touches one cache line; the
+/// grid (4 pm, ~2500 intervals for rc = 10 nm) keeps the table in L2 and the interpolation
+/// error below 1e-8 relative at ion contact. Below 0.1 nm the kernel is evaluated exactly.
 #[derive(Clone, Debug)]
 struct KernelTable {
-    h: f64,
+    inv_h: f64,
     rc: f64,
-    f: Vec<f64>,
-    df: Vec<f64>,
+    c: Vec<[f64; 4]>,
     exact: Ewald,
 }
 
 impl KernelTable {
+    const H: f64 = 0.004;
+    const EXACT_BELOW: f64 = 0.1;
     fn new(ew: &Ewald) -> KernelTable {
-        let h = 5e-4;
+        let h = Self::H;
         let n = (ew.p.rc / h).ceil() as usize + 2;
-        let mut f = vec![0.0; n];
-        let mut df = vec![0.0; n];
-        for i in 1..n {
-            let r = i as f64 * h;
-            // evaluate beyond rc too, so the last interval interpolates smoothly up to rc
-            let e = Ewald {
-                p: EwaldParams {
-                    rc: f64::INFINITY,
-                    ..ew.p
-                },
-                ..ew.clone()
-            };
-            f[i] = e.real_kernel(r);
-            df[i] = -e.real_force_kernel(r);
-        }
+        // evaluate beyond rc too, so the last interval interpolates smoothly up to rc
+        let e = Ewald {
+            p: EwaldParams {
+                rc: f64::INFINITY,
+                ..ew.p
+            },
+            ..ew.clone()
+        };
+        let node = |i: usize| {
+            let r = (i as f64 * h).max(1e-3);
+            (e.real_kernel(r), -e.real_force_kernel(r) * h)
+        };
+        let c = (0..n)
+            .map(|i| {
+                let (f0, d0) = node(i);
+                let (f1, d1) = node(i + 1);
+                [f0, d0, f1, d1]
+            })
+            .collect();
         KernelTable {
-            h,
+            inv_h: 1.0 / h,
             rc: ew.p.rc,
-            f,
-            df,
+            c,
             exact: ew.clone(),
         }
     }
@@ -275,14 +297,13 @@ impl KernelTable {
         if r >= self.rc {
             return 0.0;
         }
-        let x = r / self.h;
-        let i = x as usize;
-        if i < 40 {
+        if r < Self::EXACT_BELOW {
             return self.exact.real_kernel(r);
         }
+        let x = r * self.inv_h;
+        let i = x as usize;
         let t = x - i as f64;
-        let (f0, f1) = (self.f[i], self.f[i + 1]);
-        let (d0, d1) = (self.df[i] * self.h, self.df[i + 1] * self.h);
+        let [f0, d0, f1, d1] = self.c[i];
         let t2 = t * t;
         let t3 = t2 * t;
         (2.0 * t3 - 3.0 * t2 + 1.0) * f0
@@ -345,12 +366,18 @@ pub struct System {
     pub lb: f64,
     pub pos: Vec<Vec3>,
     pub q: Vec<f64>,
+    /// Structure-of-arrays copy of `pos` for the real-space loop (kept in step by
+    /// [`System::commit`] and [`System::rebuild_cells`]).
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    zs: Vec<f64>,
     recip: Recip,
     /// Structure factor of the two macro-ions alone (fixed).
     macro_s: (Vec<f64>, Vec<f64>),
     table: KernelTable,
     cells: Cells,
-    contact2: f64,
+    /// Squared ion contact distance of each macro-ion (0 for an absent partner).
+    contact2: [f64; 2],
     ion_d2: f64,
     rng: Rng,
     /// Unit vector from macro-ion 0 to macro-ion 1.
@@ -369,6 +396,9 @@ pub struct PointResult {
     pub electrostatic: Estimate,
     pub contact: Estimate,
     pub total: Estimate,
+    /// The same mean force from the second route (free-energy change of virtual macro-ion
+    /// displacements, electrostatics and collisions together) [pN].
+    pub virtual_route: Estimate,
     pub acceptance: f64,
     pub delta: f64,
     pub samples: usize,
@@ -386,11 +416,12 @@ impl System {
         let d = model.centre_distance();
         let mut pos = vec![c - axis * (d / 2.0), c + axis * (d / 2.0)];
         let zm = model.macro_charge() as f64;
-        let mut q = vec![zm, zm];
+        let mut q = vec![zm, if model.lone { 0.0 } else { zm }];
         let species = model.species();
         let n_ions: usize = species.iter().map(|s| s.1).sum();
         let mut rng = Rng::new(run.seed);
-        let contact2 = model.contact().powi(2);
+        let c2 = model.contact().powi(2);
+        let contact2 = [c2, if model.lone { 0.0 } else { c2 }];
         let ion_d2 = model.ion_diameter.powi(2);
         let mut cells = Cells::new(l, model.ion_diameter, n_ions + 2);
         for &(z, count) in &species {
@@ -440,6 +471,9 @@ impl System {
             model: model.clone(),
             ewald,
             lb,
+            xs: pos.iter().map(|p| p.x).collect(),
+            ys: pos.iter().map(|p| p.y).collect(),
+            zs: pos.iter().map(|p| p.z).collect(),
             pos,
             q,
             recip,
@@ -474,33 +508,66 @@ impl System {
         self.lb * real + self.recip.energy() - self.lb * self.ewald.p.alpha / PI.sqrt() * q2
     }
 
-    /// Energy change [kT] of moving ion i to `to` (the reciprocal change is kept for accept).
+    /// Real-space potential sum_j q_j erfc(alpha r)/r at `p` from every particle but `skip`
+    /// (no lb, no q_i). Branch-light: positions live in [0, L), so one conditional shift per
+    /// component is the minimum image.
+    #[inline]
+    fn real_potential(&self, skip: usize, p: Vec3) -> f64 {
+        let l = self.model.box_l;
+        let h = 0.5 * l;
+        let rc2 = self.table.rc * self.table.rc;
+        let part = |lo: usize, hi: usize| -> f64 {
+            let (xs, ys, zs, qs) = (
+                &self.xs[lo..hi],
+                &self.ys[lo..hi],
+                &self.zs[lo..hi],
+                &self.q[lo..hi],
+            );
+            let mut sum = 0.0;
+            for j in 0..xs.len() {
+                let w = |d: f64| {
+                    if d > h {
+                        d - l
+                    } else if d < -h {
+                        d + l
+                    } else {
+                        d
+                    }
+                };
+                let (dx, dy, dz) = (w(p.x - xs[j]), w(p.y - ys[j]), w(p.z - zs[j]));
+                let r2 = dx * dx + dy * dy + dz * dz;
+                if r2 < rc2 {
+                    sum += qs[j] * self.table.eval(r2.sqrt());
+                }
+            }
+            sum
+        };
+        part(0, skip) + part(skip + 1, self.pos.len())
+    }
+
+    /// Energy change [kT] of moving ion i to `to` (the reciprocal change is kept for
+    /// [`System::commit`]): O(N) real space + O(N_k) reciprocal space, nothing else.
     #[inline]
     pub fn trial_energy(&mut self, i: usize, to: Vec3) -> f64 {
         if self.lb == 0.0 || self.q[i] == 0.0 {
             return 0.0;
         }
-        let l = self.model.box_l;
         let from = self.pos[i];
-        let rc2 = self.table.rc * self.table.rc;
-        let mut real = 0.0;
-        for (j, (&rj, &qj)) in self.pos.iter().zip(&self.q).enumerate() {
-            if j == i {
-                continue;
-            }
-            // positions live in [0, L): one conditional shift per component is the minimum image
-            let rn2 = wrap(to - rj, l).norm2();
-            let ro2 = wrap(from - rj, l).norm2();
-            let mut k = 0.0;
-            if rn2 < rc2 {
-                k += self.table.eval(rn2.sqrt());
-            }
-            if ro2 < rc2 {
-                k -= self.table.eval(ro2.sqrt());
-            }
-            real += qj * k;
-        }
+        let real = self.real_potential(i, to) - self.real_potential(i, from);
         self.lb * self.q[i] * real + self.recip.delta(self.q[i], from, to)
+    }
+
+    /// Apply the move of ion i to `to` last priced by [`System::trial_energy`].
+    #[inline]
+    pub fn commit(&mut self, i: usize, to: Vec3) {
+        if self.lb != 0.0 && self.q[i] != 0.0 {
+            self.recip.accept();
+        }
+        self.pos[i] = to;
+        self.xs[i] = to.x;
+        self.ys[i] = to.y;
+        self.zs[i] = to.z;
+        self.cells.relocate(i, to);
     }
 
     /// One Metropolis trial move of a random ion; returns whether it was accepted.
@@ -530,13 +597,8 @@ impl System {
             return false;
         }
         let de = self.trial_energy(i, to);
-        let charged = self.lb != 0.0 && self.q[i] != 0.0;
         if de <= 0.0 || self.rng.uniform() < (-de).exp() {
-            if charged {
-                self.recip.accept();
-            }
-            self.pos[i] = to;
-            self.cells.relocate(i, to);
+            self.commit(i, to);
             true
         } else {
             false
@@ -545,6 +607,9 @@ impl System {
 
     /// Rebuild the cell list from the positions (after editing `pos` directly).
     pub fn rebuild_cells(&mut self) {
+        self.xs = self.pos.iter().map(|p| p.x).collect();
+        self.ys = self.pos.iter().map(|p| p.y).collect();
+        self.zs = self.pos.iter().map(|p| p.z).collect();
         self.cells = Cells::new(self.model.box_l, self.model.ion_diameter, self.pos.len());
         for i in 2..self.pos.len() {
             self.cells.insert(i, self.pos[i]);
@@ -569,12 +634,44 @@ impl System {
         (fr + freal).dot(self.axis)
     }
 
-    /// The fluctuating parts of the mean force in the current configuration [kT/nm].
+    /// The macro-ions whose force is sampled, with the sign that turns the projection on the
+    /// axis into "positive = away from the partner".
+    fn sampled_macros(&self) -> &'static [(usize, f64)] {
+        if self.model.lone {
+            &[(0, -1.0)]
+        } else {
+            &[(0, -1.0), (1, 1.0)]
+        }
+    }
+
+    /// Ions that would overlap macro-ion m if it were at `r`.
+    fn overlaps_at(&self, m: usize, r: Vec3) -> usize {
+        let l = self.model.box_l;
+        (2..self.pos.len())
+            .filter(|&j| min_image(self.pos[j] - r, l).norm2() < self.contact2[m])
+            .count()
+    }
+
+    /// Energy change [kT] of displacing macro-ion m to `to` (all ions and the partner fixed);
+    /// nothing is kept.
+    fn macro_trial_energy(&mut self, m: usize, to: Vec3) -> f64 {
+        if self.lb == 0.0 || self.q[m] == 0.0 {
+            return 0.0;
+        }
+        let from = self.pos[m];
+        let real = self.real_potential(m, to) - self.real_potential(m, from);
+        self.lb * self.q[m] * real + self.recip.delta(self.q[m], from, to)
+    }
+
+    /// The fluctuating parts of the mean force in the current configuration [kT/nm], and the
+    /// virtual-displacement weights of the second route.
     pub fn sample(&mut self, dr: f64) -> Sample {
         let l = self.model.box_l;
+        let macros = self.sampled_macros();
+        let share = 1.0 / macros.len() as f64;
         let mut el = 0.0;
         if self.lb != 0.0 {
-            for (m, sign) in [(0usize, -1.0), (1, 1.0)] {
+            for &(m, sign) in macros {
                 let rm = self.pos[m];
                 let mut f =
                     self.recip
@@ -585,29 +682,35 @@ impl System {
                     f +=
                         d * (self.lb * self.q[m] * self.q[j] * self.ewald.real_force_kernel(r) / r);
                 }
-                el += 0.5 * sign * f.dot(self.axis);
+                el += share * sign * f.dot(self.axis);
             }
         }
         // virtual displacements: macro-ion 1 inward is -axis, macro-ion 0 inward is +axis
         let mut hs = 0.0;
-        for (m, sign) in [(0usize, -1.0), (1, 1.0)] {
+        let mut ln_w = [[f64::NEG_INFINITY; 2]; 2];
+        for (k, &(m, sign)) in macros.iter().enumerate() {
             let out = self.axis * sign;
             let r_in = self.pos[m] - out * dr;
             let r_out = self.pos[m] + out * dr;
-            let (mut n_in, mut n_out) = (0, 0);
-            for j in 2..self.pos.len() {
-                if min_image(self.pos[j] - r_in, l).norm2() < self.contact2 {
-                    n_in += 1;
-                }
-                if min_image(self.pos[j] - r_out, l).norm2() < self.contact2 {
-                    n_out += 1;
-                }
+            let n_in = self.overlaps_at(m, r_in);
+            let n_out = self.overlaps_at(m, r_out);
+            hs += share * contact_force(n_in, n_out, dr);
+            // route 2: Boltzmann factors of the whole displacement (overlap = weight 0)
+            if n_out == 0 {
+                ln_w[k][0] = -self.macro_trial_energy(m, r_out);
             }
-            hs += 0.5 * contact_force(n_in, n_out, dr);
+            if n_in == 0 {
+                ln_w[k][1] = -self.macro_trial_energy(m, r_in);
+            }
+        }
+        if macros.len() == 1 {
+            ln_w[1] = ln_w[0];
         }
         Sample {
             electrostatic: el,
             contact: hs,
+            ln_w_out: [ln_w[0][0], ln_w[1][0]],
+            ln_w_in: [ln_w[0][1], ln_w[1][1]],
         }
     }
 
@@ -631,17 +734,22 @@ impl System {
             }
             tick();
         }
-        let mut samples = Vec::with_capacity(run.production_sweeps);
+        let per = run.samples_per_sweep.clamp(1, n.max(1));
+        let mut samples = Vec::with_capacity(run.production_sweeps * per);
         let mut accepted = 0usize;
         for sweep in 0..run.production_sweeps {
-            for _ in 0..n {
-                accepted += self.try_move(delta) as usize;
+            for k in 0..per {
+                // n moves per sweep, split as evenly as integers allow
+                let chunk = n * (k + 1) / per - n * k / per;
+                for _ in 0..chunk {
+                    accepted += self.try_move(delta) as usize;
+                }
+                samples.push(self.sample(run.dr));
             }
             moves += n;
             if sweep % 50 == 49 {
                 self.refresh();
             }
-            samples.push(self.sample(run.dr));
             tick();
         }
         let secs = t0.elapsed().as_secs_f64();
@@ -653,6 +761,7 @@ impl System {
             .iter()
             .map(|x| direct + x.electrostatic + x.contact)
             .collect();
+        let virt = virtual_force(&samples, run.dr, run.blocks);
         PointResult {
             model: self.model.clone(),
             macro_charge: self.model.macro_charge(),
@@ -663,6 +772,7 @@ impl System {
             electrostatic: block_average(&el, run.blocks).scaled(s),
             contact: block_average(&hs, run.blocks).scaled(s),
             total: block_average(&tot, run.blocks).scaled(s),
+            virtual_route: virt.scaled(s),
             acceptance: accepted as f64 / (run.production_sweeps * n).max(1) as f64,
             delta,
             samples: samples.len(),
@@ -671,23 +781,9 @@ impl System {
     }
 }
 
-/// Minimum image of a difference of two positions inside [0, L).
-#[inline(always)]
-fn wrap(mut d: Vec3, l: f64) -> Vec3 {
-    let h = 0.5 * l;
-    for a in 0..3 {
-        if d[a] > h {
-            d[a] -= l;
-        } else if d[a] < -h {
-            d[a] += l;
-        }
-    }
-    d
-}
-
 #[inline]
-fn overlaps_macro(pos: &[Vec3], r: Vec3, l: f64, contact2: f64) -> bool {
-    min_image(r - pos[0], l).norm2() < contact2 || min_image(r - pos[1], l).norm2() < contact2
+fn overlaps_macro(pos: &[Vec3], r: Vec3, l: f64, contact2: [f64; 2]) -> bool {
+    min_image(r - pos[0], l).norm2() < contact2[0] || min_image(r - pos[1], l).norm2() < contact2[1]
 }
 
 #[inline]
@@ -759,7 +855,7 @@ mod tests {
             };
             let s = m.species();
             let net: i64 =
-                2 * m.macro_charge() + s.iter().map(|&(z, n)| z as i64 * n as i64).sum::<i64>();
+                m.n_macro() * m.macro_charge() + s.iter().map(|&(z, n)| z as i64 * n as i64).sum::<i64>();
             assert_eq!(net, 0);
             // OH-: 40 mM over the free volume, within rounding
             let want = 40.0 * 6.02214076e-4 * m.free_volume();
@@ -848,9 +944,7 @@ mod tests {
             }
             let e0 = s.energy();
             let de = s.trial_energy(i, to);
-            s.recip.accept();
-            s.pos[i] = to;
-            s.cells.relocate(i, to);
+            s.commit(i, to);
             let e1 = s.energy();
             assert!((e1 - e0 - de).abs() < tol, "dE {de} vs {}", e1 - e0);
             checked += 1;
@@ -918,7 +1012,7 @@ mod tests {
         s.lb = 0.0;
         // 2000 neutral ideal particles; widen the exclusion to Rc = 3.5 nm for a large lens
         let rc_ex: f64 = 3.5;
-        s.contact2 = rc_ex * rc_ex;
+        s.contact2 = [rc_ex * rc_ex; 2];
         let l = m.box_l;
         let mut rng = Rng::new(9);
         s.pos.truncate(2);

@@ -4,8 +4,8 @@
 //! * [`ewald`]: Ewald sums with Kolafa-Perram parameter choice and stored structure factors;
 //! * [`mc`]: the model, the configuration and the Metropolis moves, one state point;
 //! * [`force`]: the mean-force estimators (direct, electrostatic, contact) and block errors;
-//! * [`sweep`]: gap x sigma sweeps in parallel, force-gap tables and the Figure 7 plot;
-//! * [`rng`]: the seeded generator.
+//! * [`sweep`]: gap x sigma sweeps in parallel, resumable, force-gap tables and Figure 7;
+//! * [`pb`]: the spherical Poisson-Boltzmann cell model the MC must approach at low coupling.
 //!
 //! Units inside: nm, elementary charges, kT. Results leave in pN (tables for the cohesion law
 //! in nN, as `cohesion::ionic::IonicCurve` reads them). See docs/ionic-mc.md.
@@ -13,4 +13,5 @@
 pub mod ewald;
 pub mod force;
 pub mod mc;
+pub mod pb;
 pub mod sweep;

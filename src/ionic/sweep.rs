@@ -1,15 +1,24 @@
 //! A sweep over gaps and surface charge densities: independent state points run in parallel
-//! (rayon), each with its own seed derived from the sweep seed and the point index, so results
-//! do not depend on the number of threads or the order points finish in.
+//! (rayon), each with its own seed derived from the sweep seed and the point's (sigma, gap), so
+//! results depend neither on the number of threads, nor on the order points finish in, nor on
+//! which other gaps the same command runs (a sweep split with `--gaps` over several processes
+//! gives the same numbers as one run).
+//!
+//! Resumable: with an output directory, each finished point is written at once to
+//! `DIR/PREFIX-points/sigmaS-gapG.txt` with a fingerprint of its model and run settings; a
+//! rerun loads the points whose fingerprint matches instead of recomputing them.
 //!
 //! Outputs: one force-gap table per sigma in the two-column format of
 //! `cohesion::ionic::IonicCurve` (gap [nm], force [nN], negative = attraction), a detailed
 //! table with every term and its error in pN, and a Figure 7 style plot.
 //! To add an output, write it from the `&[PointResult]` the sweep returns.
 
+use super::ewald::EwaldParams;
+use super::force::Estimate;
 use super::mc::{Model, PointResult, RunSettings, System};
 use crate::error::{Error, Result};
-use crate::plot::{Figure, Series};
+use crate::plot::{write_atomic, Figure, Series};
+use std::path::Path;
 use crate::screen::{Progress, Screen};
 use rayon::prelude::*;
 use std::fmt::Write;
@@ -30,13 +39,8 @@ impl Sweep {
         let mut v = Vec::new();
         for &sigma in &self.sigmas {
             for &gap in &self.gaps {
-                let idx = v.len() as u64;
                 let run = RunSettings {
-                    seed: self
-                        .run
-                        .seed
-                        .wrapping_mul(0x9e3779b97f4a7c15)
-                        .wrapping_add(idx),
+                    seed: point_seed(self.run.seed, sigma, gap),
                     ..self.run.clone()
                 };
                 v.push((
@@ -83,20 +87,144 @@ impl Sweep {
         Ok(())
     }
 
-    /// Run all points in parallel; a progress bar with ETA on a terminal.
-    pub fn run(&self, screen: &Screen) -> Result<Vec<PointResult>> {
+    /// Run all points in parallel; a progress bar with ETA on a terminal. With `store`
+    /// (directory, prefix), finished points are saved one file each and reloaded on a rerun.
+    pub fn run(&self, screen: &Screen, store: Option<(&Path, &str)>) -> Result<Vec<PointResult>> {
         self.validate()?;
         let points = self.points();
+        let file = |m: &Model| {
+            store.map(|(dir, prefix)| {
+                dir.join(format!("{prefix}-points"))
+                    .join(format!("sigma{}-gap{}.txt", m.sigma, m.gap))
+            })
+        };
+        let loaded: Vec<Option<PointResult>> = points
+            .iter()
+            .map(|(m, r)| {
+                let path = file(m)?;
+                let text = std::fs::read_to_string(path).ok()?;
+                parse_point(&text, m, r)
+            })
+            .collect();
+        let todo = loaded.iter().filter(|p| p.is_none()).count();
+        if todo < points.len() {
+            screen.line(&format!(
+                "ionic-mc: {} of {} points already done (reloaded), {todo} to run",
+                points.len() - todo,
+                points.len()
+            ));
+        }
+        if let Some((dir, prefix)) = store {
+            let d = dir.join(format!("{prefix}-points"));
+            std::fs::create_dir_all(&d)
+                .map_err(|e| Error::new(format!("ionic-mc: cannot create {}: {e}", d.display())))?;
+        }
         let per = (self.run.equilibration_sweeps + self.run.production_sweeps) as i64;
-        let progress = Mutex::new(Progress::new(screen, per * points.len() as i64));
+        let progress = Mutex::new(Progress::new(screen, per * todo as i64));
         let tick = || progress.lock().unwrap().tick(screen);
         let results: Result<Vec<PointResult>> = points
             .par_iter()
-            .map(|(m, r)| Ok(System::new(m, r)?.run(r, &tick)))
+            .zip(loaded.into_par_iter())
+            .map(|((m, r), done)| {
+                if let Some(p) = done {
+                    return Ok(p);
+                }
+                let p = System::new(m, r)?.run(r, &tick);
+                if let Some(path) = file(m) {
+                    write_atomic(&path, point_text(&p, r).as_bytes())?;
+                }
+                Ok(p)
+            })
             .collect();
         progress.lock().unwrap().finish(screen);
         results
     }
+}
+
+/// The seed of one state point, from the sweep seed and the point's own (sigma, gap).
+pub fn point_seed(seed: u64, sigma: f64, gap: f64) -> u64 {
+    // splitmix64 finaliser over the three words
+    let mix = |mut z: u64| {
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58476d1ce4e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d049bb133111eb);
+        z ^ (z >> 31)
+    };
+    mix(mix(mix(seed ^ 0x9e3779b97f4a7c15) ^ sigma.to_bits()) ^ gap.to_bits())
+}
+
+/// The fingerprint a stored point must carry to be reused: everything that determines it.
+fn fingerprint(m: &Model, r: &RunSettings) -> String {
+    format!("{m:?} {r:?} v2")
+}
+
+/// One finished point as a small text file: fingerprint line, then `name value` lines.
+pub fn point_text(p: &PointResult, r: &RunSettings) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# csh-dem ionic-mc point: {}", fingerprint(&p.model, r));
+    let e = |s: &mut String, name: &str, x: Estimate| {
+        let _ = writeln!(s, "{name} {:e} {:e}", x.mean, x.err);
+    };
+    let _ = writeln!(s, "direct {:e}", p.direct);
+    e(&mut s, "electrostatic", p.electrostatic);
+    e(&mut s, "contact", p.contact);
+    e(&mut s, "total", p.total);
+    e(&mut s, "virtual_route", p.virtual_route);
+    let _ = writeln!(
+        s,
+        "ewald {:e} {:e} {}\nn_k {}\nacceptance {:e}\ndelta {:e}\nsamples {}\nmoves_per_second {:e}",
+        p.ewald.alpha,
+        p.ewald.rc,
+        p.ewald.n_max,
+        p.n_k,
+        p.acceptance,
+        p.delta,
+        p.samples,
+        p.moves_per_second
+    );
+    s
+}
+
+/// A stored point, if its fingerprint matches the model and settings and it parses whole.
+pub fn parse_point(text: &str, m: &Model, r: &RunSettings) -> Option<PointResult> {
+    let mut lines = text.lines();
+    let head = lines.next()?.strip_prefix("# csh-dem ionic-mc point: ")?;
+    if head != fingerprint(m, r) {
+        return None;
+    }
+    let mut f: std::collections::HashMap<&str, Vec<&str>> = Default::default();
+    for l in lines {
+        let mut w = l.split_whitespace();
+        if let Some(k) = w.next() {
+            f.insert(k, w.collect());
+        }
+    }
+    let num = |k: &str, i: usize| -> Option<f64> { f.get(k)?.get(i)?.parse().ok() };
+    let est = |k: &str| -> Option<Estimate> {
+        Some(Estimate {
+            mean: num(k, 0)?,
+            err: num(k, 1)?,
+        })
+    };
+    Some(PointResult {
+        model: m.clone(),
+        macro_charge: m.macro_charge(),
+        species: m.species(),
+        ewald: EwaldParams {
+            alpha: num("ewald", 0)?,
+            rc: num("ewald", 1)?,
+            n_max: num("ewald", 2)? as i32,
+        },
+        n_k: num("n_k", 0)? as usize,
+        direct: num("direct", 0)?,
+        electrostatic: est("electrostatic")?,
+        contact: est("contact")?,
+        total: est("total")?,
+        virtual_route: est("virtual_route")?,
+        acceptance: num("acceptance", 0)?,
+        delta: num("delta", 0)?,
+        samples: num("samples", 0)? as usize,
+        moves_per_second: num("moves_per_second", 0)?,
+    })
 }
 
 /// The two-column force-gap table of one sigma (gap [nm], total force [nN]).
@@ -154,12 +282,12 @@ pub fn details_text(results: &[PointResult], command: &str) -> String {
     let _ = writeln!(s, "# command: {command}");
     let _ = writeln!(
         s,
-        "# sigma[C/m2] gap[nm] Z[e] N_cation N_anion F_direct F_elec err_elec F_contact err_contact F_total err_total acceptance delta[nm] samples alpha[1/nm] rc[nm] n_max N_k moves_per_s"
+        "# sigma[C/m2] gap[nm] Z[e] N_cation N_anion F_direct F_elec err_elec F_contact err_contact F_total err_total F_virtual err_virtual acceptance delta[nm] samples alpha[1/nm] rc[nm] n_max N_k moves_per_s"
     );
     for p in results {
         let _ = writeln!(
             s,
-            "{} {:.4} {} {} {} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {} {:.5} {:.3} {} {} {:.0}",
+            "{} {:.4} {} {} {} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {} {:.5} {:.3} {} {} {:.0}",
             p.model.sigma,
             p.model.gap,
             p.macro_charge,
@@ -172,6 +300,8 @@ pub fn details_text(results: &[PointResult], command: &str) -> String {
             p.contact.err,
             p.total.mean,
             p.total.err,
+            p.virtual_route.mean,
+            p.virtual_route.err,
             p.acceptance,
             p.delta,
             p.samples,
@@ -185,8 +315,8 @@ pub fn details_text(results: &[PointResult], command: &str) -> String {
     s
 }
 
-/// Figure 7: total mean force [pN] versus gap [nm], one curve per sigma, with +-1 error
-/// curves dashed.
+/// Figure 7: total mean force [pN] versus gap [nm], one curve per sigma, with +-1 standard
+/// error bars (block averaging).
 pub fn figure(results: &[PointResult], sigmas: &[f64]) -> Figure {
     let mut series = Vec::new();
     for &sigma in sigmas {
@@ -194,6 +324,7 @@ pub fn figure(results: &[PointResult], sigmas: &[f64]) -> Figure {
         series.push(Series {
             label: format!("sigma = {sigma} C/m2"),
             points: pts.iter().map(|p| (p.model.gap, p.total.mean)).collect(),
+            yerr: pts.iter().map(|p| p.total.err).collect(),
             markers: true,
             ..Default::default()
         });
@@ -237,8 +368,8 @@ mod tests {
         let pts = sw.points();
         assert_ne!(pts[0].1.seed, pts[1].1.seed);
         let screen = Screen::new(None, false);
-        let a = sw.run(&screen).unwrap();
-        let b = sw.run(&screen).unwrap();
+        let a = sw.run(&screen, None).unwrap();
+        let b = sw.run(&screen, None).unwrap();
         // reproducible for a seed, whatever the scheduling
         assert_eq!(a[1].total, b[1].total);
         let c = IonicCurve::parse(&curve_text(&a, 0.05, "test"), "t").unwrap();
@@ -249,5 +380,68 @@ mod tests {
             ..sw.clone()
         };
         assert!(bad.validate().is_err());
+        // the figure carries one error bar per point
+        let svg = crate::plot::render_svg(&figure(&a, &[0.05]));
+        assert_eq!(svg.matches("stroke-width=\"1.5\"/>").count(), 2, "{svg}");
+    }
+
+    /// A split run (`--gaps` subsets) gives the points of the whole run, finished points are
+    /// stored and reloaded, and changed settings invalidate them.
+    #[test]
+    fn split_and_resumed_runs_give_the_same_points() {
+        let sw = Sweep {
+            base: Model {
+                box_l: 9.0,
+                macro_diameter: 3.0,
+                c_cation: 50.0,
+                c_anion: 100.0,
+                ..Model::default()
+            },
+            gaps: vec![0.5, 1.0],
+            sigmas: vec![0.05],
+            run: RunSettings {
+                equilibration_sweeps: 3,
+                production_sweeps: 8,
+                blocks: 4,
+                accuracy_pn: 0.5,
+                ..RunSettings::default()
+            },
+        };
+        let screen = Screen::new(None, false);
+        let dir = std::env::temp_dir().join(format!("ionic-split-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let whole = sw.run(&screen, None).unwrap();
+        let part = Sweep {
+            gaps: vec![1.0],
+            ..sw.clone()
+        };
+        let p = part.run(&screen, Some((&dir, "t"))).unwrap();
+        assert_eq!(p[0].total, whole[1].total);
+        let stored = dir.join("t-points").join("sigma0.05-gap1.txt");
+        let text = std::fs::read_to_string(&stored).unwrap();
+        let (m, r) = &part.points()[0];
+        let back = parse_point(&text, m, r).unwrap();
+        assert_eq!(back.total, whole[1].total);
+        assert_eq!(back.virtual_route, whole[1].virtual_route);
+        // a rerun of the whole sweep reuses the stored point: poison it to prove it is read
+        let poisoned = text.replace(
+            &format!("total {:e}", whole[1].total.mean),
+            "total 12345e0",
+        );
+        std::fs::write(&stored, poisoned).unwrap();
+        let again = sw.run(&screen, Some((&dir, "t"))).unwrap();
+        assert_eq!(again[1].total.mean, 12345.0);
+        assert_eq!(again[0].total, whole[0].total);
+        // other settings: the stored point does not match and is recomputed
+        let longer = Sweep {
+            run: RunSettings {
+                production_sweeps: 9,
+                ..sw.run.clone()
+            },
+            ..sw.clone()
+        };
+        let (m, r) = &longer.points()[1];
+        assert!(parse_point(&std::fs::read_to_string(&stored).unwrap(), m, r).is_none());
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

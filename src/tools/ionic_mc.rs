@@ -16,7 +16,9 @@ use std::path::PathBuf;
 #[command(
     about = "Primitive-model Monte Carlo of the ionic-correlation force between two charged spheres",
     after_help = "Writes DIR/PREFIX-sigmaS.txt (gap nm, force nN: input of cohesion-table --ionic), \
-        DIR/PREFIX.tsv (every term, pN) and DIR/PREFIX.svg/.png (Figure 7)."
+        DIR/PREFIX.tsv (every term, pN) and DIR/PREFIX.svg/.png (Figure 7). Each finished point \
+        is kept in DIR/PREFIX-points/; a rerun reuses them (--fresh to recompute), so a sweep \
+        can be split over processes with --gaps and merged by a final run over all gaps."
 )]
 pub struct Args {
     /// Surface gaps [nm], comma separated, increasing.
@@ -60,6 +62,12 @@ pub struct Args {
     /// Production sweeps per point (one sample each).
     #[arg(long, default_value_t = 1000)]
     pub sweeps: usize,
+    /// Samples of the mean force per sweep (block averaging absorbs their correlation).
+    #[arg(long, default_value_t = 4)]
+    pub samples_per_sweep: usize,
+    /// Recompute every point, ignoring the stored DIR/PREFIX-points/ files.
+    #[arg(long)]
+    pub fresh: bool,
     /// Blocks for the error estimate.
     #[arg(long, default_value_t = 20)]
     pub blocks: usize,
@@ -107,6 +115,7 @@ impl Args {
                 z_anion: self.z_anion,
                 eps_r: self.eps_r,
                 temperature: self.temperature,
+                lone: false,
             },
             gaps: self.gaps.clone(),
             sigmas: self.sigmas.clone(),
@@ -118,6 +127,7 @@ impl Args {
                 accuracy_pn: self.accuracy,
                 rc: self.rc,
                 delta: self.delta,
+                samples_per_sweep: self.samples_per_sweep,
                 seed: self.seed,
             },
         }
@@ -167,14 +177,18 @@ pub fn main(argv: &[String]) -> Result<()> {
         .build()
         .map_err(|e| Error::new(format!("ionic-mc: thread pool: {e}")))?;
     let t0 = std::time::Instant::now();
-    let results = pool.install(|| sweep.run(&screen))?;
+    if args.fresh {
+        let _ = std::fs::remove_dir_all(args.output_dir.join(format!("{}-points", args.prefix)));
+    }
+    let store = (args.output_dir.as_path(), args.prefix.as_str());
+    let results = pool.install(|| sweep.run(&screen, Some(store)))?;
     screen.line(&format!(
-        "{:>6} {:>6} {:>5} {:>10} {:>16} {:>16} {:>16}  acc",
-        "sigma", "gap", "Z", "direct", "electrostatic", "contact", "total [pN]"
+        "{:>6} {:>6} {:>5} {:>10} {:>16} {:>16} {:>16} {:>16}  acc",
+        "sigma", "gap", "Z", "direct", "electrostatic", "contact", "total [pN]", "virtual route"
     ));
     for p in &results {
         screen.line(&format!(
-            "{:>6} {:>6} {:>5} {:>10.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:.2}",
+            "{:>6} {:>6} {:>5} {:>10.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:.2}",
             p.model.sigma,
             p.model.gap,
             p.macro_charge,
@@ -185,6 +199,8 @@ pub fn main(argv: &[String]) -> Result<()> {
             p.contact.err,
             p.total.mean,
             p.total.err,
+            p.virtual_route.mean,
+            p.virtual_route.err,
             p.acceptance
         ));
     }
