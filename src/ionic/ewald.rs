@@ -316,10 +316,7 @@ impl Recip {
             let z0 = (nz0 + m as i32) as usize;
             let w = &self.kv.weight[k0..k0 + len];
             let (sr, si) = (&self.s_re[k0..k0 + len], &self.s_im[k0..k0 + len]);
-            let (dre, dim) = (
-                &mut self.d_re[k0..k0 + len],
-                &mut self.d_im[k0..k0 + len],
-            );
+            let (dre, dim) = (&mut self.d_re[k0..k0 + len], &mut self.d_im[k0..k0 + len]);
             let (ozr, ozi) = (&ozr[z0..z0 + len], &ozi[z0..z0 + len]);
             let (nzr, nzi) = (&nzr[z0..z0 + len], &nzi[z0..z0 + len]);
             for j in 0..len {

@@ -118,9 +118,7 @@ pub fn virtual_force(samples: &[Sample], dr: f64, blocks: usize) -> Estimate {
         };
     }
     let len = n / b;
-    let jack: Vec<f64> = (0..b)
-        .map(|k| f(samples, k * len..(k + 1) * len))
-        .collect();
+    let jack: Vec<f64> = (0..b).map(|k| f(samples, k * len..(k + 1) * len)).collect();
     let jm = jack.iter().sum::<f64>() / b as f64;
     let var = jack.iter().map(|x| (x - jm).powi(2)).sum::<f64>() * (b - 1) as f64 / b as f64;
     Estimate {

@@ -250,12 +250,13 @@ impl Default for RunSettings {
 
 /// Cubic-Hermite table of the real-space kernel erfc(alpha r)/r on a uniform grid, one
 /// interval (f0, h f0', f1, h f1') per 32 bytes so an evaluation touches one cache line; the
-/// grid (4 pm, ~2500 intervals for rc = 10 nm) keeps the table in L2 and the interpolation
-/// error below 1e-8 relative at ion contact. Below 0.1 nm the kernel is evaluated exactly.
+/// grid (~4 pm, with rc on a node) keeps the table in L2 and the interpolation error below
+/// 1e-8 relative at ion contact. The table runs to the largest minimum-image distance
+/// (sqrt(3) L/2) with zero intervals beyond rc, so the hot loop needs no cutoff branch.
+/// Below 0.1 nm the kernel is evaluated exactly.
 #[derive(Clone, Debug)]
 struct KernelTable {
     inv_h: f64,
-    rc: f64,
     c: Vec<[f64; 4]>,
     exact: Ewald,
 }
@@ -264,8 +265,9 @@ impl KernelTable {
     const H: f64 = 0.004;
     const EXACT_BELOW: f64 = 0.1;
     fn new(ew: &Ewald) -> KernelTable {
-        let h = Self::H;
-        let n = (ew.p.rc / h).ceil() as usize + 2;
+        let n_rc = (ew.p.rc / Self::H).ceil().max(1.0) as usize;
+        let h = ew.p.rc / n_rc as f64;
+        let n = ((0.5 * 3f64.sqrt() * ew.l / h).ceil() as usize).max(n_rc) + 2;
         // evaluate beyond rc too, so the last interval interpolates smoothly up to rc
         let e = Ewald {
             p: EwaldParams {
@@ -280,6 +282,9 @@ impl KernelTable {
         };
         let c = (0..n)
             .map(|i| {
+                if i >= n_rc {
+                    return [0.0; 4];
+                }
                 let (f0, d0) = node(i);
                 let (f1, d1) = node(i + 1);
                 [f0, d0, f1, d1]
@@ -287,21 +292,18 @@ impl KernelTable {
             .collect();
         KernelTable {
             inv_h: 1.0 / h,
-            rc: ew.p.rc,
             c,
             exact: ew.clone(),
         }
     }
+    /// erfc(alpha r)/r for a minimum-image distance (r <= sqrt(3) L/2), zero beyond rc.
     #[inline(always)]
-    fn eval(&self, r: f64) -> f64 {
-        if r >= self.rc {
-            return 0.0;
-        }
+    fn eval_in_box(&self, r: f64) -> f64 {
         if r < Self::EXACT_BELOW {
             return self.exact.real_kernel(r);
         }
         let x = r * self.inv_h;
-        let i = x as usize;
+        let i = (x as usize).min(self.c.len() - 1);
         let t = x - i as f64;
         let [f0, d0, f1, d1] = self.c[i];
         let t2 = t * t;
@@ -509,13 +511,12 @@ impl System {
     }
 
     /// Real-space potential sum_j q_j erfc(alpha r)/r at `p` from every particle but `skip`
-    /// (no lb, no q_i). Branch-light: positions live in [0, L), so one conditional shift per
-    /// component is the minimum image.
+    /// (no lb, no q_i). Branch-free: positions live in [0, L), so a masked shift per component
+    /// is the minimum image, and the table is zero beyond rc.
     #[inline]
     fn real_potential(&self, skip: usize, p: Vec3) -> f64 {
         let l = self.model.box_l;
         let h = 0.5 * l;
-        let rc2 = self.table.rc * self.table.rc;
         let part = |lo: usize, hi: usize| -> f64 {
             let (xs, ys, zs, qs) = (
                 &self.xs[lo..hi],
@@ -525,20 +526,10 @@ impl System {
             );
             let mut sum = 0.0;
             for j in 0..xs.len() {
-                let w = |d: f64| {
-                    if d > h {
-                        d - l
-                    } else if d < -h {
-                        d + l
-                    } else {
-                        d
-                    }
-                };
+                let w = |d: f64| d - l * (((d > h) as i32 - (d < -h) as i32) as f64);
                 let (dx, dy, dz) = (w(p.x - xs[j]), w(p.y - ys[j]), w(p.z - zs[j]));
                 let r2 = dx * dx + dy * dy + dz * dz;
-                if r2 < rc2 {
-                    sum += qs[j] * self.table.eval(r2.sqrt());
-                }
+                sum += qs[j] * self.table.eval_in_box(r2.sqrt());
             }
             sum
         };
@@ -854,8 +845,8 @@ mod tests {
                 ..Model::default()
             };
             let s = m.species();
-            let net: i64 =
-                m.n_macro() * m.macro_charge() + s.iter().map(|&(z, n)| z as i64 * n as i64).sum::<i64>();
+            let net: i64 = m.n_macro() * m.macro_charge()
+                + s.iter().map(|&(z, n)| z as i64 * n as i64).sum::<i64>();
             assert_eq!(net, 0);
             // OH-: 40 mM over the free volume, within rounding
             let want = 40.0 * 6.02214076e-4 * m.free_volume();

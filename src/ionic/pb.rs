@@ -75,8 +75,14 @@ fn shoot(cell: &PbCell, nc: f64, na: f64, steps: usize) -> (PbProfile, f64, f64)
         let x = r[k + 1];
         let hh = -h;
         let k1 = rhs(x, y);
-        let k2 = rhs(x + hh / 2.0, [y[0] + hh / 2.0 * k1[0], y[1] + hh / 2.0 * k1[1]]);
-        let k3 = rhs(x + hh / 2.0, [y[0] + hh / 2.0 * k2[0], y[1] + hh / 2.0 * k2[1]]);
+        let k2 = rhs(
+            x + hh / 2.0,
+            [y[0] + hh / 2.0 * k1[0], y[1] + hh / 2.0 * k1[1]],
+        );
+        let k3 = rhs(
+            x + hh / 2.0,
+            [y[0] + hh / 2.0 * k2[0], y[1] + hh / 2.0 * k2[1]],
+        );
         let k4 = rhs(x + hh, [y[0] + hh * k3[0], y[1] + hh * k3[1]]);
         for a in 0..2 {
             y[a] += hh / 6.0 * (k1[a] + 2.0 * k2[a] + 2.0 * k3[a] + k4[a]);

@@ -18,10 +18,10 @@ use super::force::Estimate;
 use super::mc::{Model, PointResult, RunSettings, System};
 use crate::error::{Error, Result};
 use crate::plot::{write_atomic, Figure, Series};
-use std::path::Path;
 use crate::screen::{Progress, Screen};
 use rayon::prelude::*;
 use std::fmt::Write;
+use std::path::Path;
 use std::sync::Mutex;
 
 /// The points of a sweep: every gap for every sigma.
@@ -424,10 +424,7 @@ mod tests {
         assert_eq!(back.total, whole[1].total);
         assert_eq!(back.virtual_route, whole[1].virtual_route);
         // a rerun of the whole sweep reuses the stored point: poison it to prove it is read
-        let poisoned = text.replace(
-            &format!("total {:e}", whole[1].total.mean),
-            "total 12345e0",
-        );
+        let poisoned = text.replace(&format!("total {:e}", whole[1].total.mean), "total 12345e0");
         std::fs::write(&stored, poisoned).unwrap();
         let again = sw.run(&screen, Some((&dir, "t"))).unwrap();
         assert_eq!(again[1].total.mean, 12345.0);
