@@ -1,0 +1,348 @@
+//! Virtual nanoindentation cross-validation (issue 5, items 4-5).
+//!
+//! - `sphere_indent_matches_lmp`: one random 0.64 specimen (tests/data/xval_specimen.data)
+//!   indented by a rigid sphere in csh-dem and `lmp` (reference/indent_xval_sphere.in).
+//! - `berkovich_indent_matches_liggghts`: the same specimen indented by the Berkovich STL of
+//!   `csh-dem berkovich` in csh-dem and `liggghts`
+//!   (reference/liggghts/indent_xval_berkovich.in).
+//! - `sneddon_*`: Oliver-Pharr on the closed-form Sneddon cone curve gives back the modulus.
+//! - `report_scale_decks_pass_check`: inputs/in.indent-0.{56,64,74} pass `csh-dem -check`.
+//!
+//! How the curves are compared (measured numbers and the reasons for each tolerance are in the
+//! comments of each test and in docs/indenter.md, "Agreement with LAMMPS and LIGGGHTS"): the
+//! first loading, before any contact event makes the two codes' floating-point paths part, to
+//! 1e-9 of the peak load; the whole curve by its RMS difference relative to the peak; M and H
+//! from the analysis of each code's curve by their relative difference.
+//!
+//! Extend: a new comparison is one deck under reference/ and a test calling [`compare_curves`]
+//! with the two runs' curves and its measured tolerances.
+
+mod common;
+use common::*;
+use csh_dem::analysis::{self, AreaFunction, Curve, Options};
+use std::f64::consts::PI;
+use std::path::Path;
+use std::process::Command;
+
+const E: f64 = 57000.0;
+const NU: f64 = 0.25;
+
+/// The shared specimen (made by the `csh-dem pack` command in its first line).
+fn specimen() -> String {
+    root()
+        .join("tests/data/xval_specimen.data")
+        .to_str()
+        .expect("utf-8 path")
+        .to_string()
+}
+
+/// A load-depth curve from a thermo block's columns.
+fn curve_from_thermo(log: &Path, depth: &str, load: &str, tag: &str) -> Curve {
+    let t = &read_thermo(log)[0];
+    let (d, p) = (t.column(depth), t.column(load));
+    assert!(d.len() > 10, "{tag}: too few thermo rows");
+    Curve {
+        file: tag.to_string(),
+        depth_name: depth.to_string(),
+        load_name: load.to_string(),
+        line: (1..=d.len()).collect(),
+        depth: d,
+        load: p,
+    }
+}
+
+/// What the comparison of two curves (same depths) measured.
+#[derive(Debug)]
+struct Agreement {
+    peak: f64,
+    /// Depth of the first row where the loads differ by more than 1e-9 of the peak.
+    part_depth: f64,
+    rms: f64,
+    m: (f64, f64),
+    h: (f64, f64),
+}
+
+impl Agreement {
+    fn dm(&self) -> f64 {
+        (self.m.0 - self.m.1).abs() / self.m.1
+    }
+    fn dh(&self) -> f64 {
+        (self.h.0 - self.h.1).abs() / self.h.1
+    }
+}
+
+/// Compares `ours` against `theirs` (reference), both analysed with `o`.
+fn compare_curves(ours: &Curve, theirs: &Curve, o: &Options, tag: &str) -> Agreement {
+    assert_eq!(ours.depth.len(), theirs.depth.len(), "{tag}: row counts");
+    for (a, b) in ours.depth.iter().zip(&theirs.depth) {
+        assert!((a - b).abs() < 1e-9, "{tag}: depths differ ({a} vs {b})");
+    }
+    let (a, b) = (&ours.load, &theirs.load);
+    let peak = b.iter().fold(0.0f64, |m, v| m.max(*v));
+    let rel: Vec<f64> = a.iter().zip(b).map(|(x, y)| (x - y).abs() / peak).collect();
+    let part = rel.iter().position(|d| *d > 1e-9).unwrap_or(rel.len());
+    let elastic = rel[..part].iter().fold(0.0f64, |m, v| m.max(*v));
+    // the comparison must cover a loaded stretch: contact starts where the load first rises
+    let first = b.iter().position(|p| *p > 1e-6 * peak).unwrap_or(b.len());
+    assert!(part > first + 5, "{tag}: the curves part within 5 rows of first contact");
+    let worst = rel.iter().fold(0.0f64, |m, v| m.max(*v));
+    let rms = (rel.iter().map(|d| d * d).sum::<f64>() / rel.len() as f64).sqrt();
+    let ra = analysis::analyze(ours, o).unwrap_or_else(|e| panic!("{tag} csh-dem: {e}"));
+    let rb = analysis::analyze(theirs, o).unwrap_or_else(|e| panic!("{tag} reference: {e}"));
+    let ag = Agreement {
+        peak,
+        part_depth: ours.depth[part.min(rel.len() - 1)],
+        rms,
+        m: (ra.modulus, rb.modulus),
+        h: (ra.hardness, rb.hardness),
+    };
+    println!(
+        "{tag}: peak {peak:.1} pN; curves part (1e-9 of peak) at depth {:.4} nm (row {part}); \
+         before: worst {elastic:.2e}; whole curve RMS {rms:.3e}, worst {worst:.3e} of peak; \
+         M {:.4} vs {:.4} GPa ({:.2} %), H {:.5} vs {:.5} GPa ({:.2} %)",
+        ag.part_depth,
+        ag.m.0,
+        ag.m.1,
+        100.0 * ag.dm(),
+        ag.h.0,
+        ag.h.1,
+        100.0 * ag.dh()
+    );
+    ag
+}
+
+fn path_str(p: &Path) -> String {
+    p.to_str().expect("utf-8 path").to_string()
+}
+
+// ---------------------------------------------------------------------------------------
+// (b) Sneddon's rigid cone on an elastic half-space: P = (2/pi) E_r tan(alpha) h^2, with
+// E_r = E/(1-nu^2) the indentation modulus; contact depth h_c = (2/pi) h, projected area
+// pi tan^2(alpha) h_c^2. Unloading retraces loading (purely elastic), so the unloading law is
+// P = b (h - 0)^2. Oliver-Pharr with eps = 2(pi-2)/pi (the cone's value) and the cone's area
+// function must return M = E_r and H = P/A = E_r/(2 tan alpha) exactly (up to the fit's
+// rounding); with the report's eps = 0.75 (paraboloid/Berkovich) it returns M biased by
+// (2/pi)/(1-0.375) = 1.0186 and H by ((2/pi)/0.625)^2 = 1.0375, a closed form too.
+
+/// Half-angle of the cone with the ideal Berkovich's area 24.5 h^2: pi tan^2(alpha) = 24.5.
+fn tan_alpha() -> f64 {
+    (24.5 / PI).sqrt()
+}
+
+fn sneddon_curve(e_r: f64, h_max: f64, n: usize) -> Curve {
+    let c = 2.0 / PI * e_r * tan_alpha();
+    let mut depth: Vec<f64> = (0..=n).map(|i| h_max * i as f64 / n as f64).collect();
+    depth.extend((0..n).rev().map(|i| h_max * i as f64 / n as f64));
+    let load = depth.iter().map(|h| c * h * h).collect();
+    Curve {
+        file: "sneddon".into(),
+        depth_name: "depth".into(),
+        load_name: "load".into(),
+        line: (1..=depth.len()).collect(),
+        depth,
+        load,
+    }
+}
+
+fn sneddon_options(eps: f64) -> Options {
+    Options {
+        area: AreaFunction {
+            coeffs: vec![PI * tan_alpha().powi(2)],
+        },
+        epsilon: eps,
+        ..Options::default()
+    }
+}
+
+#[test]
+fn sneddon_cone_curve_gives_back_the_modulus() {
+    let e_r = E / (1.0 - NU * NU); // MPa (units nano): M should be 60.8 GPa
+    let c = sneddon_curve(e_r, 10.0, 500);
+    let a = analysis::analyze(&c, &sneddon_options(2.0 * (PI - 2.0) / PI)).expect("analysis");
+    let (m, h) = (a.modulus * 1e3, a.hardness * 1e3); // GPa -> MPa
+    let h_exact = e_r / (2.0 * tan_alpha());
+    println!(
+        "Sneddon cone, eps 2(pi-2)/pi: M = {m} MPa (E_r {e_r}), H = {h} (exact {h_exact}); fit m = {}, h_p = {}",
+        a.fit.m, a.fit.h_p
+    );
+    assert!((a.fit.m - 2.0).abs() < 1e-6, "fitted exponent {}", a.fit.m);
+    assert!((m / e_r - 1.0).abs() < 1e-6, "M = {m}, E_r = {e_r}");
+    assert!((h / h_exact - 1.0).abs() < 1e-6, "H = {h}, exact {h_exact}");
+    assert!((a.oliver_pharr.h_c / (2.0 / PI * 10.0) - 1.0).abs() < 1e-6);
+}
+
+#[test]
+fn sneddon_cone_with_the_berkovich_epsilon_is_biased_by_the_closed_form_factor() {
+    let e_r = E / (1.0 - NU * NU);
+    let c = sneddon_curve(e_r, 10.0, 500);
+    let a = analysis::analyze(&c, &sneddon_options(0.75)).expect("analysis");
+    let ratio = (2.0 / PI) / (1.0 - 0.375);
+    let (m, h) = (a.modulus * 1e3, a.hardness * 1e3);
+    let h_exact = e_r / (2.0 * tan_alpha());
+    println!(
+        "Sneddon cone, eps 0.75: M/E_r = {}, H/H_exact = {} (closed form {ratio}, {})",
+        m / e_r,
+        h / h_exact,
+        ratio * ratio
+    );
+    assert!((m / e_r / ratio - 1.0).abs() < 1e-6, "M = {m}");
+    assert!((h / h_exact / (ratio * ratio) - 1.0).abs() < 1e-6, "H = {h}");
+}
+
+// ---------------------------------------------------------------------------------------
+// (a) The same specimen in csh-dem and in each reference code.
+
+/// Sphere of radius 10 nm into the fcc block, csh-dem vs lmp (reference/indent_xval_sphere.in,
+/// lmp with the wall workaround of REFERENCE-NOTES defect 1). Area function of a sphere,
+/// A = pi (2 R h_c - h_c^2).
+///
+/// Measured (peak 1.02e5 pN at 3 nm; first contact at 0.5 nm): the loads agree to 3e-12 of
+/// the peak until 0.87 nm depth (step 920, 6 % of the peak load). There they part in one
+/// jump: the first atom to differ (dumps every 10 steps) is 677, 12 nm off the axis, whose
+/// z torque differs at step 900 (-0.50 vs -1.25 pN nm) while every other column still agrees
+/// to 1e-8; it is not friction sliding or the rolling cap (the step is the same with the
+/// indenter friction 10 or mu_r 100, 960 with the particle friction 10). From there: whole
+/// curve RMS 2.1e-2, worst 6.6e-2 of the peak, M 6.08 vs 6.41 GPa (5.2 %), H 0.910 vs 0.876
+/// GPa (3.9 %). This is a real difference, not chaos: csh-dem against itself with every
+/// diameter changed by 1e-6 nm (curves part at first contact) gives RMS 3-4e-4, worst 1.8e-3,
+/// M and H within 0.2 %, and csh-dem vs liggghts on the same block agrees to that level
+/// (below). Open issue (docs/indenter.md); the tolerances hold the measured state with about
+/// 1.5x margin so that a regression shows: RMS 0.035, M 8 %, H 6 %.
+#[test]
+fn sphere_indent_matches_lmp() {
+    let dir = out_dir("indent_xval_sphere");
+    let d = deck("indent_xval_sphere.in");
+    let data = specimen();
+    let gstar = E / (4.0 * (2.0 - NU) * (1.0 + NU));
+    let ew = format!("{}", E / (1.0 + NU));
+    let kt = format!("{:.15e}", 8.0 * gstar);
+    let ours = csh_dem(&d, &[("data", &data)], &dir, "ours");
+    let theirs = lmp(
+        &d,
+        &[("data", &data), ("Ew", &ew), ("ktw", &kt)],
+        &dir,
+        1,
+        "lmp",
+    );
+    let a = curve_from_thermo(&ours.log, "v_depthnow", "v_load", "csh-dem");
+    let b = curve_from_thermo(&theirs.log, "v_depthnow", "v_load", "lmp");
+    let r = 10.0;
+    let o = Options {
+        area: AreaFunction {
+            coeffs: vec![-PI, 2.0 * PI * r],
+        },
+        ..Options::default()
+    };
+    let ag = compare_curves(&a, &b, &o, "sphere vs lmp");
+    assert!(ag.peak > 5e4, "the indenter barely loaded the block ({})", ag.peak);
+    assert!(
+        ag.part_depth >= 0.8,
+        "curves part at {} nm, before 0.8 nm (measured 0.87)",
+        ag.part_depth
+    );
+    assert!(ag.rms < 0.035, "RMS {} of peak (measured 0.021)", ag.rms);
+    assert!(ag.dm() < 0.08, "M differs by {} (measured 5.2 %)", ag.dm());
+    assert!(ag.dh() < 0.06, "H differs by {} (measured 3.9 %)", ag.dh());
+}
+
+/// The Berkovich STL of `csh-dem berkovich` (5 nm tip, 5 nm high) into the same block,
+/// csh-dem vs liggghts (reference/liggghts/indent_xval_berkovich.in). Area function: the
+/// report's 23.96 h_c^2.
+///
+/// Measured (peak 1.24e5 pN at 3 nm): the loads agree to 5e-11 of the peak until 0.79 nm
+/// depth (step 840, 1 % of the peak load), then drift apart (the block's dynamics amplify a
+/// pair event, as in tests/reference_mesh.rs). Whole curve: RMS 2.4e-4, worst 2.5e-3 of the
+/// peak; M 11.298 vs 11.297 GPa, H 0.8852 vs 0.8850 GPa (0.01 %). That is the chaotic spread
+/// of this experiment (csh-dem against itself with the diameters changed by 1e-6 nm: RMS
+/// 3-4e-4, worst 1.8e-3, M and H within 0.2 %). Tolerances: three times that spread:
+/// RMS 1.2e-3, M and H 0.6 %.
+#[test]
+fn berkovich_indent_matches_liggghts() {
+    let dir = out_dir("indent_xval_berkovich");
+    let stl = dir.join("tip.stl");
+    let st = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
+        .args(["berkovich", "-o"])
+        .arg(&stl)
+        .args(["--height", "5"])
+        .status()
+        .expect("csh-dem berkovich runs");
+    assert!(st.success(), "csh-dem berkovich failed");
+    let stl = path_str(&stl);
+    let data = specimen();
+    let d = root().join("reference/liggghts/indent_xval_berkovich.in");
+    let vars = [("data", data.as_str()), ("stl", stl.as_str())];
+    let ours = csh_dem(&d, &vars, &dir, "ours");
+    let theirs = liggghts(&d, &vars, &dir, "liggghts");
+    let a = curve_from_thermo(&ours.log, "v_depthnow", "f_tip[3]", "csh-dem");
+    let b = curve_from_thermo(&theirs.log, "depthnow", "tip[3]", "liggghts");
+    let atoms = read_thermo(&theirs.log)[0].column("Atoms");
+    assert_eq!(atoms.last(), Some(&980.0), "liggghts lost atoms");
+    let ag = compare_curves(&a, &b, &Options::default(), "berkovich vs liggghts");
+    assert!(ag.peak > 5e4, "the indenter barely loaded the block ({})", ag.peak);
+    assert!(
+        ag.part_depth >= 0.7,
+        "curves part at {} nm, before 0.7 nm (measured 0.77)",
+        ag.part_depth
+    );
+    assert!(ag.rms < 1.2e-3, "RMS {} of peak (measured 2.4e-4)", ag.rms);
+    assert!(ag.dm() < 0.006, "M differs by {} (measured 1e-4)", ag.dm());
+    assert!(ag.dh() < 0.006, "H differs by {} (measured 1e-4)", ag.dh());
+}
+
+// ---------------------------------------------------------------------------------------
+// (c) The report-scale decks parse and validate. Their full-size specimens are not shipped;
+// each deck is checked on a specimen of the same kind and the report's 150 nm thickness
+// (so the deck's depth guard, 25 nm <= half the thickness, is exercised) but 30 nm wide.
+
+#[test]
+fn report_scale_decks_pass_check() {
+    let dir = out_dir("indent_xval_check");
+    for (ratio, method) in [("0.56", "random"), ("0.64", "random"), ("0.74", "fcc")] {
+        let data = dir.join(format!("specimen-{ratio}.data"));
+        let mut pack = Command::new(env!("CARGO_BIN_EXE_csh-dem"));
+        pack.args(["pack", "--method", method, "--box", "30", "30", "150"])
+            .args(["--boundary", "p", "p", "f", "--diameter", "5.45", "--seed", "1"])
+            .args(["--no-tables", "--out"])
+            .arg(&data);
+        if method == "random" {
+            pack.args(["--ratio", ratio]);
+        }
+        let st = pack.status().expect("csh-dem pack runs");
+        assert!(st.success(), "pack {ratio} failed");
+        let deck = root().join(format!("inputs/in.indent-{ratio}"));
+        let curve = dir.join(format!("indent-{ratio}.curve"));
+        let out = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
+            .current_dir(root())
+            .arg("-in")
+            .arg(&deck)
+            .args(["-log", "none", "-check", "-var", "data"])
+            .arg(&data)
+            .args(["-var", "curve"])
+            .arg(&curve)
+            .output()
+            .expect("csh-dem -check runs");
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success() && text.contains("parsed and validated without errors"),
+            "in.indent-{ratio} fails -check:\n{text}\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(!curve.exists(), "-check must not run the deck");
+        assert!(text.contains("at 25.0 nm depth"), "in.indent-{ratio}: depth not 25 nm");
+        // the depth guard of inputs/in.indent is live: a 30 nm specimen is too thin for 25 nm
+        let thin = root().join(format!("inputs/specimen-quick-{ratio}.data"));
+        let out = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
+            .current_dir(root())
+            .arg("-in")
+            .arg(&deck)
+            .args(["-log", "none", "-check", "-var", "data"])
+            .arg(&thin)
+            .output()
+            .expect("csh-dem -check runs");
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            !out.status.success() && text.contains("at most half the specimen thickness"),
+            "in.indent-{ratio} accepted a 30 nm specimen for a 25 nm indent:\n{text}"
+        );
+    }
+}
