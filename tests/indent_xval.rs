@@ -84,7 +84,10 @@ fn compare_curves(ours: &Curve, theirs: &Curve, o: &Options, tag: &str) -> Agree
     let elastic = rel[..part].iter().fold(0.0f64, |m, v| m.max(*v));
     // the comparison must cover a loaded stretch: contact starts where the load first rises
     let first = b.iter().position(|p| *p > 1e-6 * peak).unwrap_or(b.len());
-    assert!(part > first + 5, "{tag}: the curves part within 5 rows of first contact");
+    assert!(
+        part > first + 5,
+        "{tag}: the curves part within 5 rows of first contact"
+    );
     let worst = rel.iter().fold(0.0f64, |m, v| m.max(*v));
     let rms = (rel.iter().map(|d| d * d).sum::<f64>() / rel.len() as f64).sqrt();
     let ra = analysis::analyze(ours, o).unwrap_or_else(|e| panic!("{tag} csh-dem: {e}"));
@@ -186,7 +189,10 @@ fn sneddon_cone_with_the_berkovich_epsilon_is_biased_by_the_closed_form_factor()
         ratio * ratio
     );
     assert!((m / e_r / ratio - 1.0).abs() < 1e-6, "M = {m}");
-    assert!((h / h_exact / (ratio * ratio) - 1.0).abs() < 1e-6, "H = {h}");
+    assert!(
+        (h / h_exact / (ratio * ratio) - 1.0).abs() < 1e-6,
+        "H = {h}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------
@@ -234,7 +240,11 @@ fn sphere_indent_matches_lmp() {
         ..Options::default()
     };
     let ag = compare_curves(&a, &b, &o, "sphere vs lmp");
-    assert!(ag.peak > 5e4, "the indenter barely loaded the block ({})", ag.peak);
+    assert!(
+        ag.peak > 5e4,
+        "the indenter barely loaded the block ({})",
+        ag.peak
+    );
     assert!(
         ag.part_depth >= 0.8,
         "curves part at {} nm, before 0.8 nm (measured 0.87)",
@@ -278,7 +288,11 @@ fn berkovich_indent_matches_liggghts() {
     let atoms = read_thermo(&theirs.log)[0].column("Atoms");
     assert_eq!(atoms.last(), Some(&980.0), "liggghts lost atoms");
     let ag = compare_curves(&a, &b, &Options::default(), "berkovich vs liggghts");
-    assert!(ag.peak > 5e4, "the indenter barely loaded the block ({})", ag.peak);
+    assert!(
+        ag.peak > 5e4,
+        "the indenter barely loaded the block ({})",
+        ag.peak
+    );
     assert!(
         ag.part_depth >= 0.7,
         "curves part at {} nm, before 0.7 nm (measured 0.77)",
@@ -301,7 +315,16 @@ fn report_scale_decks_pass_check() {
         let data = dir.join(format!("specimen-{ratio}.data"));
         let mut pack = Command::new(env!("CARGO_BIN_EXE_csh-dem"));
         pack.args(["pack", "--method", method, "--box", "30", "30", "150"])
-            .args(["--boundary", "p", "p", "f", "--diameter", "5.45", "--seed", "1"])
+            .args([
+                "--boundary",
+                "p",
+                "p",
+                "f",
+                "--diameter",
+                "5.45",
+                "--seed",
+                "1",
+            ])
             .args(["--no-tables", "--out"])
             .arg(&data);
         if method == "random" {
@@ -328,7 +351,10 @@ fn report_scale_decks_pass_check() {
             String::from_utf8_lossy(&out.stderr)
         );
         assert!(!curve.exists(), "-check must not run the deck");
-        assert!(text.contains("at 25.0 nm depth"), "in.indent-{ratio}: depth not 25 nm");
+        assert!(
+            text.contains("at 25.0 nm depth"),
+            "in.indent-{ratio}: depth not 25 nm"
+        );
         // the depth guard of inputs/in.indent is live: a 30 nm specimen is too thin for 25 nm
         let thin = root().join(format!("inputs/specimen-quick-{ratio}.data"));
         let out = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
