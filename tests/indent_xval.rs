@@ -207,7 +207,9 @@ fn sneddon_cone_with_the_berkovich_epsilon_is_biased_by_the_closed_form_factor()
 /// jump: the first atom to differ (dumps every 10 steps) is 677, 12 nm off the axis, whose
 /// z torque differs at step 900 (-0.50 vs -1.25 pN nm) while every other column still agrees
 /// to 1e-8; it is not friction sliding or the rolling cap (the step is the same with the
-/// indenter friction 10 or mu_r 100, 960 with the particle friction 10). From there: whole
+/// indenter friction 10 or mu_r 100, 960 with the particle friction 10). It needs the pair
+/// rolling model: without `rolling sds` in the pair style the curves stay identical until
+/// 1.89 nm; the step does not move with k_roll 640 or 6.4, gamma_roll 10 or 0. From there: whole
 /// curve RMS 2.1e-2, worst 6.6e-2 of the peak, M 6.08 vs 6.41 GPa (5.2 %), H 0.910 vs 0.876
 /// GPa (3.9 %). This is a real difference, not chaos: csh-dem against itself with every
 /// diameter changed by 1e-6 nm (curves part at first contact) gives RMS 3-4e-4, worst 1.8e-3,
