@@ -26,7 +26,8 @@ pub struct Args {
     #[arg(long, num_args = 2, value_names = ["LOW", "HIGH"], default_values_t = [0.25, 1.0])]
     pub fit_range: Vec<f64>,
     /// Area function coefficients C0 C1 ... of A = C0 h^2 + C1 h + C2 h^(1/2) + C3 h^(1/4) + ...
-    #[arg(long, num_args = 1.., value_name = "C", default_values_t = [23.96])]
+    /// (negative coefficients are numbers: a sphere is --area -3.14159 62.8319 for R = 10).
+    #[arg(long, num_args = 1.., value_name = "C", default_values_t = [23.96], allow_negative_numbers = true)]
     pub area: Vec<f64>,
     /// Geometry factor of h_c = h_max - epsilon P_max / S.
     #[arg(long, default_value_t = 0.75)]
@@ -159,6 +160,13 @@ mod tests {
         crate::tools::parse_args::<Args>("analyze", &argv)
             .unwrap()
             .unwrap()
+    }
+
+    /// A sphere's area pi (2 R h - h^2) has a negative C0 (regression: clap took it for a flag).
+    #[test]
+    fn area_accepts_negative_coefficients() {
+        let a = parse(&["c.txt", "--area", "-3.14159", "62.8319", "--no-plot"]);
+        assert_eq!(options(&a).unwrap().area.coeffs, vec![-3.14159, 62.8319]);
     }
 
     #[test]
