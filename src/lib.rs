@@ -38,6 +38,7 @@ pub mod random;
 pub mod refs;
 pub mod region;
 pub mod render;
+pub mod restart;
 pub mod screen;
 pub mod sim;
 pub mod study;

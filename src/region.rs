@@ -576,6 +576,52 @@ impl Region {
     }
 
     /// Direct sub-regions of a union/intersect (which LAMMPS lets move on their own).
+    /// Restart: the velocity state (step of the last update, previous displacement and
+    /// angle, velocities), this region's then its members', as numbers.
+    pub fn motion_state(&self) -> Vec<f64> {
+        let v = &self.velocity;
+        let mut out = vec![v.step.is_some() as u8 as f64, v.step.unwrap_or(0) as f64];
+        out.extend_from_slice(&v.prev);
+        for w in [v.v, v.omega, v.rpoint] {
+            out.extend_from_slice(&[w.x, w.y, w.z]);
+        }
+        if let Shape::Union(subs) | Shape::Intersect(subs) = &self.shape {
+            for r in subs {
+                out.extend(r.motion_state());
+            }
+        }
+        out
+    }
+
+    /// Restore `motion_state` (the error says why it does not fit this region).
+    pub fn set_motion_state(&mut self, state: &[f64]) -> std::result::Result<(), String> {
+        fn take(r: &mut Region, s: &mut &[f64]) -> std::result::Result<(), String> {
+            if s.len() < 15 {
+                return Err(format!("motion state of region {} is too short", r.name));
+            }
+            let v = &mut r.velocity;
+            v.step = (s[0] != 0.0).then_some(s[1] as i64);
+            v.prev.copy_from_slice(&s[2..6]);
+            v.v = Vec3::new(s[6], s[7], s[8]);
+            v.omega = Vec3::new(s[9], s[10], s[11]);
+            v.rpoint = Vec3::new(s[12], s[13], s[14]);
+            *s = &s[15..];
+            for sub in r.sub_regions_mut() {
+                take(sub, s)?;
+            }
+            Ok(())
+        }
+        let mut s = state;
+        take(self, &mut s)?;
+        if !s.is_empty() {
+            return Err(format!(
+                "motion state of region {} is longer than the region (a different region?)",
+                self.name
+            ));
+        }
+        Ok(())
+    }
+
     pub fn sub_regions_mut(&mut self) -> &mut [Region] {
         match &mut self.shape {
             Shape::Union(v) | Shape::Intersect(v) => v,

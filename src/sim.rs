@@ -59,6 +59,8 @@ pub struct Simulation {
     pub echo: (bool, bool),
     /// LIGGGHTS-only settings (soft_particles, hard_particles).
     pub liggghts: crate::liggghts::Settings,
+    /// Restart files: pending state after read_restart, periodic checkpoints.
+    pub restart: crate::restart::RestartState,
 }
 
 impl Simulation {
@@ -100,6 +102,7 @@ impl Simulation {
             echo: (false, true),
             pair_forces: Default::default(),
             liggghts: Default::default(),
+            restart: Default::default(),
         }
     }
 
@@ -343,6 +346,7 @@ impl Simulation {
     /// Everything a run needs before its first step: settings checks, neighbors, forces, step-0 output.
     pub fn setup_run(&mut self) -> Result<()> {
         crate::liggghts::init(self)?;
+        crate::restart::before_setup(self)?;
         if let Some(pair) = &mut self.pair {
             pair.init(self.atoms.ntypes)?;
         }
@@ -351,6 +355,7 @@ impl Simulation {
         // Rebuild unconditionally but keep the list valid, so contact histories carry over
         // into the new run by particle IDs (as lmp's fix neigh/history does).
         self.build_neighbors()?;
+        crate::restart::after_setup_build(self)?;
         self.compute_forces(true)?;
         self.each_fix(|f, s| f.setup(s))?;
         Ok(())
@@ -378,6 +383,7 @@ impl Simulation {
             self.step += 1;
             self.one_step()?;
             self.output_step()?;
+            crate::restart::end_of_step(self)?;
             progress.tick(&self.screen);
         }
         progress.finish(&self.screen);

@@ -48,8 +48,10 @@ pub const COMMANDS: &[&str] = &[
     "pair_style",
     "processors",
     "read_data",
+    "read_restart",
     "region",
     "reset_timestep",
+    "restart",
     "run",
     "set",
     "soft_particles",
@@ -64,6 +66,7 @@ pub const COMMANDS: &[&str] = &[
     "velocity",
     "write_data",
     "write_dump",
+    "write_restart",
 ];
 
 /// Run one command. In check mode (`-check`), `run` validates but does not advance.
@@ -89,6 +92,9 @@ pub fn execute(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         "create_atoms" => atoms::create_atoms(sim, cmd),
         "read_data" => io::read_data(sim, cmd),
         "write_data" => io::write_data(sim, cmd),
+        "read_restart" => crate::restart::cmd_read_restart(sim, cmd),
+        "write_restart" => crate::restart::cmd_write_restart(sim, cmd),
+        "restart" => crate::restart::cmd_restart(sim, cmd),
         "mass" => atoms::mass(sim, cmd),
         "set" => atoms::set(sim, cmd),
         "group" => atoms::group(sim, cmd),

@@ -504,6 +504,45 @@ impl Fix for AveTime {
     fn global_freq(&self) -> i64 {
         self.nfreq
     }
+    fn write_restart(
+        &self,
+        _sim: &Simulation,
+        out: &mut crate::restart::Encoder,
+    ) -> Result<bool> {
+        out.f64s(&self.sum);
+        out.f64s(&self.total);
+        out.usize(self.window.len());
+        for w in &self.window {
+            out.f64s(w);
+        }
+        out.usize(self.iwindow);
+        out.bool(self.window_full);
+        out.usize(self.norm);
+        out.i64(self.irepeat);
+        out.i64(self.nvalid);
+        Ok(true)
+    }
+    fn read_restart(&mut self, _sim: &Simulation, inp: &mut crate::restart::Decoder) -> Result<()> {
+        let (sum, total) = (inp.f64s()?, inp.f64s()?);
+        if sum.len() != self.sum.len() || total.len() != self.total.len() {
+            return Err(inp.error(format!(
+                "fix ave/time {} averages {} values, the restart file {}: re-specify the same values",
+                self.id,
+                self.sum.len(),
+                sum.len()
+            )));
+        }
+        self.sum = sum;
+        self.total = total;
+        let n = inp.count(8)?;
+        self.window = (0..n).map(|_| inp.f64s()).collect::<Result<_>>()?;
+        self.iwindow = inp.usize()?;
+        self.window_full = inp.bool()?;
+        self.norm = inp.usize()?;
+        self.irepeat = inp.i64()?;
+        self.nvalid = inp.i64()?;
+        Ok(())
+    }
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }

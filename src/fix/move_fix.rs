@@ -292,6 +292,22 @@ impl Fix for Move {
     fn permute(&mut self, order: &[usize]) {
         self.x0 = order.iter().map(|&k| self.x0[k]).collect();
     }
+    fn write_restart(
+        &self,
+        sim: &Simulation,
+        out: &mut crate::restart::Encoder,
+    ) -> Result<bool> {
+        out.i64(self.time_origin);
+        let flat: Vec<f64> = self.x0.iter().flat_map(|v| [v.x, v.y, v.z]).collect();
+        crate::restart::write_per_atom(out, sim, 3, &flat);
+        Ok(true)
+    }
+    fn read_restart(&mut self, sim: &Simulation, inp: &mut crate::restart::Decoder) -> Result<()> {
+        self.time_origin = inp.i64()?;
+        let v = crate::restart::read_per_atom(inp, sim, 3)?;
+        self.x0 = v.chunks(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
+        Ok(())
+    }
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }

@@ -187,6 +187,11 @@ impl Fix for MoveMesh {
         }
         Ok(())
     }
+    fn write_restart(&self, _: &Simulation, _: &mut crate::restart::Encoder) -> Result<bool> {
+        Err(crate::error::Error::new(
+            "fix move/mesh: restart files do not hold moved meshes yet",
+        ))
+    }
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }

@@ -371,6 +371,20 @@ impl Fix for WallGran {
                 .collect();
         }
     }
+    fn write_restart(
+        &self,
+        sim: &Simulation,
+        out: &mut crate::restart::Encoder,
+    ) -> Result<bool> {
+        out.i64(self.time_origin);
+        crate::restart::write_per_atom(out, sim, self.nhist, &self.history);
+        Ok(true)
+    }
+    fn read_restart(&mut self, sim: &Simulation, inp: &mut crate::restart::Decoder) -> Result<()> {
+        self.time_origin = inp.i64()?;
+        self.history = crate::restart::read_per_atom(inp, sim, self.nhist)?;
+        Ok(())
+    }
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }

@@ -279,6 +279,41 @@ impl Fix for WallGranRegion {
                 .collect();
         }
     }
+    fn write_restart(
+        &self,
+        sim: &Simulation,
+        out: &mut crate::restart::Encoder,
+    ) -> Result<bool> {
+        out.bool(self.checked);
+        out.f64s(&self.region.motion_state());
+        let n = sim.atoms.len();
+        let (tm, w) = (self.tmax, &self.walls);
+        let ids: Vec<f64> = (0..n)
+            .flat_map(|i| {
+                let k = self.ncontact.get(i).copied().unwrap_or(0);
+                std::iter::once(k as f64)
+                    .chain((0..tm).map(move |m| w.get(i * tm + m).map_or(0.0, |&x| x as f64)))
+            })
+            .collect();
+        crate::restart::write_per_atom(out, sim, 1 + self.tmax, &ids);
+        crate::restart::write_per_atom(out, sim, self.tmax * self.nhist, &self.history);
+        Ok(true)
+    }
+    fn read_restart(&mut self, sim: &Simulation, inp: &mut crate::restart::Decoder) -> Result<()> {
+        self.checked = inp.bool()?;
+        let m = inp.f64s()?;
+        self.region
+            .set_motion_state(&m)
+            .map_err(|e| inp.error(e))?;
+        let ids = &crate::restart::read_per_atom(inp, sim, 1 + self.tmax)?;
+        let (n, tm) = (sim.atoms.len(), self.tmax);
+        self.ncontact = (0..n).map(|i| ids[i * (1 + tm)] as usize).collect();
+        self.walls = (0..n)
+            .flat_map(|i| (0..tm).map(move |k| ids[i * (1 + tm) + 1 + k] as usize))
+            .collect();
+        self.history = crate::restart::read_per_atom(inp, sim, self.tmax * self.nhist)?;
+        Ok(())
+    }
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }

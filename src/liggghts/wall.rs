@@ -364,6 +364,14 @@ impl Fix for LiggghtsWall {
             }
         }
     }
+    fn write_restart(&self, _: &Simulation, _: &mut crate::restart::Encoder) -> Result<bool> {
+        if self.nhist == 0 && self.meshes.is_empty() {
+            return Ok(false);
+        }
+        Err(Error::new(
+            "LIGGGHTS-syntax fix wall/gran: restart files do not hold its contact histories yet",
+        ))
+    }
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
