@@ -52,7 +52,24 @@ pub fn capture(sim: &Simulation) -> Result<Vec<u8>> {
         None => PairHistory::export(sim),
     };
     e.section("pair_history", |e| pairs.encode(e));
+    let pending = &sim.restart.pending.fixes;
+    let saved = |id: &str, style: &str| {
+        pending
+            .iter()
+            .find(|(i, s, _)| i == id && s == style)
+            .map(|p| &p.2)
+    };
     for fix in sim.fixes.iter().flatten() {
+        // read_restart, fix re-created, write_restart before a run: the saved state still holds
+        if let Some(body) = saved(fix.id(), fix.style()) {
+            e.section("fix", |e| {
+                e.str(fix.id());
+                e.str(fix.style());
+                e.usize(body.len());
+                e.buf.extend_from_slice(body);
+            });
+            continue;
+        }
         let mut body = Encoder::default();
         let has = fix.write_restart(sim, &mut body).map_err(|err| {
             Error::new(format!(
@@ -71,8 +88,13 @@ pub fn capture(sim: &Simulation) -> Result<Vec<u8>> {
             });
         }
     }
-    for (id, style, body) in &sim.restart.pending.fixes {
-        if sim.fixes.iter().flatten().any(|f| f.id() == id) {
+    for (id, style, body) in pending {
+        if sim
+            .fixes
+            .iter()
+            .flatten()
+            .any(|f| f.id() == id && f.style() == style)
+        {
             continue;
         }
         e.section("fix", |e| {
