@@ -36,7 +36,12 @@ fn frames(path: &Path) -> Vec<(i64, String)> {
     let text = std::fs::read_to_string(path).expect("read dump");
     text.split("ITEM: TIMESTEP\n")
         .skip(1)
-        .map(|f| (f.lines().next().unwrap().trim().parse().unwrap(), f.to_string()))
+        .map(|f| {
+            (
+                f.lines().next().unwrap().trim().parse().unwrap(),
+                f.to_string(),
+            )
+        })
         .collect()
 }
 
@@ -112,7 +117,10 @@ fn continues_bit_for_bit(case: &Case, tag: &str, threads: usize) -> (Vec<(i64, S
             worst_relative(&a.1, &b.1)
         );
     }
-    assert_eq!(last_line(&d1.join("avg.txt")), last_line(&d2.join("avg.txt")));
+    assert_eq!(
+        last_line(&d1.join("avg.txt")),
+        last_line(&d2.join("avg.txt"))
+    );
     println!(
         "{tag}, {threads} thread(s): {} frames after step {n} identical byte for byte",
         after.len()
@@ -131,7 +139,10 @@ fn both_thread_counts(case: Case, tag: &str) {
     std::fs::create_dir_all(&d0).unwrap();
     let mut v0 = case.extra.clone();
     v0.push(("part", "0".into()));
-    ok(csh_dem(&common::deck(case.deck), &v0, &d0, 1), "straight run");
+    ok(
+        csh_dem(&common::deck(case.deck), &v0, &d0, 1),
+        "straight run",
+    );
     let f0 = frames(&d0.join("final.dump"));
     let last = a1.last().unwrap();
     let s = f0.iter().find(|f| f.0 == last.0).unwrap();
@@ -275,7 +286,10 @@ fn long_run_then(dir: &Path, vars: &[(&str, &str)], ready: &str, signal: &str) -
         .expect("spawn csh-dem");
     let deadline = std::time::Instant::now() + Duration::from_secs(60);
     while !dir.join(ready).exists() {
-        assert!(std::time::Instant::now() < deadline, "{ready} never appeared");
+        assert!(
+            std::time::Instant::now() < deadline,
+            "{ready} never appeared"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
     std::thread::sleep(Duration::from_millis(300));
@@ -297,7 +311,12 @@ fn readable(dir: &Path, f: &Path) -> bool {
 #[test]
 fn sigterm_finishes_the_step_writes_a_last_restart_and_fails() {
     let dir = common::out_dir("restart_sigterm");
-    let vars = [("part", "0"), ("N", "10000000"), ("M", "0"), ("vtip", "0.5")];
+    let vars = [
+        ("part", "0"),
+        ("N", "10000000"),
+        ("M", "0"),
+        ("vtip", "0.5"),
+    ];
     // the dump's first frame (step 0) says the run loop has started
     let out = long_run_then(&dir, &vars, "final.dump", "-TERM");
     let err = String::from_utf8_lossy(&out.stderr);
@@ -314,7 +333,10 @@ fn sigterm_finishes_the_step_writes_a_last_restart_and_fails() {
         ("vtip", "0.5".to_string()),
         ("rfile", f.to_string_lossy().into_owned()),
     ];
-    let out = ok(csh_dem(&common::deck("restart_granular.in"), &vars, &d2, 1), "continue");
+    let out = ok(
+        csh_dem(&common::deck("restart_granular.in"), &vars, &d2, 1),
+        "continue",
+    );
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("read_restart: 160 atoms at step"), "{text}");
 }

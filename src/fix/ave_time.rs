@@ -504,11 +504,7 @@ impl Fix for AveTime {
     fn global_freq(&self) -> i64 {
         self.nfreq
     }
-    fn write_restart(
-        &self,
-        _sim: &Simulation,
-        out: &mut crate::restart::Encoder,
-    ) -> Result<bool> {
+    fn write_restart(&self, _sim: &Simulation, out: &mut crate::restart::Encoder) -> Result<bool> {
         out.f64s(&self.sum);
         out.f64s(&self.total);
         out.usize(self.window.len());

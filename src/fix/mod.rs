@@ -82,20 +82,12 @@ pub trait Fix: Send + Any {
     /// Restart (`crate::restart`): append the state this fix carries from step to step and the
     /// deck does not re-specify. `Ok(false)`: none (the default). An error: state it cannot
     /// save (write_restart, and a run after read_restart, then stop with that message).
-    fn write_restart(
-        &self,
-        _sim: &Simulation,
-        _out: &mut crate::restart::Encoder,
-    ) -> Result<bool> {
+    fn write_restart(&self, _sim: &Simulation, _out: &mut crate::restart::Encoder) -> Result<bool> {
         Ok(false)
     }
     /// Restore what `write_restart` wrote, in the fix the deck re-created after read_restart
     /// (same ID and style), at the first run's setup.
-    fn read_restart(
-        &mut self,
-        _sim: &Simulation,
-        inp: &mut crate::restart::Decoder,
-    ) -> Result<()> {
+    fn read_restart(&mut self, _sim: &Simulation, inp: &mut crate::restart::Decoder) -> Result<()> {
         Err(inp.error(format!("fix style {} keeps no restart state", self.style())))
     }
     fn as_any(&self) -> &dyn Any;

@@ -292,11 +292,7 @@ impl Fix for Move {
     fn permute(&mut self, order: &[usize]) {
         self.x0 = order.iter().map(|&k| self.x0[k]).collect();
     }
-    fn write_restart(
-        &self,
-        sim: &Simulation,
-        out: &mut crate::restart::Encoder,
-    ) -> Result<bool> {
+    fn write_restart(&self, sim: &Simulation, out: &mut crate::restart::Encoder) -> Result<bool> {
         out.i64(self.time_origin);
         let flat: Vec<f64> = self.x0.iter().flat_map(|v| [v.x, v.y, v.z]).collect();
         crate::restart::write_per_atom(out, sim, 3, &flat);

@@ -371,11 +371,7 @@ impl Fix for WallGran {
                 .collect();
         }
     }
-    fn write_restart(
-        &self,
-        sim: &Simulation,
-        out: &mut crate::restart::Encoder,
-    ) -> Result<bool> {
+    fn write_restart(&self, sim: &Simulation, out: &mut crate::restart::Encoder) -> Result<bool> {
         out.i64(self.time_origin);
         crate::restart::write_per_atom(out, sim, self.nhist, &self.history);
         Ok(true)

@@ -279,11 +279,7 @@ impl Fix for WallGranRegion {
                 .collect();
         }
     }
-    fn write_restart(
-        &self,
-        sim: &Simulation,
-        out: &mut crate::restart::Encoder,
-    ) -> Result<bool> {
+    fn write_restart(&self, sim: &Simulation, out: &mut crate::restart::Encoder) -> Result<bool> {
         out.bool(self.checked);
         out.f64s(&self.region.motion_state());
         let n = sim.atoms.len();
@@ -302,9 +298,7 @@ impl Fix for WallGranRegion {
     fn read_restart(&mut self, sim: &Simulation, inp: &mut crate::restart::Decoder) -> Result<()> {
         self.checked = inp.bool()?;
         let m = inp.f64s()?;
-        self.region
-            .set_motion_state(&m)
-            .map_err(|e| inp.error(e))?;
+        self.region.set_motion_state(&m).map_err(|e| inp.error(e))?;
         let ids = &crate::restart::read_per_atom(inp, sim, 1 + self.tmax)?;
         let (n, tm) = (sim.atoms.len(), self.tmax);
         self.ncontact = (0..n).map(|i| ids[i * (1 + tm)] as usize).collect();

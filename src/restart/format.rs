@@ -201,7 +201,10 @@ impl<'a> Decoder<'a> {
         let name = self.str()?;
         let n = self.count(1)?;
         let body = self.take(n)?;
-        Ok((name.clone(), Decoder::new(body, format!("section '{name}'"))))
+        Ok((
+            name.clone(),
+            Decoder::new(body, format!("section '{name}'")),
+        ))
     }
     /// Every byte of this section must have been read.
     pub fn finish(&self) -> Result<()> {
@@ -229,7 +232,11 @@ pub fn frame(units: &str, payload: &[u8]) -> Vec<u8> {
 
 /// Check a file's header and checksum; return its units style and payload.
 pub fn unframe<'a>(bytes: &'a [u8], path: &str) -> Result<(String, &'a [u8])> {
-    let bad = |msg: String| Error::new(format!("{path}: not a readable csh-dem restart file: {msg}"));
+    let bad = |msg: String| {
+        Error::new(format!(
+            "{path}: not a readable csh-dem restart file: {msg}"
+        ))
+    };
     if bytes.len() < MAGIC.len() || &bytes[..MAGIC.len()] != MAGIC {
         return Err(bad(
             "wrong magic number (not written by csh-dem write_restart, or a LAMMPS restart file)"

@@ -109,12 +109,8 @@ impl PairHistory {
             )));
         }
         let nh = self.nhist;
-        let index: std::collections::HashMap<(i64, i64), usize> = self
-            .tags
-            .iter()
-            .enumerate()
-            .map(|(k, &t)| (t, k))
-            .collect();
+        let index: std::collections::HashMap<(i64, i64), usize> =
+            self.tags.iter().enumerate().map(|(k, &t)| (t, k)).collect();
         let a = &sim.atoms;
         let mut found = 0;
         for p in 0..l.npairs() {
@@ -269,10 +265,15 @@ fn latest_star(pattern: &str) -> Result<String> {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => Path::new(".").to_path_buf(),
     };
-    let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = p
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let (pre, post) = name.split_once('*').unwrap_or((&name, ""));
     let mut best: Option<(i64, std::path::PathBuf)> = None;
-    for e in std::fs::read_dir(&dir).map_err(|e| Error::new(format!("cannot list {}: {e}", dir.display())))? {
+    for e in std::fs::read_dir(&dir)
+        .map_err(|e| Error::new(format!("cannot list {}: {e}", dir.display())))?
+    {
         let e = e.map_err(|e| Error::new(e.to_string()))?;
         let f = e.file_name().to_string_lossy().into_owned();
         if let Some(mid) = f.strip_prefix(pre).and_then(|r| r.strip_suffix(post)) {
@@ -293,7 +294,12 @@ pub fn cmd_restart(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let nw = a.word("N")?;
     let n = crate::input::words::parse_i64(&nw.text)
         .filter(|&n| n >= 0)
-        .ok_or_else(|| nw.err(format!("restart interval '{}' is not a non-negative integer", nw.text)))?;
+        .ok_or_else(|| {
+            nw.err(format!(
+                "restart interval '{}' is not a non-negative integer",
+                nw.text
+            ))
+        })?;
     if n == 0 {
         a.done()?;
         sim.restart.periodic = None;

@@ -184,10 +184,7 @@ fn decode_atoms(d: &mut Decoder) -> Result<Atoms> {
         let tag = d.i64()?;
         let type_ = d.usize()?;
         if type_ == 0 || type_ > a.ntypes {
-            return Err(d.error(format!(
-                "atom {tag} has type {type_} of {} types",
-                a.ntypes
-            )));
+            return Err(d.error(format!("atom {tag} has type {type_} of {} types", a.ntypes)));
         }
         if a.index_of(tag).is_some() {
             return Err(d.error(format!("atom ID {tag} appears twice")));
@@ -221,7 +218,11 @@ fn decode_groups(d: &mut Decoder) -> Result<Groups> {
     let mut g = Groups::default();
     let hole = |k: usize| format!("\u{0}restart-hole-{k}");
     for (k, name) in names.iter().enumerate().skip(1) {
-        let n = if name.is_empty() { hole(k) } else { name.clone() };
+        let n = if name.is_empty() {
+            hole(k)
+        } else {
+            name.clone()
+        };
         let bit = g.find_or_create(&n)?;
         if bit != 1 << k {
             return Err(d.error(format!("group '{name}' appears twice")));
