@@ -1,29 +1,50 @@
 #!/usr/bin/env bash
-# Time and peak memory of `csh-dem pack --method random --ratio 0.64` (d 5 nm, periodic x y,
-# walled z) for ~1e4, ~1e5 and the full 700 x 700 x 150 nm specimen (~0.7e6 spheres).
-# Usage: benches/pack.sh [sizes...]   sizes: 1e4 1e5 full (default: 1e4 1e5)
-# Needs /usr/bin/time (GNU). Prints one line per size: spheres, wall seconds, peak RSS MiB.
+# Time, CPU time and peak memory of `csh-dem pack` (docs/pack.md, "Benchmark").
+# Cases (d = sphere diameter or envelope; p p f boundaries; seed 1):
+#   1e4        random 0.64, 150 x 150 x 50 nm, d 5            (~1e4 spheres)
+#   1e5        random 0.64, 320 x 320 x 110 nm, d 5           (~1e5 spheres)
+#   full       random 0.64, 700 x 700 x 150 nm, d 5, 2 x 2 tiles of 350 x 350 x 150 (~7.2e5)
+#   full-0.64  the report-scale 0.64 specimen: as full with the 5.45 nm envelope (~5.5e5)
+#   full-0.56  the report-scale 0.56 specimen: random 0.56, 5.45 nm, 2 x 2 tiles (~4.8e5)
+#   full-0.74  the report-scale 0.74 specimen: fcc, 5.45 nm (~6.3e5)
+#   full-untiled  random 0.64, 700 x 700 x 150 nm, d 5, one periodic box (slow: ~10 CPU minutes)
+# Usage: benches/pack.sh [cases...]   (default: 1e4 1e5 full)
+# Needs GNU /usr/bin/time. Prints a Markdown table: spheres, wall and CPU (user+sys) seconds,
+# peak resident memory, interior ratio, FIRE steps, and the data file size.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin="$root/target/release/csh-dem"
 [ -x "$bin" ] || (cd "$root" && cargo build --release)
 out=$(mktemp -d)
-sizes=("$@"); [ ${#sizes[@]} -gt 0 ] || sizes=(1e4 1e5)
-printf "%-6s %-18s %10s %10s %12s %10s\n" size box spheres wall_s peak_MiB interior
-for s in "${sizes[@]}"; do
-  case $s in
-    1e4)  box="150 150 50" ;;   # 9.9e3 spheres
-    1e5)  box="320 320 110" ;;  # 9.9e4 spheres
-    full) box="700 700 150" ;;  # 7.2e5 spheres
-    *) echo "unknown size $s (1e4, 1e5, full)" >&2; exit 2 ;;
+trap 'rm -rf "$out"' EXIT
+cases=("$@"); [ ${#cases[@]} -gt 0 ] || cases=(1e4 1e5 full)
+echo "# $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "| case | options | spheres | wall s | CPU s | peak MiB | data MiB | interior ratio | FIRE steps |"
+echo "|---|---|---|---|---|---|---|---|---|"
+for c in "${cases[@]}"; do
+  case $c in
+    1e4)       opt="--method random --ratio 0.64 --box 150 150 50" ;;
+    1e5)       opt="--method random --ratio 0.64 --box 320 320 110" ;;
+    full)      opt="--method random --ratio 0.64 --box 700 700 150 --tile 2 2 1" ;;
+    full-0.64) opt="--method random --ratio 0.64 --box 700 700 150 --diameter 5.45 --tile 2 2 1" ;;
+    full-0.56) opt="--method random --ratio 0.56 --box 700 700 150 --diameter 5.45 --tile 2 2 1" ;;
+    full-0.74) opt="--method fcc --box 700 700 150 --diameter 5.45" ;;
+    full-untiled) opt="--method random --ratio 0.64 --box 700 700 150" ;;
+    *) echo "unknown case $c (1e4 1e5 full full-0.64 full-0.56 full-0.74 full-untiled)" >&2; exit 2 ;;
   esac
-  /usr/bin/time -v "$bin" pack --method random --ratio 0.64 --box $box --boundary p p f \
-      --seed 1 --out "$out/$s.data" >"$out/$s.out" 2>"$out/$s.time"
-  n=$(sed -n 's/^pack: \([0-9]*\) spheres.*/\1/p' "$out/$s.out")
-  wall=$(sed -n 's/.*Elapsed (wall clock) time (h:mm:ss or m:ss): //p' "$out/$s.time" \
+  # shellcheck disable=SC2086
+  /usr/bin/time -v "$bin" pack $opt --boundary p p f --seed 1 --out "$out/$c.data" \
+      >"$out/$c.out" 2>"$out/$c.time"
+  n=$(sed -n 's/^pack: \([0-9]*\) spheres.*/\1/p' "$out/$c.out")
+  wall=$(sed -n 's/.*Elapsed (wall clock) time (h:mm:ss or m:ss): //p' "$out/$c.time" \
          | awk -F: '{ if (NF==3) print $1*3600+$2*60+$3; else print $1*60+$2 }')
-  rss=$(sed -n 's/.*Maximum resident set size (kbytes): //p' "$out/$s.time")
-  phi=$(sed -n 's/.*exact sphere-box volumes): \([0-9.]*\).*/\1/p' "$out/$s.out")
-  printf "%-6s %-18s %10s %10.1f %12.1f %10s\n" "$s" "$box" "$n" "$wall" "$(echo "$rss/1024" | bc -l)" "$phi"
+  user=$(sed -n 's/.*User time (seconds): //p' "$out/$c.time")
+  sys=$(sed -n 's/.*System time (seconds): //p' "$out/$c.time")
+  rss=$(sed -n 's/.*Maximum resident set size (kbytes): //p' "$out/$c.time")
+  phi=$(sed -n 's/.*exact sphere-box volumes): \([0-9.]*\).*/\1/p' "$out/$c.out")
+  steps=$(sed -n 's/^pack: \([0-9]*\) FIRE steps.*/\1/p' "$out/$c.out")
+  size=$(du -m "$out/$c.data" | cut -f1)
+  printf "| %s | \`%s\` | %s | %.1f | %.1f | %.1f | %s | %s | %s |\n" "$c" "$opt" "$n" "$wall" \
+    "$(echo "$user + $sys" | bc -l)" "$(echo "$rss/1024" | bc -l)" "$size" "$phi" "${steps:--}"
+  rm -f "$out/$c.data"
 done
-rm -rf "$out"

@@ -16,6 +16,7 @@ fn spec(method: Method, len: [f64; 3], periodic: [bool; 3], ratio: Option<f64>) 
         seed: 1,
         ratio,
         overlap_tol: 1e-2,
+        tile: [1, 1, 1],
         verbose: false,
     }
 }

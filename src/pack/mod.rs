@@ -6,6 +6,7 @@
 //!   low-density C-S-H), by growth with overlap removal.
 //! * [`growth`]: the report's sequential growth from a 4-sphere nucleus, each new sphere
 //!   touching three placed ones (its ratio is what the construction gives).
+//! * [`tile`]: a big random box as copies of one periodic random tile (`Spec::tile`).
 //! * [`measure`]: interior ratio, contact numbers, g(r). [`write`]: data file, dump, CSV.
 //!
 //! [`Spec`] is everything a user chooses; [`Spec::validate`] rejects impossible requests before
@@ -19,6 +20,7 @@ pub mod lattice;
 pub mod measure;
 pub mod random;
 pub mod sizes;
+pub mod tile;
 pub mod write;
 
 use crate::error::{Error, Result};
@@ -78,6 +80,8 @@ pub struct Spec {
     pub ratio: Option<f64>,
     /// largest overlap left by the random method, in mean diameters
     pub overlap_tol: f64,
+    /// random only: the box is `tile[k]` copies along k of one periodic tile (1 1 1: no tiling)
+    pub tile: [usize; 3],
     pub verbose: bool,
 }
 
@@ -104,6 +108,25 @@ impl Spec {
                 "pack: --overlap-tol must be in (0, 0.1) diameters, got {}",
                 self.overlap_tol
             )));
+        }
+        if self.tile != [1, 1, 1] {
+            if self.method != Method::Random {
+                return Err(Error::new(
+                    "pack: --tile applies to --method random only (fcc and hcp are periodic \
+                     already; growth is not periodic)",
+                ));
+            }
+            for (k, ax) in ["x", "y", "z"].iter().enumerate() {
+                let t = self.tile[k];
+                if t == 0 || self.len[k] / (t as f64) < 4.0 * dmax {
+                    return Err(Error::new(format!(
+                        "pack: --tile {t} along {ax}: a tile must be at least four largest \
+                         diameters wide ({} here), got {:.3}",
+                        4.0 * dmax,
+                        self.len[k] / t.max(1) as f64
+                    )));
+                }
+            }
         }
         let lattice = matches!(self.method, Method::Fcc | Method::Hcp);
         if lattice && !self.sizes.is_mono() {
@@ -195,17 +218,29 @@ pub fn generate(spec: &Spec) -> Result<(Packing, Option<random::Stats>)> {
         }
         Method::Random => {
             let ratio = spec.ratio.unwrap_or(0.0);
-            let (mut x, d) = random::initial(&mut rng, &spec.sizes, lo, spec.len, ratio);
+            // the periodic tile (the whole box without tiling)
+            let t = spec.tile;
+            let tlen = Vec3::new(
+                spec.len.x / t[0] as f64,
+                spec.len.y / t[1] as f64,
+                spec.len.z / t[2] as f64,
+            );
+            let (mut x, d) = random::initial(&mut rng, &spec.sizes, lo, tlen, ratio);
             let st = random::relax_growing(
                 &mut x,
                 &d,
                 lo,
-                spec.len,
+                tlen,
                 spec.overlap_tol,
                 random::start_scale(ratio),
                 spec.verbose,
             )?;
             stats = Some(st);
+            let (x, d) = if t == [1, 1, 1] {
+                (x, d)
+            } else {
+                tile::replicate(&x, &d, tlen, t)
+            };
             cut_walls(x, d, lo, hi, spec.periodic)
         }
         Method::Growth => growth::grow(&mut rng, &spec.sizes, lo, spec.len, spec.periodic)?,

@@ -55,35 +55,62 @@ pub struct Stats {
     pub max_overlap: f64,
 }
 
-/// Full neighbour list (CSR) of pairs closer than `cut`, built from a cell grid.
+/// Full neighbour list (CSR) of pairs closer than `cut`, over spheres in cell order.
 struct Neighbours {
     start: Vec<u32>,
     list: Vec<u32>,
     x0: Vec<Vec3>,
 }
 
-fn build_neighbours(x: &[Vec3], lo: Vec3, len: Vec3, cut: f64) -> Neighbours {
-    let grid = Grid::build(x, lo, len, [true; 3], cut);
+/// The working arrays, kept in cell order (rebuilt with the neighbour list) so that the
+/// neighbours of a sphere are close to it in memory; `perm[k]` is the caller's index of slot k.
+struct Spheres {
+    x: Vec<Vec3>,
+    v: Vec<Vec3>,
+    d: Vec<f64>,
+    perm: Vec<u32>,
+}
+
+/// Sort the spheres into cell order (a stable counting sort: the order depends on the positions
+/// only, never on threads), then list every pair closer than `cut`.
+fn rebuild(sp: &mut Spheres, lo: Vec3, len: Vec3, cut: f64) -> Neighbours {
+    let grid = Grid::build(&sp.x, lo, len, [true; 3], cut);
+    let order = &grid.items;
+    sp.x = order.iter().map(|&i| sp.x[i as usize]).collect();
+    sp.v = order.iter().map(|&i| sp.v[i as usize]).collect();
+    sp.d = order.iter().map(|&i| sp.d[i as usize]).collect();
+    sp.perm = order.iter().map(|&i| sp.perm[i as usize]).collect();
+    // after the sort, cell c holds the slots start[c]..start[c+1]
+    let x = &sp.x;
     let n = x.len();
-    let idx: Vec<usize> = (0..n).collect();
-    let pieces: Vec<(Vec<u32>, Vec<u32>)> = idx
-        .par_chunks(CHUNK)
-        .map(|is| {
+    let ncell = grid.ncell();
+    let cells: Vec<usize> = (0..ncell).collect();
+    let cut2 = cut * cut;
+    let pieces: Vec<(Vec<u32>, Vec<u32>)> = cells
+        .par_chunks(CHUNK.div_ceil(2))
+        .map(|cs| {
             let mut nb = Vec::with_capacity(27);
-            let mut counts = Vec::with_capacity(is.len());
-            let mut list = Vec::with_capacity(is.len() * 12);
-            for &i in is {
-                let xi = x[i];
-                grid.neighbours(grid.cell_of(xi), &mut nb);
-                let before = list.len();
-                for &c in &nb {
-                    for &j in grid.cell(c) {
-                        if j as usize != i && grid.delta(xi, x[j as usize]).norm2() < cut * cut {
-                            list.push(j);
+            let mut counts = Vec::new();
+            let mut list = Vec::new();
+            for &c in cs {
+                let (a, b) = (grid.start[c] as usize, grid.start[c + 1] as usize);
+                if a == b {
+                    continue;
+                }
+                grid.neighbours(c, &mut nb);
+                for i in a..b {
+                    let xi = x[i];
+                    let before = list.len();
+                    for &cc in &nb {
+                        for j in grid.start[cc]..grid.start[cc + 1] {
+                            if j as usize != i && min_image(x[j as usize] - xi, len).norm2() < cut2
+                            {
+                                list.push(j);
+                            }
                         }
                     }
+                    counts.push((list.len() - before) as u32);
                 }
-                counts.push((list.len() - before) as u32);
             }
             (counts, list)
         })
@@ -101,7 +128,7 @@ fn build_neighbours(x: &[Vec3], lo: Vec3, len: Vec3, cut: f64) -> Neighbours {
     Neighbours {
         start,
         list,
-        x0: x.to_vec(),
+        x0: x.clone(),
     }
 }
 
@@ -120,16 +147,27 @@ fn min_image(mut s: Vec3, len: Vec3) -> Vec3 {
     s
 }
 
-/// Forces F_i = sum over overlapping j of (overlap) n_ji, into `f`; returns the largest overlap.
-fn forces(x: &[Vec3], d: &[f64], s: f64, len: Vec3, nl: &Neighbours, f: &mut [Vec3]) -> f64 {
+/// What one force pass measures: the largest overlap and FIRE's sums F.v, F.F, v.v.
+#[derive(Clone, Copy, Default)]
+struct Sums {
+    worst: f64,
+    p: f64,
+    f2: f64,
+    v2: f64,
+}
+
+/// Forces F_i = sum over overlapping j of (overlap) n_ji, into `f`, with the sums FIRE needs
+/// (one pass over memory instead of two; chunk sums added in chunk order).
+fn forces(sp: &Spheres, s: f64, len: Vec3, nl: &Neighbours, f: &mut [Vec3]) -> Sums {
+    let (x, d, v) = (&sp.x, &sp.d, &sp.v);
     f.par_chunks_mut(CHUNK)
         .enumerate()
         .map(|(c, fs)| {
-            let mut worst = 0.0f64;
+            let mut acc = Sums::default();
             for (k, fi) in fs.iter_mut().enumerate() {
                 let i = c * CHUNK + k;
                 let (xi, di) = (x[i], d[i]);
-                let mut acc = Vec3::ZERO;
+                let mut sum = Vec3::ZERO;
                 for &j in &nl.list[nl.start[i] as usize..nl.start[i + 1] as usize] {
                     let j = j as usize;
                     let sep = min_image(xi - x[j], len); // from j to i
@@ -141,41 +179,31 @@ fn forces(x: &[Vec3], d: &[f64], s: f64, len: Vec3, nl: &Neighbours, f: &mut [Ve
                         let dir = if r > 1e-12 * contact {
                             sep / r
                         } else {
-                            // coincident centres: a fixed, index-ordered direction
-                            let a = (i.min(j) as f64) * 2.399963 + (i.max(j) as f64);
-                            let sign = if i < j { 1.0 } else { -1.0 };
+                            // coincident centres: a fixed direction from the caller's indices
+                            let (pi, pj) = (sp.perm[i] as usize, sp.perm[j] as usize);
+                            let a = (pi.min(pj) as f64) * 2.399963 + (pi.max(pj) as f64);
+                            let sign = if pi < pj { 1.0 } else { -1.0 };
                             Vec3::new(a.cos(), a.sin(), 0.3) * sign
                         };
-                        acc += dir * ov;
-                        worst = worst.max(ov);
+                        sum += dir * ov;
+                        acc.worst = acc.worst.max(ov);
                     }
                 }
-                *fi = acc;
-            }
-            worst
-        })
-        .collect::<Vec<f64>>()
-        .into_iter()
-        .fold(0.0, f64::max)
-}
-
-/// Sum of `g(i)` over i in fixed chunks (thread-count independent).
-fn chunked_sum(n: usize, g: impl Fn(usize) -> [f64; 3] + Sync) -> [f64; 3] {
-    let idx: Vec<usize> = (0..n.div_ceil(CHUNK)).collect();
-    idx.par_iter()
-        .map(|&c| {
-            let mut acc = [0.0; 3];
-            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                let v = g(i);
-                for k in 0..3 {
-                    acc[k] += v[k];
-                }
+                *fi = sum;
+                acc.p += sum.dot(v[i]);
+                acc.f2 += sum.norm2();
+                acc.v2 += v[i].norm2();
             }
             acc
         })
-        .collect::<Vec<_>>()
+        .collect::<Vec<Sums>>()
         .into_iter()
-        .fold([0.0; 3], |a, b| [a[0] + b[0], a[1] + b[1], a[2] + b[2]])
+        .fold(Sums::default(), |a, b| Sums {
+            worst: a.worst.max(b.worst),
+            p: a.p + b.p,
+            f2: a.f2 + b.f2,
+            v2: a.v2 + b.v2,
+        })
 }
 
 /// Move the spheres `x` (diameters `d`) in the periodic box [lo, lo+len) to a minimum of the
@@ -183,6 +211,7 @@ fn chunked_sum(n: usize, g: impl Fn(usize) -> [f64; 3] + Sync) -> [f64; 3] {
 /// `start_scale` to 1 in stages, each a FIRE minimisation that ends when no overlap exceeds
 /// `tol` mean diameters. Near random close packing the minimum itself has overlaps (the packing
 /// is jammed), so `tol` is the residual overlap accepted; relaxing the specimen removes it.
+/// `x` keeps its order (sphere k keeps diameter `d[k]`).
 pub fn relax_growing(
     x: &mut [Vec3],
     d: &[f64],
@@ -196,24 +225,29 @@ pub fn relax_growing(
     let dmax = d.iter().cloned().fold(0.0, f64::max);
     let dmean = d.iter().sum::<f64>() / n.max(1) as f64;
     let skin = SKIN * dmean;
-    let mut v = vec![Vec3::ZERO; n];
+    let mut sp = Spheres {
+        x: x.to_vec(),
+        v: vec![Vec3::ZERO; n],
+        d: d.to_vec(),
+        perm: (0..n as u32).collect(),
+    };
     let mut f = vec![Vec3::ZERO; n];
     let mut stats = Stats::default();
     // the ratio at scale s is target s^3: big steps far from the target, fine ones near it
     let s0 = start_scale.min(1.0);
     let target_at = |s: f64| s * s * s;
     let mut s = s0;
-    let mut nl = build_neighbours(x, lo, len, s * dmax + skin);
+    let mut nl = rebuild(&mut sp, lo, len, s * dmax + skin);
     stats.neighbour_builds += 1;
     loop {
         // one stage: minimise at this s
         let mut dt = DT0;
         let mut alpha = ALPHA0;
         let mut since_neg = 0usize;
-        v.iter_mut().for_each(|vi| *vi = Vec3::ZERO);
+        sp.v.iter_mut().for_each(|vi| *vi = Vec3::ZERO);
         let mut stage_steps = 0usize;
         loop {
-            let worst = forces(x, d, s, len, &nl, &mut f);
+            let Sums { worst, p, f2, v2 } = forces(&sp, s, len, &nl, &mut f);
             stats.steps += 1;
             stage_steps += 1;
             if worst < tol * dmean {
@@ -230,55 +264,51 @@ pub fn relax_growing(
                     worst / dmean,
                 )));
             }
-            // FIRE: power, then mix the velocity towards the force
-            let [p, f2, v2] = chunked_sum(n, |i| [f[i].dot(v[i]), f[i].norm2(), v[i].norm2()]);
-            if p > 0.0 {
-                let mix = if f2 > 0.0 {
+            // FIRE: mix the velocity towards the force while the power is positive
+            let (mix, keep) = if p > 0.0 {
+                since_neg += 1;
+                let m = if f2 > 0.0 {
                     alpha * (v2 / f2).sqrt()
                 } else {
                     0.0
                 };
-                v.par_iter_mut().zip(f.par_iter()).for_each(|(vi, fi)| {
-                    *vi = *vi * (1.0 - alpha) + *fi * mix;
-                });
-                since_neg += 1;
+                let k = 1.0 - alpha;
                 if since_neg > N_MIN {
                     dt = (dt * F_INC).min(DT_MAX);
                     alpha *= F_ALPHA;
                 }
+                (m, k)
             } else {
-                v.par_iter_mut().for_each(|vi| *vi = Vec3::ZERO);
                 dt *= F_DEC;
                 alpha = ALPHA0;
                 since_neg = 0;
-            }
+                (0.0, 0.0)
+            };
             let cap = MAX_STEP * dmean;
-            let moved = x
-                .par_chunks_mut(CHUNK)
-                .zip(v.par_chunks_mut(CHUNK))
-                .zip(f.par_chunks(CHUNK))
-                .enumerate()
-                .map(|(c, ((xs, vs), fs))| {
-                    let mut worst = 0.0f64;
-                    for k in 0..xs.len() {
-                        vs[k] += fs[k] * dt;
-                        let mut step = vs[k] * dt;
-                        let l = step.norm();
-                        if l > cap {
-                            step *= cap / l;
+            let moved =
+                sp.x.par_chunks_mut(CHUNK)
+                    .zip(sp.v.par_chunks_mut(CHUNK))
+                    .zip(f.par_chunks(CHUNK))
+                    .zip(nl.x0.par_chunks(CHUNK))
+                    .map(|(((xs, vs), fs), x0s)| {
+                        let mut worst = 0.0f64;
+                        for k in 0..xs.len() {
+                            vs[k] = vs[k] * keep + fs[k] * mix;
+                            vs[k] += fs[k] * dt;
+                            let mut step = vs[k] * dt;
+                            let l2 = step.norm2();
+                            if l2 > cap * cap {
+                                step *= cap / l2.sqrt();
+                            }
+                            xs[k] += step;
+                            wrap(&mut xs[k], lo, len, [true; 3]);
+                            worst = worst.max(min_image(xs[k] - x0s[k], len).norm2());
                         }
-                        xs[k] += step;
-                        wrap(&mut xs[k], lo, len, [true; 3]);
-                        let i = c * CHUNK + k;
-                        worst = worst.max(min_image(xs[k] - nl.x0[i], len).norm2());
-                    }
-                    worst
-                })
-                .collect::<Vec<f64>>()
-                .into_iter()
-                .fold(0.0, f64::max);
+                        worst
+                    })
+                    .reduce(|| 0.0, f64::max);
             if moved.sqrt() > 0.5 * skin {
-                nl = build_neighbours(x, lo, len, s * dmax + skin);
+                nl = rebuild(&mut sp, lo, len, s * dmax + skin);
                 stats.neighbour_builds += 1;
             }
         }
@@ -293,6 +323,9 @@ pub fn relax_growing(
             );
         }
         if s >= 1.0 {
+            for (k, &i) in sp.perm.iter().enumerate() {
+                x[i as usize] = sp.x[k];
+            }
             return Ok(stats);
         }
         let phi = target_at(s);
@@ -301,7 +334,7 @@ pub fn relax_growing(
         if s >= 1.0 - 1e-12 {
             s = 1.0;
         }
-        nl = build_neighbours(x, lo, len, s * dmax + skin);
+        nl = rebuild(&mut sp, lo, len, s * dmax + skin);
         stats.neighbour_builds += 1;
     }
 }

@@ -18,49 +18,75 @@ fn save(path: &str, text: &str) -> Result<()> {
         .map_err(|e| Error::new(format!("pack: cannot write '{path}': {e}")))
 }
 
+/// Write `body` to `path` through a buffer: a specimen of a million spheres is ~70 MB of text,
+/// which is not held in memory.
+fn stream(
+    path: &str,
+    body: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> Result<()> {
+    let f = std::fs::File::create(path)
+        .map_err(|e| Error::new(format!("pack: cannot create '{path}': {e}")))?;
+    let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
+    body(&mut w)
+        .and_then(|_| w.flush())
+        .map_err(|e| Error::new(format!("pack: cannot write '{path}': {e}")))
+}
+
 /// `id type diameter density x y z`, one atom type, ids from 1 in packing order.
-pub fn data_text(p: &Packing, title: &str, density: f64) -> String {
-    let mut s = String::with_capacity(64 * p.x.len() + 512);
-    let _ = writeln!(s, "{title}\n");
-    let _ = writeln!(s, "{} atoms\n1 atom types\n", p.x.len());
+fn data_to(
+    w: &mut dyn std::io::Write,
+    p: &Packing,
+    title: &str,
+    density: f64,
+) -> std::io::Result<()> {
+    writeln!(w, "{title}\n")?;
+    writeln!(w, "{} atoms\n1 atom types\n", p.x.len())?;
     for (k, ax) in ["x", "y", "z"].iter().enumerate() {
-        let _ = writeln!(s, "{} {} {ax}lo {ax}hi", p.lo[k], p.hi[k]);
+        writeln!(w, "{} {} {ax}lo {ax}hi", p.lo[k], p.hi[k])?;
     }
-    let _ = writeln!(s, "\nAtoms # sphere\n");
+    writeln!(w, "\nAtoms # sphere\n")?;
     for (i, (x, d)) in p.x.iter().zip(&p.d).enumerate() {
-        let _ = writeln!(s, "{} 1 {} {} {} {} {}", i + 1, d, density, x.x, x.y, x.z);
+        writeln!(w, "{} 1 {} {} {} {} {}", i + 1, d, density, x.x, x.y, x.z)?;
     }
-    s
+    Ok(())
+}
+
+/// The data file as text (for tests and small specimens).
+pub fn data_text(p: &Packing, title: &str, density: f64) -> String {
+    let mut v = Vec::with_capacity(64 * p.x.len() + 512);
+    data_to(&mut v, p, title, density).expect("writing to memory");
+    String::from_utf8(v).expect("ASCII")
 }
 
 pub fn data(path: &str, p: &Packing, title: &str, density: f64) -> Result<()> {
-    save(path, &data_text(p, title, density))
+    stream(path, |w| data_to(w, p, title, density))
 }
 
 /// One `dump custom` frame: `id type x y z radius diameter`.
 pub fn dump(path: &str, p: &Packing) -> Result<()> {
-    let mut s = String::with_capacity(64 * p.x.len() + 512);
     let b: Vec<&str> = p
         .periodic
         .iter()
         .map(|&q| if q { "pp" } else { "ff" })
         .collect();
-    let _ = writeln!(
-        s,
-        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS {} {} {}",
-        p.x.len(),
-        b[0],
-        b[1],
-        b[2]
-    );
-    for k in 0..3 {
-        let _ = writeln!(s, "{} {}", p.lo[k], p.hi[k]);
-    }
-    let _ = writeln!(s, "ITEM: ATOMS id type x y z radius diameter");
-    for (i, (x, d)) in p.x.iter().zip(&p.d).enumerate() {
-        let _ = writeln!(s, "{} 1 {} {} {} {} {}", i + 1, x.x, x.y, x.z, 0.5 * d, d);
-    }
-    save(path, &s)
+    stream(path, |w| {
+        writeln!(
+            w,
+            "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS {} {} {}",
+            p.x.len(),
+            b[0],
+            b[1],
+            b[2]
+        )?;
+        for k in 0..3 {
+            writeln!(w, "{} {}", p.lo[k], p.hi[k])?;
+        }
+        writeln!(w, "ITEM: ATOMS id type x y z radius diameter")?;
+        for (i, (x, d)) in p.x.iter().zip(&p.d).enumerate() {
+            writeln!(w, "{} 1 {} {} {} {} {}", i + 1, x.x, x.y, x.z, 0.5 * d, d)?;
+        }
+        Ok(())
+    })
 }
 
 /// `contacts,spheres,fraction` rows, with the tolerance in a comment line.

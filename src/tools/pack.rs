@@ -42,6 +42,10 @@ pub struct Args {
     /// Largest overlap the random method may leave at rest [mean diameters]
     #[arg(long, default_value_t = 1e-2)]
     overlap_tol: f64,
+    /// Random only: build the box from NX x NY x NZ copies of one periodic random tile (the
+    /// structure then repeats every box/N; docs/pack.md)
+    #[arg(long, num_args = 3, value_names = ["NX", "NY", "NZ"], default_values_t = [1usize, 1, 1])]
+    tile: Vec<usize>,
     /// Contact tolerance for the coordination number (relative to (d_i+d_j)/2)
     #[arg(long, default_value_t = 1e-2)]
     contact_tol: f64,
@@ -102,6 +106,9 @@ pub fn spec_from(a: &Args) -> Result<Spec> {
             a.contact_tol
         )));
     }
+    if a.tile.len() != 3 {
+        return Err(Error::new("pack: --tile needs three counts: NX NY NZ"));
+    }
     let spec = Spec {
         method: Method::parse(&a.method)?,
         len: Vec3::new(a.r#box[0], a.r#box[1], a.r#box[2]),
@@ -110,6 +117,7 @@ pub fn spec_from(a: &Args) -> Result<Spec> {
         seed: a.seed,
         ratio: a.ratio,
         overlap_tol: a.overlap_tol,
+        tile: [a.tile[0], a.tile[1], a.tile[2]],
         verbose: a.verbose,
     };
     spec.validate()?;
@@ -149,7 +157,11 @@ pub fn main(argv: &[String]) -> Result<()> {
         a.dist,
         a.seed,
         a.ratio.map(|r| format!(" --ratio {r}")).unwrap_or_default()
-    );
+    ) + &if a.tile != [1, 1, 1] {
+        format!(" --tile {} {} {}", a.tile[0], a.tile[1], a.tile[2])
+    } else {
+        String::new()
+    };
     write::data(&a.out, &p, &title, a.density)?;
     if let Some(dump) = &a.dump {
         write::dump(dump, &p)?;
