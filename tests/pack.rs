@@ -296,3 +296,87 @@ fn cli_writes_data_coordination_rdf_and_dump() {
     assert!(dump.contains("ITEM: ATOMS id type x y z radius diameter"));
     assert_eq!(dump.lines().count(), 9 + data.natoms);
 }
+
+#[test]
+fn tiled_box_has_exactly_the_tile_statistics_and_no_seam_overlap() {
+    // a fully periodic tile and the same tile copied 2 x 2 x 2: every sphere of a copy sees
+    // the neighbours it had in the tile, so the contact histogram is 8x, ratio and g(r) equal
+    let tile = spec(Method::Random, [30.0, 30.0, 30.0], [true; 3], Some(0.64));
+    let (t, _) = pack::generate(&tile).unwrap();
+    let mut big = spec(Method::Random, [60.0, 60.0, 60.0], [true; 3], Some(0.64));
+    big.tile = [2, 2, 2];
+    let (b, _) = pack::generate(&big).unwrap();
+    assert_eq!(b.x.len(), 8 * t.x.len());
+    let (pt, pb) = (
+        measure::ratio(&t).unwrap().0,
+        measure::ratio(&b).unwrap().0,
+    );
+    assert!((pt - pb).abs() < 1e-12 && (pb - 0.64).abs() < 0.005, "{pt} {pb}");
+    for tol in [0.0, 0.01] {
+        let (ct, cb) = (
+            measure::coordination(&t, tol),
+            measure::coordination(&b, tol),
+        );
+        let scaled: Vec<usize> = ct.histogram.iter().map(|n| 8 * n).collect();
+        assert_eq!(cb.histogram, scaled, "tol {tol}");
+    }
+    // no seam overlap beyond the tile's own residual overlap
+    assert!(min_gap(&b) > -1.01e-2, "{}", min_gap(&b));
+    assert!((min_gap(&b) - min_gap(&t)).abs() < 1e-12);
+    let (gt, gb) = (measure::rdf(&t, 12.0, 0.1), measure::rdf(&b, 12.0, 0.1));
+    assert_eq!(gt.len(), gb.len());
+    for ((r, a), (_, c)) in gt.iter().zip(&gb) {
+        assert!((a - c).abs() < 1e-9 * a.max(1.0), "g({r}): {a} vs {c}");
+    }
+}
+
+#[test]
+fn tiled_walled_specimen_matches_an_untiled_one_statistically() {
+    // 2 x 2 tiles of 40 x 40 x 30 against one 80 x 80 x 30 box, both p p f, different seeds
+    let mut tiled = spec(
+        Method::Random,
+        [80.0, 80.0, 30.0],
+        [true, true, false],
+        Some(0.64),
+    );
+    tiled.tile = [2, 2, 1];
+    let mut plain = tiled.clone();
+    plain.tile = [1, 1, 1];
+    plain.seed = 7;
+    let (a, _) = pack::generate(&tiled).unwrap();
+    let (b, _) = pack::generate(&plain).unwrap();
+    let (pa, pb) = (measure::ratio(&a).unwrap().0, measure::ratio(&b).unwrap().0);
+    println!("interior ratio tiled {pa} untiled {pb}");
+    assert!((pa - 0.64).abs() < 0.005 && (pb - 0.64).abs() < 0.005);
+    for x in &a.x {
+        assert!(x.z >= 2.5 && x.z <= 27.5);
+    }
+    let (ca, cb) = (measure::coordination(&a, 0.0), measure::coordination(&b, 0.0));
+    println!(
+        "z tiled {} ({} rattlers of {}), untiled {} ({} of {})",
+        ca.mean_no_rattlers, ca.rattlers, ca.spheres, cb.mean_no_rattlers, cb.rattlers, cb.spheres
+    );
+    assert!((ca.mean_no_rattlers - cb.mean_no_rattlers).abs() < 0.25);
+    let c1 = (
+        measure::coordination(&a, 0.01).mean,
+        measure::coordination(&b, 0.01).mean,
+    );
+    assert!((c1.0 - c1.1).abs() < 0.3, "{c1:?}");
+}
+
+#[test]
+fn tile_option_is_checked() {
+    let mut s = spec(Method::Fcc, [60.0, 60.0, 30.0], [true, true, false], None);
+    s.tile = [2, 2, 1];
+    assert!(s.validate().unwrap_err().msg.contains("--method random only"));
+    let mut s = spec(
+        Method::Random,
+        [60.0, 60.0, 30.0],
+        [true, true, false],
+        Some(0.6),
+    );
+    s.tile = [4, 1, 1];
+    assert!(s.validate().unwrap_err().msg.contains("four largest diameters"));
+    s.tile = [0, 1, 1];
+    assert!(s.validate().is_err());
+}
