@@ -307,11 +307,11 @@ fn tiled_box_has_exactly_the_tile_statistics_and_no_seam_overlap() {
     big.tile = [2, 2, 2];
     let (b, _) = pack::generate(&big).unwrap();
     assert_eq!(b.x.len(), 8 * t.x.len());
-    let (pt, pb) = (
-        measure::ratio(&t).unwrap().0,
-        measure::ratio(&b).unwrap().0,
+    let (pt, pb) = (measure::ratio(&t).unwrap().0, measure::ratio(&b).unwrap().0);
+    assert!(
+        (pt - pb).abs() < 1e-12 && (pb - 0.64).abs() < 0.005,
+        "{pt} {pb}"
     );
-    assert!((pt - pb).abs() < 1e-12 && (pb - 0.64).abs() < 0.005, "{pt} {pb}");
     for tol in [0.0, 0.01] {
         let (ct, cb) = (
             measure::coordination(&t, tol),
@@ -351,7 +351,10 @@ fn tiled_walled_specimen_matches_an_untiled_one_statistically() {
     for x in &a.x {
         assert!(x.z >= 2.5 && x.z <= 27.5);
     }
-    let (ca, cb) = (measure::coordination(&a, 0.0), measure::coordination(&b, 0.0));
+    let (ca, cb) = (
+        measure::coordination(&a, 0.0),
+        measure::coordination(&b, 0.0),
+    );
     println!(
         "z tiled {} ({} rattlers of {}), untiled {} ({} of {})",
         ca.mean_no_rattlers, ca.rattlers, ca.spheres, cb.mean_no_rattlers, cb.rattlers, cb.spheres
@@ -368,7 +371,11 @@ fn tiled_walled_specimen_matches_an_untiled_one_statistically() {
 fn tile_option_is_checked() {
     let mut s = spec(Method::Fcc, [60.0, 60.0, 30.0], [true, true, false], None);
     s.tile = [2, 2, 1];
-    assert!(s.validate().unwrap_err().msg.contains("--method random only"));
+    assert!(s
+        .validate()
+        .unwrap_err()
+        .msg
+        .contains("--method random only"));
     let mut s = spec(
         Method::Random,
         [60.0, 60.0, 30.0],
@@ -376,7 +383,11 @@ fn tile_option_is_checked() {
         Some(0.6),
     );
     s.tile = [4, 1, 1];
-    assert!(s.validate().unwrap_err().msg.contains("four largest diameters"));
+    assert!(s
+        .validate()
+        .unwrap_err()
+        .msg
+        .contains("four largest diameters"));
     s.tile = [0, 1, 1];
     assert!(s.validate().is_err());
 }

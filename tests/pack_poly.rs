@@ -60,15 +60,34 @@ fn uniform_and_lognormal_specimens_keep_their_size_distribution_and_ratio() {
         let text = pack(
             &dir,
             &[
-                "--ratio", "0.62", "--box", "60", "60", "40", "--dist", dist, "--seed", "4",
-                "--out", file, "--no-tables",
+                "--ratio",
+                "0.62",
+                "--box",
+                "60",
+                "60",
+                "40",
+                "--dist",
+                dist,
+                "--seed",
+                "4",
+                "--out",
+                file,
+                "--no-tables",
             ],
         );
         let phi = interior_ratio(&text);
         // the ratio measured again from the file, by `pack --measure`
         let again = interior_ratio(&pack(
             &dir,
-            &["--measure", file, "--boundary", "p", "p", "f", "--no-tables"],
+            &[
+                "--measure",
+                file,
+                "--boundary",
+                "p",
+                "p",
+                "f",
+                "--no-tables",
+            ],
         ));
         println!("{dist}: interior ratio {phi}, from the file {again}");
         assert!((phi - 0.62).abs() < 0.005, "{dist}: {phi}");
@@ -97,6 +116,9 @@ fn uniform_and_lognormal_specimens_keep_their_size_distribution_and_ratio() {
             assert!(lm.abs() < 4.0 * 0.1 / n.sqrt() + 0.003, "{lm}");
             assert!((lsd / 0.0986 - 1.0).abs() < 0.06, "{lsd}");
         }
-        assert!((below5 - 0.5).abs() < 4.0 * 0.5 / n.sqrt() + 0.01, "{below5}");
+        assert!(
+            (below5 - 0.5).abs() < 4.0 * 0.5 / n.sqrt() + 0.01,
+            "{below5}"
+        );
     }
 }
