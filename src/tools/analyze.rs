@@ -165,8 +165,8 @@ mod tests {
     /// A sphere's area pi (2 R h - h^2) has a negative C0 (regression: clap took it for a flag).
     #[test]
     fn area_accepts_negative_coefficients() {
-        let a = parse(&["c.txt", "--area", "-3.14159", "62.8319", "--no-plot"]);
-        assert_eq!(options(&a).unwrap().area.coeffs, vec![-3.14159, 62.8319]);
+        let a = parse(&["c.txt", "--area", "-2.5", "62.8319", "--no-plot"]);
+        assert_eq!(options(&a).unwrap().area.coeffs, vec![-2.5, 62.8319]);
     }
 
     #[test]
