@@ -24,6 +24,11 @@ pub struct NeighborSettings {
     pub check: bool,
     /// True once `neighbor` set the skin explicitly (otherwise the unit default applies).
     pub skin_set: bool,
+    /// `atom_modify sort Nfreq binsize`: reorder particles along a Morton curve of cells at the
+    /// first list build on or after every `sort_every` steps (0: never), as LAMMPS (default
+    /// 1000). `sort_binsize` 0 means half the neighbor cutoff (the LAMMPS default).
+    pub sort_every: i64,
+    pub sort_binsize: f64,
 }
 
 impl Default for NeighborSettings {
@@ -34,6 +39,8 @@ impl Default for NeighborSettings {
             delay: 0,
             check: true,
             skin_set: false,
+            sort_every: 1000,
+            sort_binsize: 0.0,
         }
     }
 }
@@ -44,6 +51,12 @@ pub trait PairRange: Sync {
     fn range(&self, ti: usize, tj: usize, ri: f64, rj: f64) -> f64;
     /// An upper bound of `range` over all particles present (for binning).
     fn max_range(&self, max_radius: f64) -> f64;
+    /// Factor applied to history slot `slot` of a (ti, tj) pair when the pair's two particles
+    /// swap sides in the list (after a sort): -1 for quantities odd under the swap (tangential
+    /// spring), +1 for even ones (flags, contact radius, sds rolling displacement).
+    fn history_swap_sign(&self, _ti: usize, _tj: usize, _slot: usize) -> f64 {
+        -1.0
+    }
 }
 
 #[derive(Clone, Debug, Default)]
@@ -71,6 +84,10 @@ pub struct NeighList {
     tags_at_build: Vec<i64>,
     pub builds: u64,
     pub last_build_step: i64,
+    /// First step at which the next spatial sort is due (`NeighborSettings::sort_every`).
+    pub next_sort: i64,
+    /// Number of spatial sorts done.
+    pub sorts: u64,
     pub valid: bool,
 }
 
@@ -130,7 +147,7 @@ impl NeighList {
         let saved = if same_order {
             Vec::new()
         } else {
-            self.save_history(atoms)
+            self.save_history(nhist)
         };
         self.nhist = nhist;
         let l = domain.length();
@@ -204,7 +221,8 @@ impl NeighList {
         if same_order {
             self.merge_history(&old_offsets, &old_partner);
         } else {
-            self.restore_history(atoms, saved);
+            let signs = SwapSigns::new(atoms, range_fn, nhist);
+            self.restore_history(atoms, saved, &signs);
         }
         drop((old_offsets, old_partner));
         self.x_at_build.clear();
@@ -269,26 +287,32 @@ impl NeighList {
         }
     }
 
-    /// Histories of the current pairs that hold anything, keyed by (lower tag, higher tag).
-    fn save_history(&self, atoms: &Atoms) -> Vec<(i64, i64, usize)> {
-        if self.nhist == 0 || !self.valid || atoms.len() != self.natoms_at_build {
+    /// Histories of the current pairs that hold anything, keyed by the tags the list was built
+    /// with (local indices may have changed since: sort, deletion), as (tag i, tag j, pair).
+    fn save_history(&self, nhist: usize) -> Vec<(i64, i64, usize)> {
+        let n = self.tags_at_build.len();
+        if self.nhist == 0
+            || self.nhist != nhist
+            || self.offsets.len() != n + 1
+            || self.history.len() < self.partner.len() * nhist
+        {
             return Vec::new();
         }
-        let mut saved = Vec::new();
-        for i in 0..self.offsets.len().saturating_sub(1) {
-            for p in self.offsets[i]..self.offsets[i + 1] {
-                let h = &self.history[p * self.nhist..(p + 1) * self.nhist];
-                if h.iter().any(|&v| v != 0.0) {
-                    let ti = atoms.tag[i];
-                    let tj = atoms.tag[self.partner[p] as usize];
-                    saved.push((ti, tj, p));
-                }
-            }
-        }
-        saved
+        let (tags, nh) = (&self.tags_at_build, self.nhist);
+        (0..n)
+            .into_par_iter()
+            .with_min_len(BUILD_CHUNK)
+            .flat_map_iter(|i| {
+                (self.offsets[i]..self.offsets[i + 1])
+                    .filter(move |&p| self.history[p * nh..(p + 1) * nh].iter().any(|&v| v != 0.0))
+                    .map(move |p| (tags[i], tags[self.partner[p] as usize], p))
+            })
+            .collect()
     }
 
-    fn restore_history(&mut self, atoms: &Atoms, saved: Vec<(i64, i64, usize)>) {
+    /// Give each new pair the saved history of the same two tags, turned by the pair style's
+    /// swap signs when the tags now sit on the other sides.
+    fn restore_history(&mut self, atoms: &Atoms, saved: Vec<(i64, i64, usize)>, signs: &SwapSigns) {
         let nh = self.nhist;
         let old = std::mem::take(&mut self.history);
         self.history = vec![0.0; self.partner.len() * nh];
@@ -297,7 +321,7 @@ impl NeighList {
         }
         // Key each saved history by the ordered tag pair; `flip` marks a stored (higher, lower).
         let mut keyed: Vec<((i64, i64), bool, usize)> = saved
-            .into_iter()
+            .into_par_iter()
             .map(|(a, b, p)| {
                 if a < b {
                     ((a, b), false, p)
@@ -306,26 +330,133 @@ impl NeighList {
                 }
             })
             .collect();
-        keyed.sort_unstable_by_key(|k| k.0);
-        for i in 0..self.offsets.len() - 1 {
-            for p in self.offsets[i]..self.offsets[i + 1] {
+        // keys are unique (one pair per tag pair): the unstable sort is deterministic
+        keyed.par_sort_unstable_by_key(|k| k.0);
+        let n = self.offsets.len() - 1;
+        let (offsets, partner) = (&self.offsets, &self.partner);
+        let hist = HistPtr(self.history.as_mut_ptr());
+        (0..n.div_ceil(BUILD_CHUNK)).into_par_iter().for_each(|c| {
+            for i in c * BUILD_CHUNK..((c + 1) * BUILD_CHUNK).min(n) {
                 let ti = atoms.tag[i];
-                let tj = atoms.tag[self.partner[p] as usize];
-                let (key, flip) = if ti < tj {
-                    ((ti, tj), false)
-                } else {
-                    ((tj, ti), true)
-                };
-                if let Ok(k) = keyed.binary_search_by_key(&key, |e| e.0) {
+                for p in offsets[i]..offsets[i + 1] {
+                    let j = partner[p] as usize;
+                    let tj = atoms.tag[j];
+                    let (key, flip) = if ti < tj {
+                        ((ti, tj), false)
+                    } else {
+                        ((tj, ti), true)
+                    };
+                    let Ok(k) = keyed.binary_search_by_key(&key, |e| e.0) else {
+                        continue;
+                    };
                     let (_, old_flip, q) = keyed[k];
-                    let sign = if old_flip == flip { 1.0 } else { -1.0 };
-                    for m in 0..nh {
-                        self.history[p * nh + m] = sign * old[q * nh + m];
+                    // SAFETY: pair p belongs to particle i, which is in this chunk only.
+                    let dst = unsafe { std::slice::from_raw_parts_mut(hist.get().add(p * nh), nh) };
+                    let src = &old[q * nh..(q + 1) * nh];
+                    if old_flip == flip {
+                        dst.copy_from_slice(src);
+                    } else {
+                        let sg = signs.of(atoms.type_[i], atoms.type_[j]);
+                        for m in 0..nh {
+                            dst[m] = sg[m] * src[m];
+                        }
                     }
                 }
             }
-        }
+        });
     }
+}
+
+/// [`PairRange::history_swap_sign`] of every type pair and slot, looked up once per build.
+struct SwapSigns {
+    ntypes: usize,
+    nh: usize,
+    signs: Vec<f64>,
+}
+
+impl SwapSigns {
+    fn new(atoms: &Atoms, range_fn: &dyn PairRange, nh: usize) -> SwapSigns {
+        let ntypes = atoms.type_.iter().copied().max().unwrap_or(0);
+        let mut signs = Vec::with_capacity((ntypes + 1) * (ntypes + 1) * nh);
+        for ti in 0..=ntypes {
+            for tj in 0..=ntypes {
+                for m in 0..nh {
+                    signs.push(if ti == 0 || tj == 0 {
+                        -1.0
+                    } else {
+                        range_fn.history_swap_sign(ti, tj, m)
+                    });
+                }
+            }
+        }
+        SwapSigns { ntypes, nh, signs }
+    }
+    #[inline]
+    fn of(&self, ti: usize, tj: usize) -> &[f64] {
+        let k = (ti * (self.ntypes + 1) + tj) * self.nh;
+        &self.signs[k..k + self.nh]
+    }
+}
+
+/// Morton (Z-order) code of a cell: the bits of x, y, z interleaved (21 bits each).
+#[inline]
+fn morton3(x: u64, y: u64, z: u64) -> u64 {
+    fn spread(mut v: u64) -> u64 {
+        v &= 0x1f_ffff;
+        v = (v | v << 32) & 0x1f_0000_0000_ffff;
+        v = (v | v << 16) & 0x1f_0000_ff00_00ff;
+        v = (v | v << 8) & 0x100f_00f0_0f00_f00f;
+        v = (v | v << 4) & 0x10c3_0c30_c30c_30c3;
+        v = (v | v << 2) & 0x1249_2492_4924_9249;
+        v
+    }
+    spread(x) | spread(y) << 1 | spread(z) << 2
+}
+
+/// The spatial order of `atoms`: particles by the Morton code of their cell of side `binsize`
+/// (box extent in periodic dimensions, the particles' extent in the others), ties in the current
+/// order. New index k holds old index `order[k]`; `None` if that is the current order already.
+/// Neighbours in space become neighbours in memory, so the pair loop's gathers hit the cache.
+pub fn spatial_order(atoms: &Atoms, domain: &Domain, binsize: f64) -> Option<Vec<usize>> {
+    let n = atoms.len();
+    if n < 2 || binsize.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        return None;
+    }
+    let mut lo = domain.lo;
+    let mut inv = Vec3::ZERO;
+    for d in 0..3 {
+        let mut hi = domain.hi[d];
+        if !domain.periodic(d) {
+            let (a, b) = atoms.x.par_iter().map(|x| (x[d], x[d])).reduce(
+                || (f64::INFINITY, f64::NEG_INFINITY),
+                |a, b| (a.0.min(b.0), a.1.max(b.1)),
+            );
+            lo[d] = a;
+            hi = b;
+        }
+        let cells = ((hi - lo[d]) / binsize).clamp(1.0, (1u64 << 21) as f64);
+        inv[d] = if hi > lo[d] {
+            cells / (hi - lo[d])
+        } else {
+            0.0
+        };
+    }
+    let cell = |x: f64, d: usize| -> u64 {
+        // `as` saturates (NaN -> 0): a lost particle cannot panic the sort
+        (((x - lo[d]) * inv[d]) as i64).clamp(0, (1 << 21) - 1) as u64
+    };
+    let mut keyed: Vec<(u64, u32)> = atoms
+        .x
+        .par_iter()
+        .enumerate()
+        .map(|(i, x)| (morton3(cell(x.x, 0), cell(x.y, 1), cell(x.z, 2)), i as u32))
+        .collect();
+    if keyed.windows(2).all(|w| w[0].0 <= w[1].0) {
+        return None;
+    }
+    // (code, index) pairs are unique: the unstable sort is deterministic and keeps ties in order
+    keyed.par_sort_unstable();
+    Some(keyed.into_iter().map(|(_, i)| i as usize).collect())
 }
 
 /// Particles sorted into cubic-ish cells at least one cutoff wide.
@@ -477,5 +608,66 @@ impl Bins {
             }
         }
         out[start..].sort_unstable();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn morton_interleaves_x_y_z_bits() {
+        assert_eq!(morton3(1, 0, 0), 0b001);
+        assert_eq!(morton3(0, 1, 0), 0b010);
+        assert_eq!(morton3(0, 0, 1), 0b100);
+        assert_eq!(morton3(3, 0, 0), 0b001_001);
+        assert_eq!(morton3(0, 0, 2), 0b100_000);
+        // the 21st bit of z is the top bit of 63
+        assert_eq!(morton3(0, 0, 1 << 20), 1 << 62);
+        assert_eq!(
+            morton3((1 << 21) - 1, (1 << 21) - 1, (1 << 21) - 1),
+            (1 << 63) - 1
+        );
+    }
+
+    /// Particles on a line of cells, stored in reverse, come back in cell order; a second
+    /// sort finds nothing to do; particles sharing a cell keep their relative order.
+    #[test]
+    fn spatial_order_sorts_cells_and_keeps_ties_stable() {
+        let mut atoms = Atoms::default();
+        let domain = Domain {
+            lo: Vec3::ZERO,
+            hi: Vec3::new(10.0, 10.0, 10.0),
+            ..Default::default()
+        };
+        // x = 9.5, 9.2 (same cell), 5.5, 0.5; y = z = 0.5
+        for (k, x) in [9.5, 9.2, 5.5, 0.5].into_iter().enumerate() {
+            atoms.push(k as i64 + 1, 1, Vec3::new(x, 0.5, 0.5), 0.5, 1.0);
+        }
+        let order = spatial_order(&atoms, &domain, 1.0).expect("reversed order must be sorted");
+        assert_eq!(order, vec![3, 2, 0, 1]);
+        atoms.permute(&order);
+        assert_eq!(atoms.tag, vec![4, 3, 1, 2]);
+        assert_eq!(atoms.index_of(1), Some(2));
+        assert!(spatial_order(&atoms, &domain, 1.0).is_none());
+        assert!(
+            spatial_order(&atoms, &domain, 0.0).is_none(),
+            "binsize 0 is no sort"
+        );
+    }
+
+    /// A non-finite position (a blown-up particle) must not panic the sort.
+    #[test]
+    fn spatial_order_survives_nan() {
+        let mut atoms = Atoms::default();
+        let mut domain = Domain::default();
+        domain.boundary = [[crate::domain::Boundary::Fixed; 2]; 3];
+        atoms.push(1, 1, Vec3::new(0.4, 0.0, 0.0), 0.1, 1.0);
+        atoms.push(2, 1, Vec3::new(f64::NAN, 0.0, 0.0), 0.1, 1.0);
+        atoms.push(3, 1, Vec3::new(-0.4, 0.0, 0.0), 0.1, 1.0);
+        let order = spatial_order(&atoms, &domain, 0.1).unwrap_or_else(|| vec![0, 1, 2]);
+        let mut seen = order.clone();
+        seen.sort();
+        assert_eq!(seen, vec![0, 1, 2]);
     }
 }

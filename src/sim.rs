@@ -282,6 +282,24 @@ impl Simulation {
             return Ok(());
         };
         let nhist = pair.history_size();
+        // LAMMPS atom_modify sort: spatial order at the first build on or after each period
+        let every = self.neighbor.sort_every;
+        if every > 0 && self.step >= self.list.next_sort {
+            let mut bin = self.neighbor.sort_binsize;
+            if bin <= 0.0 {
+                let rmax = self.atoms.radius.iter().cloned().fold(0.0, f64::max);
+                bin =
+                    0.5 * (crate::neighbor::PairRange::max_range(pair, rmax) + self.neighbor.skin);
+            }
+            self.list.next_sort = (self.step / every + 1) * every;
+            if let Some(order) = crate::neighbor::spatial_order(&self.atoms, &self.domain, bin) {
+                self.permute_atoms(&order);
+                self.list.sorts += 1;
+            }
+        }
+        let Some(pair) = &self.pair else {
+            return Ok(());
+        };
         self.list
             .build(&self.atoms, &self.domain, pair, self.neighbor.skin, nhist)?;
         self.list.last_build_step = self.step;

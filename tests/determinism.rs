@@ -5,7 +5,12 @@
 //! The deck is reference/fcc_walls.in (2,048 spheres in six granular walls, hertz/material +
 //! tsuji + mindlin + rolling sds, chaotic: one different rounding anywhere grows to visible
 //! digits within a few hundred steps) with a small skin, so the list is rebuilt many times and
-//! the contact histories are carried over rebuilds under every thread count.
+//! the contact histories are carried over rebuilds under every thread count. The particles are
+//! re-sorted in space every 50 steps (`atom_modify sort 50 0`), so the sort and the history
+//! transfer across it are covered too.
+//!
+//! A second test checks that the spatial sort changes nothing but rounding: the same run sorted
+//! every 50 steps and never sorted agree per atom ID to a tolerance set by round-off.
 
 mod common;
 use common::*;
@@ -14,20 +19,31 @@ use std::process::Command;
 
 const STEPS: &str = "400";
 
-/// fcc_walls.in with every dump digit (the reference deck prints 15).
-fn full_precision_deck(dir: &Path) -> std::path::PathBuf {
+/// fcc_walls.in with every dump digit (the reference deck prints 15) and a spatial sort
+/// period (`atom_modify sort SORT 0`, 0: never).
+fn full_precision_deck(dir: &Path, sort: u32) -> std::path::PathBuf {
     let text = std::fs::read_to_string(deck("fcc_walls.in")).expect("read fcc_walls.in");
     assert!(
         text.contains("%20.15g"),
         "fcc_walls.in no longer sets its dump format"
     );
-    let path = dir.join("determinism.in");
-    std::fs::write(&path, text.replace("%20.15g", "%.17g")).expect("write deck");
+    let modify = "atom_modify     map array\n";
+    assert!(
+        text.contains(modify),
+        "fcc_walls.in no longer sets atom_modify map array"
+    );
+    let path = dir.join(format!("determinism-sort{sort}.in"));
+    let text = text.replace("%20.15g", "%.17g").replace(
+        modify,
+        &format!("atom_modify     map array sort {sort} 0\n"),
+    );
+    std::fs::write(&path, text).expect("write deck");
     path
 }
 
 fn run(deck: &Path, dir: &Path, threads: usize) -> (String, u64) {
-    let sub = dir.join(format!("threads{threads}"));
+    let stem = deck.file_stem().unwrap().to_string_lossy();
+    let sub = dir.join(format!("{stem}-threads{threads}"));
     std::fs::create_dir_all(&sub).unwrap();
     let status = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
         .current_dir(&sub)
@@ -59,7 +75,7 @@ fn run(deck: &Path, dir: &Path, threads: usize) -> (String, u64) {
 #[test]
 fn dumps_are_identical_for_1_2_and_3_threads() {
     let dir = out_dir("determinism");
-    let deck = full_precision_deck(&dir);
+    let deck = full_precision_deck(&dir, 50);
     let (one, builds) = run(&deck, &dir, 1);
     assert!(
         one.matches("ITEM: TIMESTEP").count() == 5,
@@ -86,4 +102,25 @@ fn dumps_are_identical_for_1_2_and_3_threads() {
             );
         }
     }
+}
+
+/// Sorting reorders the per-particle sums (another rounding) and swaps the sides of some pairs
+/// (their histories are transferred with the pair style's swap signs). Physics unchanged means:
+/// the sorted and unsorted runs differ by round-off only, amplified by the chaos of 400 steps.
+/// Measured 2026-12-13: worst 1.2e-10 of the largest |value| per frame (torque, step 400);
+/// a wrong history sign on swap (e.g. the sds rolling spring negated, as LAMMPS 2021 does)
+/// gives ~1e-3.
+#[test]
+fn spatial_sort_changes_only_rounding() {
+    let dir = out_dir("determinism-sort");
+    let (sorted, _) = run(&full_precision_deck(&dir, 50), &dir, 2);
+    let (plain, _) = run(&full_precision_deck(&dir, 0), &dir, 2);
+    assert_ne!(
+        sorted, plain,
+        "sorting should at least reorder the dump lines"
+    );
+    let a = parse_dump(&plain).unwrap();
+    let b = parse_dump(&sorted).unwrap();
+    let worst = compare(&a, &b, ALL, Scale::Frame, 1e-12);
+    assert_within("sorted every 50 steps vs never sorted", &worst, 1e-9);
 }

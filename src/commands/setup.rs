@@ -103,7 +103,7 @@ pub fn atom_style(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     Ok(())
 }
 
-pub fn atom_modify(_sim: &mut Simulation, cmd: &Command) -> Result<()> {
+pub fn atom_modify(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let mut a = cmd.args();
     if a.is_empty() {
         return Err(a.missing("keyword"));
@@ -114,8 +114,9 @@ pub fn atom_modify(_sim: &mut Simulation, cmd: &Command) -> Result<()> {
                 a.choice("map style", &["array", "hash", "yes"])?;
             }
             "sort" => {
-                a.f64("Nfreq")?;
-                a.f64("binsize")?;
+                // spatial sort period and bin size (0: half the neighbor cutoff), src/neighbor.rs
+                sim.neighbor.sort_every = a.usize("Nfreq")? as i64;
+                sim.neighbor.sort_binsize = a.non_negative("binsize")?;
             }
             "id" => {
                 a.yes_no("id")?;

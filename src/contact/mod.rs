@@ -221,6 +221,31 @@ impl ContactModel {
         }
     }
 
+    /// Factor for history slot `slot` when the pair's particles swap sides (i <-> j): -1 for
+    /// vectors odd under the swap (tangential spring, `csh` rolling angle, LIGGGHTS rolling
+    /// torque), +1 for even ones (contact radius, sliding and JKR flags, `sds` rolling
+    /// displacement Reff (w_i - w_j) x n, twisting angle (w_i - w_j).n). LAMMPS 2021 negates
+    /// every slot but the rescale radius (its rolling and twisting springs reverse on a swap);
+    /// we take the physical signs, so a sorted and an unsorted run agree to rounding.
+    pub fn history_swap_sign(&self, slot: usize) -> f64 {
+        let Law::Granular(g) = &self.law else {
+            return -1.0;
+        };
+        let lay = &g.layout;
+        if slot < 3.min(lay.tangential_len) {
+            -1.0
+        } else if slot < lay.tangential_len {
+            1.0
+        } else if !matches!(g.rolling, Rolling::None) && slot < lay.rolling + 3 {
+            match g.rolling {
+                Rolling::Csh { .. } => -1.0,
+                _ => 1.0,
+            }
+        } else {
+            1.0
+        }
+    }
+
     pub fn needs_history(&self) -> bool {
         self.history_size() > 0
     }

@@ -776,6 +776,16 @@ impl SubStyle {
             SubStyle::Liggghts(g) => g.eval(ti, tj, c, h),
         }
     }
+    /// [`PairRange::history_swap_sign`] of one sub-style (`slot` counted from its offset).
+    fn history_swap_sign(&self, ti: usize, tj: usize, slot: usize) -> f64 {
+        match self {
+            SubStyle::Granular { models } => models
+                .get(ti, tj)
+                .map_or(-1.0, |m| m.history_swap_sign(slot)),
+            SubStyle::Gran { model, .. } => model.history_swap_sign(slot),
+            _ => -1.0,
+        }
+    }
     fn range(&self, ti: usize, tj: usize, ri: f64, rj: f64) -> f64 {
         match self {
             SubStyle::Granular { models } => models
@@ -800,6 +810,21 @@ impl PairRange for Pair {
             .iter()
             .map(|&k| self.subs[k].range(ti, tj, ri, rj))
             .fold(0.0, f64::max)
+    }
+    fn history_swap_sign(&self, ti: usize, tj: usize, slot: usize) -> f64 {
+        let subs: &[usize] = if self.hybrid {
+            self.subs_for(ti, tj)
+        } else {
+            &[0]
+        };
+        for &k in subs {
+            let off = self.hist_offset.get(k).copied().unwrap_or(0);
+            let sub = &self.subs[k];
+            if (off..off + sub.history_size()).contains(&slot) {
+                return sub.history_swap_sign(ti, tj, slot - off);
+            }
+        }
+        -1.0
     }
     fn max_range(&self, max_radius: f64) -> f64 {
         let mut m: f64 = 0.0;
