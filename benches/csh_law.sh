@@ -3,6 +3,7 @@
 # (issue 3 item 6), in csh-dem and lmp; not a test, run by hand from anywhere:
 #   bash benches/csh_law.sh              # wall clock: loop time, 1 worker, median of REPEAT (3)
 #   CALLGRIND=1 bash benches/csh_law.sh  # instructions per step (valgrind callgrind; quiet-machine proxy)
+#   SKIP_LMP=1                           # csh-dem rows only
 # Deck: reference/csh_law_full_bench.in (-var law 0 plain, 1 granular+sds + table cohesion under
 # hybrid/overlay (runs in lmp too), 2 the full C-S-H law: mindlin/static, rolling csh,
 # contact_gap 0.45 + table; csh-dem only). CELLS (default 12: 6,912 spheres), STEPS (200).
@@ -51,6 +52,7 @@ for code in csh-dem lmp; do
     base=""
     for law in 0 1 2; do
         [ "$code" = lmp ] && [ "$law" = 2 ] && continue
+        [ "$code" = lmp ] && [ -n "${SKIP_LMP:-}" ] && continue
         if [ -n "${CALLGRIND:-}" ]; then
             i1=$(instructions "$code" "$law" "$STEPS_CG"); i0=$(instructions "$code" "$law" 0)
             v=$(awk -v a="$i1" -v b="$i0" -v s="$STEPS_CG" 'BEGIN {printf "%.4g", (a-b)/s}')

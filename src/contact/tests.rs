@@ -421,3 +421,55 @@ fn gran_null_defaults() {
     assert_eq!((c.kt, c.gammat, c.limit_damping), (2.0, 2.0, true));
     assert_eq!(m.history_size(), 3);
 }
+
+/// The same contact seen from the other side (i <-> j, dx -> -dx) with its history turned by
+/// `history_swap_sign` (what a spatial sort does to a pair whose particles change places in
+/// the list) gives the mirrored result: -f, and the two torques exchanged. LAMMPS 2021's
+/// transfer (every slot negated) breaks the mirror for the sds rolling spring and twisting.
+#[test]
+fn history_swap_signs_mirror_the_contact() {
+    let laws = [
+        format!("hertz/material {E} 0.3 {NU} damping tsuji tangential mindlin NULL 1.0 0.5 rolling sds 0.64 0 0.1 twisting marshall"),
+        format!("hertz/material {E} 0.3 {NU} damping tsuji tangential mindlin/static NULL 1.0 0.8 0.7 rolling csh 1e-18 0 0.1 contact_gap 4.5e-10"),
+        format!("hertz/material {E} 0.3 {NU} tangential mindlin_rescale NULL 1.0 0.5 rolling sds 0.64 0 0.1 twisting sds 1e-18 0 0.1"),
+    ];
+    for (k, law) in laws.iter().enumerate() {
+        let m = granular(law);
+        let mut c = pair(1e-10);
+        c.dx = Vec3::new(2.0 * R - 1e-10, 0.3e-9, -0.2e-9);
+        c.vi = Vec3::new(-0.01, 0.02, 0.005);
+        c.vj = Vec3::new(0.003, -0.01, 0.02);
+        c.omegai = Vec3::new(1e8, 2e8, -1e8);
+        c.omegaj = Vec3::new(-2e7, 5e7, 3e8);
+        let mut h = vec![0.0; m.history_size()];
+        for _ in 0..5 {
+            m.compute(&c, &mut h);
+        }
+        let swapped = Contact {
+            dx: -c.dx,
+            vi: c.vj,
+            vj: c.vi,
+            omegai: c.omegaj,
+            omegaj: c.omegai,
+            ..c
+        };
+        let one = m.compute(&c, &mut h.clone());
+        let mirror = |signs: &dyn Fn(usize) -> f64| {
+            let mut h2: Vec<f64> = h.iter().enumerate().map(|(s, v)| signs(s) * v).collect();
+            let o = m.compute(&swapped, &mut h2);
+            let scale = one.torque_i.norm().max(one.torque_j.norm());
+            ((o.f + one.f).norm() / one.f.norm())
+                .max((o.torque_i - one.torque_j).norm() / scale)
+                .max((o.torque_j - one.torque_i).norm() / scale)
+        };
+        let ours = mirror(&|s| m.history_swap_sign(s));
+        assert!(ours < 1e-12, "law {k}: mirror broken by {ours:e}");
+        if k != 1 {
+            let lammps = mirror(&|_| -1.0);
+            assert!(
+                lammps > 1e-6,
+                "law {k}: negating every slot should break the mirror ({lammps:e})"
+            );
+        }
+    }
+}

@@ -175,6 +175,18 @@ impl<T: Clone> TypeTable<T> {
     }
 }
 
+/// The parts of the `hybrid/overlay granular table` fast path of [`Pair::compute`].
+struct GranularTable<'a> {
+    law: &'a crate::contact::GranularLaw,
+    /// History offset and length of the granular sub-style.
+    hist: usize,
+    nhist: usize,
+    set: &'a table::TableSet,
+    table: &'a table::Table,
+    /// Whether `pair_coeff` assigned granular before table (the order forces are added in).
+    granular_first: bool,
+}
+
 #[derive(Clone, Debug)]
 pub struct Pair {
     pub style: String,
@@ -458,14 +470,99 @@ impl Pair {
         setup: bool,
         buf: &mut PairBuffers,
     ) -> [f64; 6] {
-        match self.single_granular() {
-            Some(g) => self.compute_with(atoms, list, dt, freeze, setup, buf, |_, _, c, h| {
+        if let Some(g) = self.single_granular() {
+            return self.compute_with(atoms, list, dt, freeze, setup, buf, |_, _, c, h| {
                 g.compute(c, h, false)
-            }),
-            None => self.compute_with(atoms, list, dt, freeze, setup, buf, |ti, tj, c, h| {
-                self.eval(ti, tj, c, h)
-            }),
+            });
         }
+        if let Some(gt) = self.granular_table() {
+            // the C-S-H law: contact + tabulated cohesion, both inlined (no dispatch per pair);
+            // the same additions in the same order as `eval`, so bit for bit the generic path
+            return self.compute_with(atoms, list, dt, freeze, setup, buf, |_, _, c, h| {
+                let o = gt
+                    .law
+                    .compute(c, &mut h[gt.hist..gt.hist + gt.nhist], false);
+                let rsq = c.dx.norm2();
+                let ft = if rsq < gt.table.cutsq {
+                    let (fpair, inside) = gt.table.fpair(rsq);
+                    if !inside {
+                        gt.set.record_out_of_range(rsq.sqrt());
+                    }
+                    Some(c.dx * fpair)
+                } else {
+                    None
+                };
+                let mut f = Vec3::ZERO;
+                if gt.granular_first {
+                    f += o.f;
+                }
+                if let Some(ft) = ft {
+                    f += ft;
+                }
+                if !gt.granular_first {
+                    f += o.f;
+                }
+                ContactForce {
+                    f,
+                    torque_i: Vec3::ZERO + o.torque_i,
+                    torque_j: Vec3::ZERO + o.torque_j,
+                    touching: o.touching || ft.is_some(),
+                    overlap: o.overlap,
+                    ..ContactForce::APART
+                }
+            });
+        }
+        self.compute_with(atoms, list, dt, freeze, setup, buf, |ti, tj, c, h| {
+            self.eval(ti, tj, c, h)
+        })
+    }
+
+    /// `hybrid/overlay granular table` with one granular law and one table for every type pair
+    /// (the C-S-H law of inputs/in.indent), if so.
+    fn granular_table(&self) -> Option<GranularTable<'_>> {
+        if self.style != "hybrid/overlay" || self.subs.len() != 2 {
+            return None;
+        }
+        let kg = self
+            .subs
+            .iter()
+            .position(|s| matches!(s, SubStyle::Granular { .. }))?;
+        let kt = 1 - kg;
+        let (SubStyle::Granular { models }, SubStyle::Table(set)) =
+            (&self.subs[kg], &self.subs[kt])
+        else {
+            return None;
+        };
+        let first = models.get(1, 1)?;
+        let table = set.get(1, 1)?;
+        for i in 1..=self.ntypes {
+            for j in 1..=self.ntypes {
+                let same_table = set.get(i, j).is_some_and(|t| std::ptr::eq(t, table));
+                if models.get(i, j) != Some(first) || !same_table || self.subs_for(i, j).len() != 2
+                {
+                    return None;
+                }
+            }
+        }
+        let granular_first = self.subs_for(1, 1)[0] == kg;
+        for i in 1..=self.ntypes {
+            for j in 1..=self.ntypes {
+                if (self.subs_for(i, j)[0] == kg) != granular_first {
+                    return None;
+                }
+            }
+        }
+        let crate::contact::Law::Granular(law) = &first.law else {
+            return None;
+        };
+        Some(GranularTable {
+            law,
+            hist: *self.hist_offset.get(kg)?,
+            nhist: self.subs[kg].history_size(),
+            set,
+            table,
+            granular_first,
+        })
     }
 
     /// The one granular law every type pair uses, if so (the common case: no dispatch per pair).
@@ -669,6 +766,8 @@ impl Pair {
             total.torque_i += r.torque_i;
             total.torque_j += r.torque_j;
             total.touching |= r.touching;
+            // the granular part's overlap, for the blow-up check (others report 0)
+            total.overlap = total.overlap.max(r.overlap);
         }
         total
     }
