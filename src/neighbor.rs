@@ -4,8 +4,13 @@
 //!
 //! Each pair (i, j) is stored once (Newton's third law), under the lower local index `i`. The
 //! history of a pair is keyed by the particles' tags, so it survives re-sorting and deletion; when
-//! a pair's orientation flips (the tags swap sides), its history is negated, as LAMMPS's
-//! `fix neigh/history` does for the partner's copy.
+//! a pair's orientation flips (the tags swap sides), each history slot is multiplied by the pair
+//! style's [`PairRange::history_swap_sign`] (-1 for odd quantities such as the tangential spring,
+//! +1 for even ones; LAMMPS negates all but one slot).
+//!
+//! [`spatial_order`] gives the Morton order of cells used by `atom_modify sort` (the run loop in
+//! sim.rs permutes the particles before a build). To add a per-pair history quantity, give its
+//! swap sign in `ContactModel::history_swap_sign`.
 //!
 //! Forces are made deterministic and independent of the thread count by computing each pair's
 //! result into its own slot and then summing per particle in a fixed order (`partners`).

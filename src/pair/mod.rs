@@ -3,6 +3,9 @@
 //!
 //! The force loop runs over the half neighbor list, one independent slot per pair, then sums per
 //! particle in a fixed order: results do not depend on the number of threads.
+//! `Pair::compute` has inlined fast paths for the common decks (one granular law for every type
+//! pair; `hybrid/overlay granular table`, the C-S-H law) that must stay bit for bit the generic
+//! `Pair::eval` path.
 //! To add a pair style: add a variant to `SubStyle`, its parser in `Pair::from_style`/`coeff`,
 //! and its per-pair evaluation in `SubStyle::eval`.
 
