@@ -89,7 +89,7 @@ impl PairHistory {
     }
 
     /// Put the histories into the freshly built list (a pair stored the other way round gets
-    /// the negated history, the list's own convention).
+    /// the pair style's swap signs, as after a spatial sort).
     fn inject(&self, sim: &mut Simulation) -> Result<()> {
         if self.tags.is_empty() {
             return Ok(());
@@ -111,18 +111,26 @@ impl PairHistory {
         let nh = self.nhist;
         let index: std::collections::HashMap<(i64, i64), usize> =
             self.tags.iter().enumerate().map(|(k, &t)| (t, k)).collect();
-        let a = &sim.atoms;
+        let (a, pair) = (&sim.atoms, sim.pair.as_ref().expect("checked above"));
         let mut found = 0;
         for p in 0..l.npairs() {
-            let ti = a.tag[l.first[p] as usize];
-            let tj = a.tag[l.partner[p] as usize];
-            let (k, sign) = match (index.get(&(ti, tj)), index.get(&(tj, ti))) {
-                (Some(&k), _) => (k, 1.0),
-                (None, Some(&k)) => (k, -1.0),
+            let (i, j) = (l.first[p] as usize, l.partner[p] as usize);
+            let (k, swapped) = match (
+                index.get(&(a.tag[i], a.tag[j])),
+                index.get(&(a.tag[j], a.tag[i])),
+            ) {
+                (Some(&k), _) => (k, false),
+                (None, Some(&k)) => (k, true),
                 _ => continue,
             };
             found += 1;
             for m in 0..nh {
+                // a pair now stored the other way round: each slot turned as a list re-sort would
+                let sign = if swapped {
+                    crate::neighbor::PairRange::history_swap_sign(pair, a.type_[i], a.type_[j], m)
+                } else {
+                    1.0
+                };
                 l.history[p * nh + m] = sign * self.values[k * nh + m];
             }
         }

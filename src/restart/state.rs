@@ -35,6 +35,11 @@ pub fn capture(sim: &Simulation) -> Result<Vec<u8>> {
         e.i64(n.delay);
         e.bool(n.check);
         e.bool(n.skin_set);
+        e.i64(n.sort_every);
+        e.f64(n.sort_binsize);
+        // when the next spatial sort is due: a sort the uninterrupted run would not do reorders
+        // the pair sums
+        e.i64(sim.list.next_sort);
     });
     e.section("groups", |e| {
         for k in 0..32u32 {
@@ -267,7 +272,10 @@ pub fn restore(sim: &mut Simulation, payload: &[u8], units: crate::units::Units)
         delay: s.i64()?,
         check: s.bool()?,
         skin_set: s.bool()?,
+        sort_every: s.i64()?,
+        sort_binsize: s.f64()?,
     };
+    let next_sort = s.i64()?;
     s.finish()?;
     let mut s = next("groups")?;
     let groups = decode_groups(&mut s)?;
@@ -309,6 +317,7 @@ pub fn restore(sim: &mut Simulation, payload: &[u8], units: crate::units::Units)
     sim.groups = groups;
     sim.atoms = atoms;
     sim.list = Default::default();
+    sim.list.next_sort = next_sort;
     sim.restart.pending = Pending {
         active: true,
         pairs: Some(pairs),
