@@ -156,7 +156,7 @@ fn print_help() {
 /// Entry point; returns the process exit status.
 pub fn main(args: &[String]) -> i32 {
     match run(args) {
-        Ok(()) => 0,
+        Ok(code) => code,
         Err(e) => {
             eprintln!("{e}");
             1
@@ -164,12 +164,13 @@ pub fn main(args: &[String]) -> i32 {
     }
 }
 
-fn run(args: &[String]) -> Result<()> {
+/// The exit status: 0, or N after `quit N` (as lmp; the OS keeps N mod 256).
+fn run(args: &[String]) -> Result<i32> {
     if let Some(tool) = args.first().and_then(|a| crate::tools::find(a)) {
-        return (tool.main)(&args[1..]);
+        return (tool.main)(&args[1..]).map(|_| 0);
     }
     let Some(o) = parse(args)? else {
-        return Ok(());
+        return Ok(0);
     };
     let screen = match o.screen.as_deref() {
         None => Screen::stdout(),
@@ -203,13 +204,15 @@ fn run(args: &[String]) -> Result<()> {
     };
     sim.screen.flush();
     if let script::Exit::Quit(code) = r? {
+        // lmp says nothing; a line on stderr tells scripts (and `study`) why a run stopped.
         if code != 0 {
-            return Err(Error::new(format!("quit with status {code}")));
+            eprintln!("quit with status {code}");
         }
+        return Ok(code);
     }
     if o.check {
         sim.screen
             .to_screen("check: the deck parsed and validated without errors");
     }
-    Ok(())
+    Ok(0)
 }

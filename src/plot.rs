@@ -506,27 +506,15 @@ fn legend(
     }
 }
 
-/// Write `bytes` to `path` whole or not at all: a temporary file beside it, then a rename.
+/// Write `bytes` to `path` whole or not at all ([`crate::output::atomic::write_file`]).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = temp_path(path);
-    let fail = |e: std::io::Error| Error::new(format!("cannot write '{}': {e}", path.display()));
-    if let Err(e) = std::fs::write(&tmp, bytes) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(fail(e));
-    }
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        fail(e)
-    })
+    crate::output::atomic::write_file(path, bytes)
+        .map_err(|e| Error::new(format!("cannot write '{}': {e}", path.display())))
 }
 
 /// The temporary name [`write_atomic`] uses for `path`.
 pub fn temp_path(path: &Path) -> std::path::PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp{}", std::process::id()))
+    crate::output::atomic::temp_path(path)
 }
 
 /// Write the figure as an SVG file.

@@ -38,9 +38,13 @@ impl Screen {
             let _ = s.flush();
         }
     }
+    /// One line to the log with one write (crate::output::atomic): a killed run leaves whole lines.
     pub fn to_log(&self, text: &str) {
         if let Some(l) = self.log.lock().unwrap().as_mut() {
-            let _ = writeln!(l, "{text}");
+            let mut line = String::with_capacity(text.len() + 1);
+            line.push_str(text);
+            line.push('\n');
+            let _ = crate::output::atomic::append_record(l, line.as_bytes());
         }
     }
     pub fn flush(&self) {

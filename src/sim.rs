@@ -17,6 +17,10 @@ use crate::thermo::Thermo;
 use crate::units::Units;
 use std::time::Instant;
 
+/// The runaway guard's bound: the largest distance a particle may move in one step, as a
+/// fraction of its radius.
+pub const RUNAWAY_FRACTION: f64 = 0.5;
+
 pub struct Simulation {
     pub units: Units,
     pub units_set: bool,
@@ -394,7 +398,43 @@ impl Simulation {
         self.compute_forces(false)?;
         self.each_fix(|f, s| f.post_force(s))?;
         self.each_fix(|f, s| f.final_integrate(s))?;
+        self.check_runaway()?;
         self.each_fix(|f, s| f.end_of_step(s))?;
+        Ok(())
+    }
+
+    /// Runaway guard: a particle that moves farther than [`RUNAWAY_FRACTION`] of its radius
+    /// in one step (of the neighbor skin for a point particle) cannot have its contacts
+    /// resolved; stop with the step, the ID and the speed instead of computing garbage.
+    fn check_runaway(&self) -> Result<()> {
+        let a = &self.atoms;
+        let dt2 = self.dt * self.dt;
+        for i in 0..a.len() {
+            let lim = if a.radius[i] > 0.0 {
+                RUNAWAY_FRACTION * a.radius[i]
+            } else {
+                self.neighbor.skin
+            };
+            let d2 = a.v[i].norm2() * dt2;
+            // `!(<=)` also catches NaN.
+            if !(d2 <= lim * lim) && lim > 0.0 {
+                let v = a.v[i];
+                return Err(Error::new(format!(
+                    "step {}: particle {} runs away: speed {} moves it {} per step, more than {} \
+                     ({}): the run blew up (timestep too large, or a force out of bounds)",
+                    self.step,
+                    a.tag[i],
+                    v.norm(),
+                    d2.sqrt(),
+                    lim,
+                    if a.radius[i] > 0.0 {
+                        "half its radius"
+                    } else {
+                        "the neighbor skin"
+                    }
+                )));
+            }
+        }
         Ok(())
     }
 

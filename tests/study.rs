@@ -116,7 +116,7 @@ fn study_runs_analyses_reports_and_skips_finished_runs() {
         if num(r, "var_mu") > 5.0 {
             failed += 1;
             assert_eq!(r[st], "run_failed", "{r:?}");
-            assert_eq!(r[col(&head, "exit_code")], "1");
+            assert_eq!(r[col(&head, "exit_code")], "2"); // `quit 2`, as lmp
             assert!(r.last().unwrap().contains("quit with status 2"), "{r:?}");
             continue;
         }

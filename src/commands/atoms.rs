@@ -117,6 +117,45 @@ fn add_particle(sim: &mut Simulation, tag: i64, t: usize, x: Vec3) {
     sim.atoms.push(tag, t, x, r, m);
 }
 
+/// The most lattice sites (or random particles) one create_atoms may visit: far above any
+/// specimen (the report's full one has 0.7 million), far below what exhausts memory or time.
+pub const MAX_CREATE: usize = 100_000_000;
+
+/// Refuse a lattice loop over more than [`MAX_CREATE`] sites (a lattice spacing far too small
+/// for the box, or an infinite box) before it runs out of memory or time.
+fn check_lattice_size(
+    lat: &crate::lattice::Lattice,
+    lo: Vec3,
+    hi: Vec3,
+    at: &crate::input::words::Word,
+) -> Result<()> {
+    let mut lmin = Vec3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    let mut lmax = -lmin;
+    // An infinite bound would turn into NaN in the lattice transform and slip past the count.
+    let finite = lo.is_finite() && hi.is_finite();
+    for corner in 0..8 {
+        let c = Vec3::new(
+            if corner & 1 == 0 { lo.x } else { hi.x },
+            if corner & 2 == 0 { lo.y } else { hi.y },
+            if corner & 4 == 0 { lo.z } else { hi.z },
+        );
+        let l = lat.box2lattice(c);
+        for d in 0..3 {
+            lmin[d] = lmin[d].min(l[d]);
+            lmax[d] = lmax[d].max(l[d]);
+        }
+    }
+    let cells: f64 = (0..3).map(|d| lmax[d] - lmin[d] + 3.0).product();
+    let sites = cells * lat.basis.len() as f64;
+    if !finite || !(sites <= MAX_CREATE as f64) {
+        return Err(at.err(format!(
+            "create_atoms would visit {sites:.3e} lattice sites, more than {MAX_CREATE}: \
+             the lattice spacing is too small for the box (or the box is not finite)"
+        )));
+    }
+    Ok(())
+}
+
 pub fn create_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     sim.require_box(&cmd.name)?;
     let mut a = cmd.args();
@@ -192,6 +231,7 @@ pub fn create_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             }
         }
         What::Box => {
+            check_lattice_size(&lat, sim.domain.lo, sim.domain.hi, style)?;
             for (x, _) in lat.create_atoms_box(&sim.domain) {
                 tag += 1;
                 add_particle(sim, tag, t, x);
@@ -199,6 +239,14 @@ pub fn create_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         }
         What::Region(k) => {
             let region = sim.regions[k].clone();
+            let (mut lo, mut hi) = (sim.domain.lo, sim.domain.hi);
+            if let Some((rlo, rhi)) = region.bounding_box() {
+                for d in 0..3 {
+                    lo[d] = lo[d].max(rlo[d]);
+                    hi[d] = hi[d].min(rhi[d]).max(lo[d]);
+                }
+            }
+            check_lattice_size(&lat, lo, hi, style)?;
             let pts =
                 lat.create_atoms_region(&sim.domain, region.bounding_box(), |x| region.contains(x));
             for (x, _) in pts {
@@ -207,6 +255,11 @@ pub fn create_atoms(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             }
         }
         What::Random(n, seed, r) => {
+            if n > MAX_CREATE {
+                return Err(style.err(format!(
+                    "create_atoms random {n}: more than {MAX_CREATE} particles in one command"
+                )));
+            }
             let region = r.map(|k| sim.regions[k].clone());
             let inside = |x: Vec3| region.as_ref().is_none_or(|r| r.contains(x));
             let domain = sim.domain.clone();

@@ -112,6 +112,11 @@ pub fn execute(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         "thermo" => crate::thermo::cmd_thermo(sim, cmd),
         "thermo_style" => crate::thermo::cmd_thermo_style(sim, cmd),
         "thermo_modify" => crate::thermo::cmd_thermo_modify(sim, cmd),
+        // A deck must not run programs on the machine (decks get shared and fuzzed).
+        "shell" => Err(cmd.name.err(
+            "'shell' is refused: csh-dem does not run system commands from a deck; \
+             run them before or after csh-dem",
+        )),
         _ => {
             let mut known: Vec<&str> = COMMANDS.to_vec();
             known.extend_from_slice(crate::input::script::FLOW);

@@ -428,9 +428,7 @@ impl AveTime {
             }
             out.push('\n');
         }
-        f.write_all(out.as_bytes())
-            .and_then(|_| f.flush())
-            .map_err(|e| write_error(name, e))
+        crate::output::atomic::append_record(f, out.as_bytes()).map_err(|e| write_error(name, e))
     }
 }
 

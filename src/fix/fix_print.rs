@@ -15,7 +15,6 @@ use crate::input::variable::Variables;
 use crate::input::words::{parse_i64, unknown, Args, Word};
 use crate::sim::Simulation;
 use std::fs::File;
-use std::io::Write;
 
 pub struct FixPrint {
     id: String,
@@ -107,7 +106,8 @@ impl FixPrint {
         }
         if let Some((f, name)) = file.as_mut() {
             let head = title.unwrap_or_else(|| format!("# Fix print output for fix {id}"));
-            writeln!(f, "{head}").map_err(|e| write_error(name, e))?;
+            crate::output::atomic::append_record(f, format!("{head}\n").as_bytes())
+                .map_err(|e| write_error(name, e))?;
         }
         Ok(FixPrint {
             id,
@@ -146,8 +146,8 @@ impl FixPrint {
             sim.screen.line(&line);
         }
         if let Some((f, name)) = self.file.as_mut() {
-            writeln!(f, "{line}")
-                .and_then(|_| f.flush())
+            // One write per line: a killed run leaves whole lines only.
+            crate::output::atomic::append_record(f, format!("{line}\n").as_bytes())
                 .map_err(|e| write_error(name, e))?;
         }
         Ok(())

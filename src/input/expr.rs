@@ -200,6 +200,7 @@ impl Expr {
             s: text.as_bytes(),
             i: 0,
             expr: &e,
+            operands: 0,
         };
         let root = p.expr(0)?;
         p.ws();
@@ -634,10 +635,18 @@ pub fn atof(s: &str) -> f64 {
     best
 }
 
+/// The most operands a formula may have. Every operand is one node and one level of parse
+/// recursion at most, so this bounds the tree's size, its depth and the recursion of parsing,
+/// evaluating and dropping it: hostile input such as 100k nested parentheses or a 100k-term
+/// sum gets an error instead of overflowing the stack. Real formulas have tens of operands.
+pub const MAX_OPERANDS: usize = 1000;
+
 struct Parser<'a> {
     s: &'a [u8],
     i: usize,
     expr: &'a Expr,
+    /// Operands parsed so far, shared with the sub-parsers of function arguments.
+    operands: usize,
 }
 
 impl Parser<'_> {
@@ -712,6 +721,14 @@ impl Parser<'_> {
 
     fn unary(&mut self) -> Result<Node> {
         self.ws();
+        self.operands += 1;
+        if self.operands > MAX_OPERANDS {
+            return Err(self.err_at(
+                self.i,
+                1,
+                format!("variable formula too long or too deeply nested (more than {MAX_OPERANDS} operands)"),
+            ));
+        }
         match self.peek() {
             b'-' => {
                 self.i += 1;
@@ -933,8 +950,10 @@ impl Parser<'_> {
                     s: &self.s[..b],
                     i: a,
                     expr: self.expr,
+                    operands: self.operands,
                 };
                 let n = sub.expr(0)?;
+                self.operands = sub.operands;
                 sub.ws();
                 if sub.i < b {
                     return Err(self.err_at(sub.i, 1, "invalid syntax in variable formula"));
@@ -1195,5 +1214,23 @@ mod tests {
         assert!(err("c_p[0]").msg.contains("start at 1"));
         assert!(err("x[a]").msg.contains("integer ID"));
         assert!(err("1 = 2").msg.contains("invalid syntax"));
+    }
+
+    #[test]
+    fn hostile_formulas_are_errors_not_stack_overflows() {
+        let n = 100_000;
+        let nested = format!("{}1{}", "(".repeat(n), ")".repeat(n));
+        let sum = vec!["1"; n].join("+");
+        let negs = format!("{}1", "-".repeat(n));
+        let calls = format!("{}1{}", "sqrt(".repeat(n), ")".repeat(n));
+        for f in [&nested, &sum, &negs, &calls] {
+            let e = err(f);
+            assert!(e.msg.contains("too long or too deeply nested"), "{}", e.msg);
+        }
+        // Just under the bound still parses and evaluates.
+        let ok = vec!["1"; MAX_OPERANDS].join("+");
+        assert_eq!(ev(&ok), MAX_OPERANDS as f64);
+        let deep = format!("{}2{}", "(".repeat(300), ")".repeat(300));
+        assert_eq!(ev(&deep), 2.0);
     }
 }

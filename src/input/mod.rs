@@ -3,5 +3,6 @@
 pub mod expr;
 pub mod lexer;
 pub mod script;
+pub mod text;
 pub mod variable;
 pub mod words;

@@ -43,6 +43,9 @@ pub enum Exit {
     Quit(i32),
 }
 
+/// How deep `include` may nest: a file that includes itself stops here with an error.
+pub const MAX_INCLUDE_DEPTH: usize = 64;
+
 /// Commands the driver handles itself.
 pub const FLOW: &[&str] = &[
     "variable", "next", "label", "jump", "include", "print", "if", "quit",
@@ -73,19 +76,23 @@ pub fn check_str(name: &str, text: &str) -> Result<Vec<Command>> {
 }
 
 pub fn check_file(path: &Path) -> Result<Vec<Command>> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::new(format!("cannot open input script {}: {e}", path.display())))?;
+    let text = read_script(path, None)?;
     check_str(&path.to_string_lossy(), &text)
 }
 
-fn open(path: &Path, at: Option<&Span>) -> Result<Source> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
+/// The text of an input script; a byte that is not UTF-8 is an error at its line and column.
+pub fn read_script(path: &Path, at: Option<&Span>) -> Result<String> {
+    super::text::read(path, "input script", |e| {
         let msg = format!("cannot open input script {}: {e}", path.display());
         match at {
             Some(s) => Error::at(s, msg),
             None => Error::new(msg),
         }
-    })?;
+    })
+}
+
+fn open(path: &Path, at: Option<&Span>) -> Result<Source> {
+    let text = read_script(path, at)?;
     Ok(Source::new(&path.to_string_lossy(), &text))
 }
 
@@ -232,6 +239,11 @@ impl Runner {
             "include" => {
                 let file = args.word("file")?;
                 args.done()?;
+                if self.stack.len() >= MAX_INCLUDE_DEPTH {
+                    return Err(file.err(format!(
+                        "include nested more than {MAX_INCLUDE_DEPTH} deep (does a file include itself?)"
+                    )));
+                }
                 self.stack
                     .push(open(Path::new(&file.text), Some(&file.span))?);
             }
@@ -291,8 +303,8 @@ impl Runner {
         }
         exec.print(&text, screen);
         if let Some((mut f, w)) = file {
-            use std::io::Write;
-            writeln!(f, "{text}").map_err(|e| w.err(format!("cannot write {}: {e}", w.text)))?;
+            crate::output::atomic::append_record(&mut f, format!("{text}\n").as_bytes())
+                .map_err(|e| w.err(format!("cannot write {}: {e}", w.text)))?;
         }
         Ok(())
     }
@@ -627,5 +639,29 @@ mod tests {
                 .starts_with("in.c:2:20: error: unknown function"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_file_that_includes_itself_is_an_error_at_the_include() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("in.self");
+        std::fs::write(&f, format!("print x\ninclude {}\n", f.display())).unwrap();
+        let mut m = Mock::default();
+        let e = run_file(&mut m, &f).unwrap_err();
+        assert!(e.msg.contains("include nested more than 64 deep"), "{e}");
+        let s = e.span.unwrap();
+        assert_eq!((s.line, s.col), (2, 9));
+        assert_eq!(m.out.len(), MAX_INCLUDE_DEPTH);
+    }
+
+    #[test]
+    fn bytes_that_are_not_utf8_are_an_error_at_their_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("in.bin");
+        std::fs::write(&f, b"print ok\nprint a\xffb\n").unwrap();
+        let e = run_file(&mut Mock::default(), &f).unwrap_err();
+        let s = e.span.clone().unwrap();
+        assert_eq!((s.line, s.col), (2, 8), "{e}");
+        assert!(e.msg.contains("0xff is not UTF-8 text"), "{e}");
     }
 }

@@ -75,15 +75,14 @@ impl Mesh {
 
     /// Write to a file, ASCII or binary.
     pub fn save(&self, path: &std::path::Path, binary: bool) -> Result<()> {
-        let f = std::fs::File::create(path)
-            .map_err(|e| Error::new(format!("cannot create {}: {e}", path.display())))?;
-        let mut w = std::io::BufWriter::new(f);
+        // Formatted in memory, then written whole (temporary file + rename).
+        let mut w = Vec::with_capacity(50 * self.triangles.len() + 84);
         let r = if binary {
             self.write_binary(&mut w)
         } else {
             self.write_ascii(&mut w)
         };
-        r.and_then(|_| w.flush())
+        r.and_then(|_| crate::output::atomic::write_file(path, &w))
             .map_err(|e| Error::new(format!("cannot write {}: {e}", path.display())))
     }
 
@@ -200,8 +199,15 @@ fn read_binary(bytes: &[u8], what: &str) -> Result<Mesh> {
 }
 
 fn read_ascii(bytes: &[u8], what: &str) -> Result<Mesh> {
-    let text = std::str::from_utf8(bytes)
-        .map_err(|e| Error::new(format!("{what}: ASCII STL is not valid UTF-8: {e}")))?;
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let l = 1 + bytes[..e.valid_up_to()]
+            .iter()
+            .filter(|&&c| c == b'\n')
+            .count();
+        Error::new(format!("{what}:{l}: ASCII STL is not valid UTF-8: {e}"))
+    })?;
+    // Where a truncated file ends, for its errors.
+    let end = text.lines().count().max(1);
     // tokens with their line numbers
     let mut toks = text
         .lines()
@@ -215,7 +221,7 @@ fn read_ascii(bytes: &[u8], what: &str) -> Result<Mesh> {
                 "{what}:{l}: corrupt ASCII STL: expected '{word}', found '{t}'"
             ))),
             None => Err(Error::new(format!(
-                "{what}: truncated ASCII STL: the file ends where '{word}' was expected"
+                "{what}:{end}: truncated ASCII STL: the file ends where '{word}' was expected"
             ))),
         }
     };
@@ -247,7 +253,7 @@ fn read_ascii(bytes: &[u8], what: &str) -> Result<Mesh> {
                     ))
                 }),
             None => Err(Error::new(format!(
-                "{what}: truncated ASCII STL: the file ends inside a vertex"
+                "{what}:{end}: truncated ASCII STL: the file ends inside a vertex"
             ))),
         }
     };
@@ -282,7 +288,7 @@ fn read_ascii(bytes: &[u8], what: &str) -> Result<Mesh> {
             }
             None => {
                 return Err(Error::new(format!(
-                    "{what}: truncated ASCII STL: no 'endsolid' (last facet at line {last_line}, \
+                    "{what}:{end}: truncated ASCII STL: no 'endsolid' (last facet at line {last_line}, \
                      {} triangles read)",
                     triangles.len()
                 )))

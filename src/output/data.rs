@@ -162,8 +162,9 @@ const SECTIONS: &[&str] = &[
 
 /// Read and parse a data file.
 pub fn read(path: &str) -> Result<DataFile> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::new(format!("read_data: cannot read '{path}': {e}")))?;
+    let text = crate::input::text::read(std::path::Path::new(path), "data file", |e| {
+        Error::new(format!("read_data: cannot read '{path}': {e}"))
+    })?;
     parse(path, &text)
 }
 
@@ -181,6 +182,9 @@ pub fn parse(path: &str, text: &str) -> Result<DataFile> {
         hi: Vec3::new(0.5, 0.5, 0.5),
         ..Default::default()
     };
+    if l.lines.is_empty() {
+        return Err(l.err(1, "empty data file (lmp: Unexpected end of data file)"));
+    }
     // Header: until the first section keyword.
     while let Some((n, c)) = l.peek_content() {
         if SECTIONS.contains(&section_name(c)) {
@@ -632,10 +636,10 @@ pub fn format_data(step: i64, domain: &Domain, atoms: &Atoms) -> String {
     s
 }
 
-/// Write a data file (whole text at once).
+/// Write a data file whole or not at all (temporary file, then rename).
 pub fn write(path: &str, step: i64, domain: &Domain, atoms: &Atoms) -> Result<()> {
-    std::fs::write(path, format_data(step, domain, atoms))
-        .map_err(|e| Error::new(format!("write_data: cannot write '{path}': {e}")))
+    let text = format_data(step, domain, atoms);
+    super::atomic::write_file_or(std::path::Path::new(path), text.as_bytes(), "write_data")
 }
 
 #[cfg(test)]

@@ -10,9 +10,12 @@
 //! To add a dump style, write a module with `parse`/`modify`/`write`, add a variant to [`Dump`]
 //! and its name to [`DUMP_STYLES`].
 //!
-//! Every writer formats a whole frame into memory and then writes it with one call and a flush,
-//! so a run killed mid-way never leaves half a frame behind.
+//! Every writer formats a whole frame into memory and writes it through [`atomic`]: one
+//! `write_all` on an unbuffered file for a frame appended to a growing file, a temporary file
+//! and a rename for a file written whole (one file per frame, write_data), so a run killed
+//! mid-way never leaves half a frame behind.
 
+pub mod atomic;
 pub mod columns;
 pub mod data;
 pub mod dump;
@@ -146,8 +149,9 @@ pub fn frame_name(file: &str, step: i64, pad: usize) -> String {
     file.replacen('*', &format!("{step:0pad$}"), 1)
 }
 
-/// Write one dump frame's text: to `pattern` with `*` replaced by the step (a file per frame),
-/// or appended to the file kept open in `out` (opened on first use, truncated unless `append`).
+/// Write one dump frame's text: to `pattern` with `*` replaced by the step (a file per frame,
+/// written whole through a temporary file), or appended with one write to the file kept open
+/// in `out` (opened on first use, truncated unless `append`).
 pub fn emit_frame(
     out: &mut Option<std::fs::File>,
     id: &str,
@@ -157,30 +161,18 @@ pub fn emit_frame(
     step: i64,
     text: &str,
 ) -> crate::error::Result<()> {
-    use std::io::Write as _;
-    let multi = pattern.contains('*');
     let name = frame_name(pattern, step, pad);
     let io = |e: std::io::Error| {
         crate::error::Error::new(format!("dump {id}: cannot write '{name}': {e}"))
     };
-    if multi || out.is_none() {
-        let f = std::fs::OpenOptions::new()
-            .create(true)
-            .write(true)
-            .append(append)
-            .truncate(!append)
-            .open(&name)
-            .map_err(io)?;
-        *out = Some(f);
+    if pattern.contains('*') {
+        return atomic::write_file(std::path::Path::new(&name), text.as_bytes()).map_err(io);
+    }
+    if out.is_none() {
+        *out = Some(atomic::open_records(std::path::Path::new(&name), append).map_err(io)?);
     }
     let f = out.as_mut().expect("opened above");
-    f.write_all(text.as_bytes())
-        .and_then(|_| f.flush())
-        .map_err(io)?;
-    if multi {
-        *out = None;
-    }
-    Ok(())
+    atomic::append_record(f, text.as_bytes()).map_err(io)
 }
 
 /// Refuse file names we cannot honour, at the file word.

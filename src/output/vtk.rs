@@ -253,12 +253,11 @@ fn xml_escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// Write to `name.tmp`, then rename over `name`: readers see the old or the new file, never half.
+/// Write a whole file through [`super::atomic::write_file`]: readers see the old or the new
+/// file, never half.
 pub fn write_atomic(name: &str, text: &str, id: &str) -> Result<()> {
-    let tmp = format!("{name}.tmp");
-    let io = |e: std::io::Error| Error::new(format!("dump {id}: cannot write '{name}': {e}"));
-    std::fs::write(&tmp, text).map_err(io)?;
-    std::fs::rename(&tmp, name).map_err(io)
+    super::atomic::write_file(std::path::Path::new(name), text.as_bytes())
+        .map_err(|e| Error::new(format!("dump {id}: cannot write '{name}': {e}")))
 }
 
 /// Words as a `Command` named `dump`, for tests and callers holding bare words.

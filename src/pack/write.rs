@@ -7,15 +7,11 @@
 
 use super::measure::Coordination;
 use super::Packing;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use std::fmt::Write as _;
-use std::io::Write as _;
 
 fn save(path: &str, text: &str) -> Result<()> {
-    let mut f = std::fs::File::create(path)
-        .map_err(|e| Error::new(format!("pack: cannot create '{path}': {e}")))?;
-    f.write_all(text.as_bytes())
-        .map_err(|e| Error::new(format!("pack: cannot write '{path}': {e}")))
+    crate::output::atomic::write_file_or(std::path::Path::new(path), text.as_bytes(), "pack")
 }
 
 /// `id type diameter density x y z`, one atom type, ids from 1 in packing order.

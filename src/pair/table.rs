@@ -196,8 +196,9 @@ impl FileTable {
     }
 
     pub fn read(path: &str, keyword: &str) -> Result<FileTable> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::new(format!("cannot open table file {path}: {e}")))?;
+        let text = crate::input::text::read(std::path::Path::new(path), "table file", |e| {
+            Error::new(format!("cannot open table file {path}: {e}"))
+        })?;
         Self::parse(&text, keyword, path)
     }
 

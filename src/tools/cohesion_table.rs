@@ -178,8 +178,7 @@ pub fn main(argv: &[String]) -> Result<()> {
             ),
         ];
         let text = write_table(&net, &spec, &header);
-        std::fs::write(out, text)
-            .map_err(|e| Error::new(format!("cannot write {}: {e}", out.display())))?;
+        crate::output::atomic::write_file_or(out, text.as_bytes(), "cohesion-table")?;
         println!(
             "wrote {} ({} points, r {rlo} .. {rhi} nm, units {})",
             out.display(),
@@ -233,8 +232,7 @@ fn write_figure10(fig: &Figure10, dir: &Path, cmdline: &str) -> Result<()> {
         );
     }
     let csv_path = dir.join("figure10.csv");
-    std::fs::write(&csv_path, csv)
-        .map_err(|e| Error::new(format!("cannot write {}: {e}", csv_path.display())))?;
+    crate::output::atomic::write_file_or(&csv_path, csv.as_bytes(), "cohesion-table")?;
     let series = |label: &str, f: fn(&crate::cohesion::figure10::Row) -> f64, dashed| Series {
         label: label.to_string(),
         points: rows.iter().map(|r| (r.gap, f(r) / 1000.0)).collect(),

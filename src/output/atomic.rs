@@ -1,0 +1,115 @@
+//! Crash-safe file writing, the one discipline every output of csh-dem follows.
+//!
+//! Two kinds of file, two rules:
+//! - Growing files (dump frames, thermo/log lines, `fix print`, `fix ave/time`, `print file`):
+//!   each record (a whole frame or a whole line, newline included) is formatted into memory
+//!   and handed to [`append_record`], one `write_all` on an unbuffered [`File`]. For a regular
+//!   file that is one `write(2)`, which SIGKILL cannot cut in half, so a killed run leaves
+//!   complete records only (at worst the last one is missing).
+//! - Files written once (write_data, per-frame dump files, VTK frames and index, tool outputs
+//!   such as pack data files, cohesion tables, STL, plots): [`write_file`] writes a temporary
+//!   file beside the target and renames it over the target, so a reader sees the old file or
+//!   the new one, never half of one, and a failed write leaves no partial file behind.
+//!
+//! To add an output: format it into a `String`/`Vec<u8>` and call one of these; never write
+//! through `writeln!` on a file (each `write!` piece is its own system call) or a `BufWriter`
+//! (it flushes in 8 KiB pieces, mid-record).
+
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Write one whole record to an unbuffered file: one `write_all`, nothing buffered after it.
+#[inline]
+pub fn append_record(file: &mut File, record: &[u8]) -> std::io::Result<()> {
+    file.write_all(record)
+}
+
+/// Open a growing output file: truncated, or kept and appended to with `append`.
+pub fn open_records(path: &Path, append: bool) -> std::io::Result<File> {
+    std::fs::OpenOptions::new()
+        .create(true)
+        .write(true)
+        .append(append)
+        .truncate(!append)
+        .open(path)
+}
+
+/// The temporary name [`write_file`] uses for `path`: hidden, beside it (same file system, so
+/// the rename is atomic), unique per process.
+pub fn temp_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.tmp{}", std::process::id()))
+}
+
+/// Write `bytes` to `path` whole or not at all: a temporary file beside it, then a rename.
+/// On error the temporary file is removed and `path` is untouched.
+pub fn write_file(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let tmp = temp_path(path);
+    let r = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
+    if r.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    r
+}
+
+/// [`write_file`] with the error as the crate's: "`what`: cannot write 'path': reason".
+pub fn write_file_or(path: &Path, bytes: &[u8], what: &str) -> crate::error::Result<()> {
+    write_file(path, bytes).map_err(|e| {
+        crate::error::Error::new(format!("{what}: cannot write '{}': {e}", path.display()))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn write_file_replaces_whole_and_leaves_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("out.data");
+        write_file(&p, b"old\n").unwrap();
+        write_file(&p, b"new text\n").unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "new text\n");
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names.len(), 1, "{names:?}");
+    }
+
+    #[test]
+    fn failed_write_leaves_target_untouched_and_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        // A directory where the file should go: the rename fails.
+        let p = dir.path().join("target");
+        std::fs::create_dir(&p).unwrap();
+        std::fs::write(p.join("keep"), "k").unwrap();
+        assert!(write_file(&p, b"x").is_err());
+        assert!(p.is_dir() && p.join("keep").exists());
+        assert!(!temp_path(&p).exists());
+        // A missing directory: the temporary cannot even be created.
+        let q = dir.path().join("no/such/dir/f.txt");
+        let e = write_file_or(&q, b"x", "write_data").unwrap_err();
+        assert!(e.msg.starts_with("write_data: cannot write '"), "{}", e.msg);
+    }
+
+    #[test]
+    fn records_append_or_truncate() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("log");
+        let mut f = open_records(&p, false).unwrap();
+        append_record(&mut f, b"a 1\n").unwrap();
+        append_record(&mut f, b"b 2\n").unwrap();
+        drop(f);
+        let mut f = open_records(&p, true).unwrap();
+        append_record(&mut f, b"c 3\n").unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "a 1\nb 2\nc 3\n");
+        drop(f);
+        open_records(&p, false).unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "");
+    }
+}
