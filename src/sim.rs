@@ -19,7 +19,7 @@ use std::time::Instant;
 
 /// The runaway guard's bound: the largest distance a particle may move in one step, as a
 /// fraction of its radius.
-pub const RUNAWAY_FRACTION: f64 = 0.5;
+pub const RUNAWAY_FRACTION: f64 = 1.0;
 
 pub struct Simulation {
     pub units: Units,
@@ -396,9 +396,10 @@ impl Simulation {
             self.build_neighbors()?;
         }
         self.compute_forces(false)?;
+        // After the overlap check, so a particle driven into another reports the overlap.
+        self.check_runaway()?;
         self.each_fix(|f, s| f.post_force(s))?;
         self.each_fix(|f, s| f.final_integrate(s))?;
-        self.check_runaway()?;
         self.each_fix(|f, s| f.end_of_step(s))?;
         Ok(())
     }
@@ -428,7 +429,7 @@ impl Simulation {
                     d2.sqrt(),
                     lim,
                     if a.radius[i] > 0.0 {
-                        "half its radius"
+                        "its radius"
                     } else {
                         "the neighbor skin"
                     }

@@ -41,7 +41,11 @@ fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
 fn workdir() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
-        let dir = root().join("target").join("fuzz-work");
+        // One directory per process, so a long run and the suite can go side by side.
+        let dir = root()
+            .join("target")
+            .join("fuzz-work")
+            .join(std::process::id().to_string());
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         for sub in ["inputs", "reference", "reference/liggghts", "tests/data"] {

@@ -234,14 +234,14 @@ fn runaway_deck(v: f64) -> String {
 #[test]
 fn a_runaway_particle_stops_the_run_with_its_step_and_id() {
     let dir = out_dir("robustness_runaway");
-    // 0.5 r / dt = 1.25 nm / 5e-4 ns = 2500 nm/ns: just above runs away at step 1 ...
-    let o = run_deck(&dir, "in.fast", &runaway_deck(2600.0), &[]);
+    // r / dt = 2.5 nm / 5e-4 ns = 5000 nm/ns: just above runs away at step 1 ...
+    let o = run_deck(&dir, "in.fast", &runaway_deck(5100.0), &[]);
     let e = stderr(&o);
     assert!(!o.status.success(), "{e}");
     assert!(e.contains("step 1: particle 2 runs away"), "{e}");
-    assert!(e.contains("more than 1.25 (half its radius)"), "{e}");
+    assert!(e.contains("more than 2.5 (its radius)"), "{e}");
     // ... just below does not.
-    let o = run_deck(&dir, "in.ok", &runaway_deck(2400.0), &[]);
+    let o = run_deck(&dir, "in.ok", &runaway_deck(4900.0), &[]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
