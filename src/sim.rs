@@ -441,8 +441,8 @@ impl Simulation {
                 self.neighbor.skin
             };
             let d2 = a.v[i].norm2() * dt2;
-            // `!(<=)` also catches NaN.
-            if !(d2 <= lim * lim) && lim > 0.0 {
+            // NaN compares false both ways: caught explicitly.
+            if (d2.is_nan() || d2 > lim * lim) && lim > 0.0 {
                 let v = a.v[i];
                 return Err(Error::new(format!(
                     "step {}: particle {} runs away: speed {} moves it {} per step, more than {} \

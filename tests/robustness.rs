@@ -318,7 +318,7 @@ fn corrupt_table_files_name_the_file_and_line() {
     bad_n[n_at + 10] = lines[n_at + 10].to_string();
     bad_n[n_at] = "N two R 4.5 8".into();
     let mut bin = good.clone().into_bytes();
-    let at = good.find(&lines[n_at + 20]).unwrap();
+    let at = good.find(lines[n_at + 20]).unwrap();
     bin[at + 3] = 0xfe;
     for (name, bytes, want) in [
         (

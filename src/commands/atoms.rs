@@ -147,7 +147,7 @@ fn check_lattice_size(
     }
     let cells: f64 = (0..3).map(|d| lmax[d] - lmin[d] + 3.0).product();
     let sites = cells * lat.basis.len() as f64;
-    if !finite || !(sites <= MAX_CREATE as f64) {
+    if !finite || sites.is_nan() || sites > MAX_CREATE as f64 {
         return Err(at.err(format!(
             "create_atoms would visit {sites:.3e} lattice sites, more than {MAX_CREATE}: \
              the lattice spacing is too small for the box (or the box is not finite)"

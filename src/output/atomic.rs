@@ -48,8 +48,23 @@ pub fn temp_path(path: &Path) -> PathBuf {
 /// Write `bytes` to `path` whole or not at all: a temporary file beside it, then a rename.
 /// On error the temporary file is removed and `path` is untouched.
 pub fn write_file(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    write_stream(path, |w| w.write_all(bytes))
+}
+
+/// [`write_file`] for output too large to hold in memory (a million-sphere data file): `body`
+/// writes through a buffer into the temporary file, renamed to `path` once it succeeded.
+pub fn write_stream(
+    path: &Path,
+    body: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> std::io::Result<()> {
     let tmp = temp_path(path);
-    let r = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
+    let r = File::create(&tmp)
+        .and_then(|f| {
+            let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
+            body(&mut w)?;
+            w.flush()
+        })
+        .and_then(|_| std::fs::rename(&tmp, path));
     if r.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }

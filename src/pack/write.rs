@@ -14,18 +14,14 @@ fn save(path: &str, text: &str) -> Result<()> {
     crate::output::atomic::write_file_or(std::path::Path::new(path), text.as_bytes(), "pack")
 }
 
-/// Write `body` to `path` through a buffer: a specimen of a million spheres is ~70 MB of text,
-/// which is not held in memory.
+/// Write `body` to `path` through a buffer, whole or not at all: a specimen of a million
+/// spheres is ~70 MB of text, which is not held in memory.
 fn stream(
     path: &str,
     body: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
 ) -> Result<()> {
-    let f = std::fs::File::create(path)
-        .map_err(|e| Error::new(format!("pack: cannot create '{path}': {e}")))?;
-    let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
-    body(&mut w)
-        .and_then(|_| w.flush())
-        .map_err(|e| Error::new(format!("pack: cannot write '{path}': {e}")))
+    crate::output::atomic::write_stream(std::path::Path::new(path), body)
+        .map_err(|e| crate::error::Error::new(format!("pack: cannot write '{path}': {e}")))
 }
 
 /// `id type diameter density x y z`, one atom type, ids from 1 in packing order.

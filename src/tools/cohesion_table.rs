@@ -50,7 +50,7 @@ pub struct Args {
     /// of the same N, LAMMPS and csh-dem then use the values as written, without resampling.
     #[arg(long)]
     pub rsq: bool,
-    /// Smallest centre distance of the table [nm] (default: contact distance - 0.5 nm).
+    /// Smallest centre distance of the table [nm] (default: contact distance minus the smaller radius: every overlap a run survives is in the table).
     #[arg(long)]
     pub rmin: Option<f64>,
     /// Units of the written table.
@@ -144,7 +144,7 @@ pub fn main(argv: &[String]) -> Result<()> {
     }
     if let Some(out) = &args.output {
         let contact = net.r1 + net.r2;
-        let rlo = args.rmin.unwrap_or(contact - 0.5);
+        let rlo = args.rmin.unwrap_or(contact - net.r1.min(net.r2));
         let rhi = contact + args.cutoff;
         if !(rlo > 0.0 && rlo < rhi) {
             return Err(Error::new(format!(
