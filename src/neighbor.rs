@@ -138,6 +138,11 @@ impl NeighList {
             .any(|(&x, &x0)| (x - x0).norm2() > trigger)
     }
 
+    /// Whether the list was built for these particles in this order.
+    pub fn built_for(&self, atoms: &Atoms) -> bool {
+        self.valid && self.tags_at_build == atoms.tag
+    }
+
     /// Rebuild the list for the current positions, carrying over contact histories.
     pub fn build(
         &mut self,

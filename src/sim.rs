@@ -55,6 +55,8 @@ pub struct Simulation {
     pub virial: [f64; 6],
     /// Set by `-check`: parse and validate every command, but do not run.
     pub check_only: bool,
+    /// False while a `run ... pre no` sets up: the run continues the previous one's list.
+    pub run_pre: bool,
     /// Whether particles may be lost through fixed boundaries (`thermo_modify lost`).
     pub lost_ok: bool,
     /// Scratch of the pair force loop (reused every step).
@@ -102,6 +104,7 @@ impl Simulation {
             screen,
             virial: [0.0; 6],
             check_only: false,
+            run_pre: true,
             lost_ok: false,
             echo: (false, true),
             pair_forces: Default::default(),
@@ -373,11 +376,18 @@ impl Simulation {
             pair.init(self.atoms.ntypes)?;
         }
         self.each_fix(|f, s| f.init(s))?;
-        self.remap_and_check()?;
-        // Rebuild unconditionally but keep the list valid, so contact histories carry over
-        // into the new run by particle IDs (as lmp's fix neigh/history does).
-        self.build_neighbors()?;
-        crate::restart::after_setup_build(self)?;
+        // `run ... pre no` (lmp's setup_minimal): no re-wrap and no rebuild while the list is
+        // still good for these particles.
+        let keep = !self.run_pre
+            && !self.list.needs_rebuild(&self.atoms, self.neighbor.skin)
+            && self.list.built_for(&self.atoms);
+        if !keep {
+            self.remap_and_check()?;
+            // Rebuild but keep the list valid, so contact histories carry over into the new
+            // run by particle IDs (as lmp's fix neigh/history does).
+            self.build_neighbors()?;
+            crate::restart::after_setup_build(self)?;
+        }
         self.compute_forces(true)?;
         self.each_fix(|f, s| f.setup(s))?;
         Ok(())

@@ -344,10 +344,12 @@ pub fn run(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     if sim.check_only {
         return Ok(());
     }
+    sim.run_pre = pre;
     let r = match every {
         None => sim.run(last - first, false),
         Some((m, cmds)) => run_every(sim, last, m, &cmds),
     };
+    sim.run_pre = true;
     sim.thermo.begin = None;
     r
 }
