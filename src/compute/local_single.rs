@@ -11,9 +11,11 @@
 //!   `-Mtcrit sign(twist rate)`; below the cap single() reports 0;
 //! - without rolling but with twisting, the rolling outputs are reported as 0.
 //!
-//! To extend: a new sub-model needs its branch here as well as in `contact/granular.rs`.
+//! To extend: the normal force and damping are `contact/granular.rs`'s own (`Normal::force`,
+//! `Damping::prefactor`); a new tangential, rolling or twisting sub-model needs its branch here
+//! as well as there.
 
-use crate::contact::{jkr_pulloff_overlap, reff, DampingKind, GranularLaw, NormalKind};
+use crate::contact::{jkr_pulloff_overlap, reff, GranularLaw, NormalKind};
 use crate::contact::{Rolling, TangentialKind, Twisting};
 use crate::math::Vec3;
 
@@ -41,13 +43,6 @@ pub struct PairState {
 }
 
 const PI: f64 = std::f64::consts::PI;
-// LAMMPS' literals, digit for digit (the JKR root must round as lmp's does)
-#[allow(clippy::excessive_precision)]
-const PI27SQ: f64 = 266.479_318_829_412_648_028_66;
-const THREEROOT3: f64 = 5.196_152_422_706_632;
-const SIXROOT6: f64 = 14.696_938_456_699_067;
-#[allow(clippy::excessive_precision)]
-const INVROOT6: f64 = 0.408_248_290_463_863_07;
 
 /// LAMMPS `single()` for a `pair_style granular` pair with history slice `h`.
 pub fn granular_single(g: &GranularLaw, s: &PairState, h: &[f64]) -> Single {
@@ -79,44 +74,8 @@ pub fn granular_single(g: &GranularLaw, s: &PairState, h: &[f64]) -> Single {
     let dr = delta * reff;
 
     // ---- normal
-    let (fne, knfac, a) = if nm.kind == NormalKind::Jkr {
-        let e = nm.k * 0.75;
-        let coh = nm.coh;
-        let r2 = reff * reff;
-        let dr2 = dr * dr;
-        let t0 = coh * coh * r2 * r2 * e;
-        let t1 = PI27SQ * t0;
-        let t2 = 8.0 * dr * dr2 * e * e * e;
-        let t3 = 4.0 * dr2 * e;
-        let sqrt1 = (t0 * (t1 + 2.0 * t2)).max(0.0);
-        let t4 = (t1 + t2 + THREEROOT3 * PI * sqrt1.sqrt()).cbrt();
-        let t5 = t3 / t4 + t4 / e;
-        let t6 = (2.0 * dr + t5).max(0.0).sqrt();
-        let sqrt3 = (4.0 * dr - t5 + SIXROOT6 * coh * PI * r2 / (e * t6)).max(0.0);
-        let a = INVROOT6 * (t6 + sqrt3.sqrt());
-        let a2 = a * a;
-        let knfac = nm.k * a;
-        let fne = knfac * a2 / reff - 2.0 * PI * a2 * (4.0 * coh * e / (PI * a)).sqrt();
-        (fne, knfac, a)
-    } else {
-        let a = dr.sqrt();
-        let (mut fne, mut knfac) = (nm.k * delta, nm.k);
-        if nm.kind != NormalKind::Hooke {
-            fne *= a;
-            knfac *= a;
-        }
-        if nm.kind == NormalKind::Dmt {
-            fne -= 4.0 * PI * nm.coh * reff;
-        }
-        (fne, knfac, a)
-    };
-    let damp_normal = match g.damping.kind {
-        DampingKind::Velocity => 1.0,
-        DampingKind::MassVelocity => s.meff,
-        DampingKind::Viscoelastic => a * s.meff,
-        DampingKind::Tsuji => (s.meff * knfac).sqrt(),
-    };
-    let damp_prefactor = g.damping.coeff * damp_normal;
+    let (fne, knfac, a) = nm.force(delta, dr, reff);
+    let damp_prefactor = g.damping.prefactor(s.meff, knfac, a);
     let fdamp = -damp_prefactor * vnnr;
     let mut fntot = fne + fdamp;
     if g.limit_damping && fntot < 0.0 {

@@ -23,6 +23,62 @@ const SIXROOT6: f64 = 14.696_938_456_699_067; // 6 sqrt(6)
 #[allow(clippy::excessive_precision)]
 const INVROOT6: f64 = 0.408_248_290_463_863_07; // 1/sqrt(6)
 
+impl Normal {
+    /// Elastic normal force, its stiffness factor and the contact radius a for overlap
+    /// `delta` (dr = delta reff), as pair_granular.cpp 2021; shared with compute pair/local.
+    #[inline(always)]
+    pub(crate) fn force(&self, delta: f64, dr: f64, reff: f64) -> (f64, f64, f64) {
+        use std::f64::consts::PI;
+        match self.kind {
+            NormalKind::Jkr => {
+                let e = self.k * 0.75;
+                let coh = self.coh;
+                let r_2 = reff * reff;
+                let dr2 = dr * dr;
+                let t0 = coh * coh * r_2 * r_2 * e;
+                let t1 = PI27SQ * t0;
+                let t2 = 8.0 * dr * dr2 * e * e * e;
+                let t3 = 4.0 * dr2 * e;
+                let sqrt1 = (t0 * (t1 + 2.0 * t2)).max(0.0);
+                let t4 = (t1 + t2 + THREEROOT3 * PI * sqrt1.sqrt()).cbrt();
+                let t5 = t3 / t4 + t4 / e;
+                let t6 = (2.0 * dr + t5).max(0.0).sqrt();
+                let sqrt3 = (4.0 * dr - t5 + SIXROOT6 * coh * PI * r_2 / (e * t6)).max(0.0);
+                let a = INVROOT6 * (t6 + sqrt3.sqrt());
+                let a2 = a * a;
+                let knfac = self.k * a;
+                let fne = knfac * a2 / reff - 2.0 * PI * a2 * (4.0 * coh * e / (PI * a)).sqrt();
+                (fne, knfac, a)
+            }
+            kind => {
+                let a = dr.sqrt();
+                let (mut fne, knfac) = match kind {
+                    NormalKind::Hooke => (self.k * delta, self.k),
+                    _ => (self.k * delta * a, self.k * a),
+                };
+                if kind == NormalKind::Dmt {
+                    fne -= 4.0 * PI * self.coh * reff;
+                }
+                (fne, knfac, a)
+            }
+        }
+    }
+}
+
+impl Damping {
+    /// The normal damping prefactor (coefficient times the model's factor).
+    #[inline(always)]
+    pub(crate) fn prefactor(&self, meff: f64, knfac: f64, a: f64) -> f64 {
+        self.coeff
+            * match self.kind {
+                DampingKind::Velocity => 1.0,
+                DampingKind::MassVelocity => meff,
+                DampingKind::Viscoelastic => a * meff,
+                DampingKind::Tsuji => (meff * knfac).sqrt(),
+            }
+    }
+}
+
 /// Effective radius; rj = 0 is a flat wall (infinite radius), as fix wall/gran does it.
 #[inline(always)]
 pub fn reff(ri: f64, rj: f64) -> f64 {
@@ -115,57 +171,15 @@ impl GranularLaw {
 
         // ---- normal
         let nm = &self.normal;
-        let (fne, knfac, a) = match nm.kind {
-            NormalKind::Jkr => {
-                let e = nm.k * 0.75;
-                let coh = nm.coh;
-                let r_2 = reff * reff;
-                let dr2 = dr * dr;
-                let t0 = coh * coh * r_2 * r_2 * e;
-                let t1 = PI27SQ * t0;
-                let t2 = 8.0 * dr * dr2 * e * e * e;
-                let t3 = 4.0 * dr2 * e;
-                let sqrt1 = (t0 * (t1 + 2.0 * t2)).max(0.0);
-                let t4 = (t1 + t2 + THREEROOT3 * std::f64::consts::PI * sqrt1.sqrt()).cbrt();
-                let t5 = t3 / t4 + t4 / e;
-                let t6 = (2.0 * dr + t5).max(0.0).sqrt();
-                let sqrt3 = (4.0 * dr - t5
-                    + SIXROOT6 * coh * std::f64::consts::PI * r_2 / (e * t6))
-                    .max(0.0);
-                let a = INVROOT6 * (t6 + sqrt3.sqrt());
-                let a2 = a * a;
-                let knfac = nm.k * a;
-                let fne = knfac * a2 / reff
-                    - 2.0
-                        * std::f64::consts::PI
-                        * a2
-                        * (4.0 * coh * e / (std::f64::consts::PI * a)).sqrt();
-                if let Some(k) = lay.jkr_touch {
-                    h[k] = 1.0;
-                }
-                (fne, knfac, a)
+        let (fne, knfac, a) = nm.force(delta, dr, reff);
+        if nm.kind == NormalKind::Jkr {
+            if let Some(k) = lay.jkr_touch {
+                h[k] = 1.0;
             }
-            kind => {
-                let a = dr.sqrt();
-                let (mut fne, knfac) = match kind {
-                    NormalKind::Hooke => (nm.k * delta, nm.k),
-                    _ => (nm.k * delta * a, nm.k * a),
-                };
-                if kind == NormalKind::Dmt {
-                    fne -= 4.0 * std::f64::consts::PI * nm.coh * reff;
-                }
-                (fne, knfac, a)
-            }
-        };
+        }
 
         // ---- damping
-        let damp_normal = match self.damping.kind {
-            DampingKind::Velocity => 1.0,
-            DampingKind::MassVelocity => c.meff,
-            DampingKind::Viscoelastic => a * c.meff,
-            DampingKind::Tsuji => (c.meff * knfac).sqrt(),
-        };
-        let damp_prefactor = self.damping.coeff * damp_normal;
+        let damp_prefactor = self.damping.prefactor(c.meff, knfac, a);
         let mut fntot = fne - damp_prefactor * vnnr;
         if self.limit_damping && fntot < 0.0 {
             fntot = 0.0;

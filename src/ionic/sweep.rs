@@ -345,9 +345,9 @@ mod tests {
     use super::*;
     use crate::cohesion::ionic::IonicCurve;
 
-    #[test]
-    fn seeds_differ_per_point_and_tables_parse() {
-        let sw = Sweep {
+    /// Two gaps of a small, fast system (9 nm box, 3 nm macro-ions).
+    fn tiny_sweep(equilibration: usize, production: usize, blocks: usize) -> Sweep {
+        Sweep {
             base: Model {
                 box_l: 9.0,
                 macro_diameter: 3.0,
@@ -358,13 +358,18 @@ mod tests {
             gaps: vec![0.5, 1.0],
             sigmas: vec![0.05],
             run: RunSettings {
-                equilibration_sweeps: 5,
-                production_sweeps: 10,
-                blocks: 5,
+                equilibration_sweeps: equilibration,
+                production_sweeps: production,
+                blocks,
                 accuracy_pn: 0.5,
                 ..RunSettings::default()
             },
-        };
+        }
+    }
+
+    #[test]
+    fn seeds_differ_per_point_and_tables_parse() {
+        let sw = tiny_sweep(5, 10, 5);
         let pts = sw.points();
         assert_ne!(pts[0].1.seed, pts[1].1.seed);
         let screen = Screen::new(None, false);
@@ -389,24 +394,7 @@ mod tests {
     /// stored and reloaded, and changed settings invalidate them.
     #[test]
     fn split_and_resumed_runs_give_the_same_points() {
-        let sw = Sweep {
-            base: Model {
-                box_l: 9.0,
-                macro_diameter: 3.0,
-                c_cation: 50.0,
-                c_anion: 100.0,
-                ..Model::default()
-            },
-            gaps: vec![0.5, 1.0],
-            sigmas: vec![0.05],
-            run: RunSettings {
-                equilibration_sweeps: 3,
-                production_sweeps: 8,
-                blocks: 4,
-                accuracy_pn: 0.5,
-                ..RunSettings::default()
-            },
-        };
+        let sw = tiny_sweep(3, 8, 4);
         let screen = Screen::new(None, false);
         let dir = std::env::temp_dir().join(format!("ionic-split-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);

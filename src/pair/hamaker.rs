@@ -14,8 +14,7 @@ use crate::input::words::{Args, Word};
 pub struct Hamaker {
     /// Global gap cutoff (pair_style argument), the default of pair_coeff.
     pub cutoff: f64,
-    ntypes: usize,
-    cells: Vec<Option<HeldHamaker>>,
+    laws: super::TypeTable<HeldHamaker>,
 }
 
 impl Hamaker {
@@ -23,8 +22,7 @@ impl Hamaker {
     pub fn from_style(args: &mut Args, ntypes: usize) -> Result<Hamaker> {
         Ok(Hamaker {
             cutoff: args.positive("gap cutoff")?,
-            ntypes,
-            cells: vec![None; (ntypes + 1) * (ntypes + 1)],
+            laws: super::TypeTable::new(ntypes),
         })
     }
 
@@ -32,8 +30,8 @@ impl Hamaker {
     pub fn coeff(
         &mut self,
         args: &mut Args,
-        (ilo, ihi): (usize, usize),
-        (jlo, jhi): (usize, usize),
+        ir: (usize, usize),
+        jr: (usize, usize),
         wi: &Word,
     ) -> Result<()> {
         let a = args.non_negative("Hamaker constant A")?;
@@ -45,24 +43,12 @@ impl Hamaker {
         };
         args.done()?;
         let law = HeldHamaker { a, h_hold, cutoff };
-        let m = self.ntypes + 1;
-        let mut any = false;
-        for i in ilo..=ihi {
-            for j in jlo.max(i)..=jhi {
-                self.cells[i * m + j] = Some(law);
-                self.cells[j * m + i] = Some(law);
-                any = true;
-            }
-        }
-        if !any {
-            return Err(wi.err("pair_coeff type ranges select no type pair with I <= J"));
-        }
-        Ok(())
+        self.laws.set_ranges(ir, jr, law, wi)
     }
 
     #[inline]
     pub fn get(&self, ti: usize, tj: usize) -> Option<&HeldHamaker> {
-        self.cells[ti * (self.ntypes + 1) + tj].as_ref()
+        self.laws.get(ti, tj)
     }
 
     /// Centre distance beyond which types ti, tj with radii ri, rj feel nothing.

@@ -169,6 +169,27 @@ impl<T: Clone> TypeTable<T> {
         self.explicit[i * (self.n + 1) + j] = true;
         self.explicit[j * (self.n + 1) + i] = true;
     }
+    /// `pair_coeff I J ...` over type ranges: every pair i <= j of the ranges gets `v`; an
+    /// error at `wi` if the ranges select none.
+    pub fn set_ranges(
+        &mut self,
+        (ilo, ihi): (usize, usize),
+        (jlo, jhi): (usize, usize),
+        v: T,
+        wi: &Word,
+    ) -> Result<()> {
+        let mut any = false;
+        for i in ilo..=ihi {
+            for j in jlo.max(i)..=jhi {
+                self.set(i, j, v.clone());
+                any = true;
+            }
+        }
+        if !any {
+            return Err(wi.err("pair_coeff type ranges select no type pair with I <= J"));
+        }
+        Ok(())
+    }
     pub fn is_explicit(&self, i: usize, j: usize) -> bool {
         self.explicit[i * (self.n + 1) + j]
     }
@@ -331,18 +352,7 @@ impl Pair {
                 SubStyle::Granular { models } => {
                     let model = ContactModel::parse_granular(&mut args)?;
                     args.done()?;
-                    let mut any = false;
-                    for i in ilo..=ihi {
-                        for j in jlo.max(i)..=jhi {
-                            models.set(i, j, model.clone());
-                            any = true;
-                        }
-                    }
-                    if !any {
-                        return Err(
-                            wi.err("pair_coeff type ranges select no type pair with I <= J")
-                        );
-                    }
+                    models.set_ranges((ilo, ihi), (jlo, jhi), model, wi)?;
                 }
                 SubStyle::Gran { .. } => {
                     args.done()?;

@@ -468,9 +468,7 @@ impl Table {
 pub struct TableSet {
     pub style: TableStyle,
     pub n: usize,
-    /// Indexed like `TypeTable`: (ntypes+1)^2 cells.
-    ntypes: usize,
-    cells: Vec<Option<Arc<Table>>>,
+    tables: super::TypeTable<Arc<Table>>,
     /// Bits of the first distance found outside a table (0 = none).
     out_of_range: AtomicU64,
 }
@@ -480,8 +478,7 @@ impl Clone for TableSet {
         TableSet {
             style: self.style,
             n: self.n,
-            ntypes: self.ntypes,
-            cells: self.cells.clone(),
+            tables: self.tables.clone(),
             out_of_range: AtomicU64::new(self.out_of_range.load(Ordering::Relaxed)),
         }
     }
@@ -501,8 +498,7 @@ impl TableSet {
         Ok(TableSet {
             style,
             n,
-            ntypes,
-            cells: vec![None; (ntypes + 1) * (ntypes + 1)],
+            tables: super::TypeTable::new(ntypes),
             out_of_range: AtomicU64::new(0),
         })
     }
@@ -511,8 +507,8 @@ impl TableSet {
     pub fn coeff(
         &mut self,
         args: &mut Args,
-        (ilo, ihi): (usize, usize),
-        (jlo, jhi): (usize, usize),
+        ir: (usize, usize),
+        jr: (usize, usize),
         wi: &Word,
     ) -> Result<()> {
         let fw = args.word("table file")?;
@@ -526,24 +522,12 @@ impl TableSet {
         let ft = FileTable::read(&fw.text, &kw.text).map_err(|e| e.or_at(&fw.span))?;
         let t =
             Arc::new(Table::build(&ft, self.style, self.n, cut).map_err(|e| e.or_at(&kw.span))?);
-        let mut any = false;
-        for i in ilo..=ihi {
-            for j in jlo.max(i)..=jhi {
-                let m = self.ntypes + 1;
-                self.cells[i * m + j] = Some(t.clone());
-                self.cells[j * m + i] = Some(t.clone());
-                any = true;
-            }
-        }
-        if !any {
-            return Err(wi.err("pair_coeff type ranges select no type pair with I <= J"));
-        }
-        Ok(())
+        self.tables.set_ranges(ir, jr, t, wi)
     }
 
     #[inline]
     pub fn get(&self, ti: usize, tj: usize) -> Option<&Table> {
-        self.cells[ti * (self.ntypes + 1) + tj].as_deref()
+        self.tables.get(ti, tj).map(|t| &**t)
     }
 
     /// Record a distance found outside a table (first one wins).
