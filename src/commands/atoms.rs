@@ -61,6 +61,11 @@ pub fn create_box(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     if ntypes == 0 {
         return Err(nw.unwrap().err("create_box needs at least one atom type"));
     }
+    if ntypes > MAX_TYPES {
+        return Err(nw.unwrap().err(format!(
+            "create_box: {ntypes} atom types, more than the {MAX_TYPES} allowed (per type pair tables grow as N^2)"
+        )));
+    }
     let rw = a.word("region ID")?;
     let k = sim.region_index(rw)?;
     // Keywords for bonds/angles/extra per-atom data have no meaning for spheres.
@@ -105,6 +110,10 @@ fn atom_type(sim: &Simulation, w: &Word) -> Result<usize> {
     }
     Ok(t)
 }
+
+/// The most atom types a box may have: every pair style keeps an N x N table of type-pair
+/// coefficients, so a mistyped count (1e18) must not become a multi-GB allocation.
+pub const MAX_TYPES: usize = 1000;
 
 /// A new particle as LAMMPS atom_style sphere makes it: diameter 1, density 1.
 fn add_particle(sim: &mut Simulation, tag: i64, t: usize, x: Vec3) {

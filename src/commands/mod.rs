@@ -9,6 +9,7 @@ use crate::sim::Simulation;
 
 mod analyze;
 mod atoms;
+pub use atoms::MAX_TYPES;
 mod io;
 mod setup;
 mod styles;

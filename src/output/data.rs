@@ -273,7 +273,19 @@ fn header_line(l: &Lines, n: usize, c: &str, d: &mut DataFile) -> Result<()> {
         }
         (_, [_, _, "xy", "xz", "yz"]) => return Err(l.err(n, "triclinic boxes are not supported")),
         (2, ["atoms"]) => d.natoms = count(w[0])?,
-        (3, ["atom", "types"]) => d.ntypes = count(w[0])?,
+        (3, ["atom", "types"]) => {
+            d.ntypes = count(w[0])?;
+            if d.ntypes > crate::commands::MAX_TYPES {
+                return Err(l.err(
+                    n,
+                    format!(
+                        "{} atom types, more than the {} allowed",
+                        d.ntypes,
+                        crate::commands::MAX_TYPES
+                    ),
+                ));
+            }
+        }
         (2, ["bonds" | "angles" | "dihedrals" | "impropers" | "ellipsoids" | "lines" | "triangles" | "bodies"])
         | (3, ["bond" | "angle" | "dihedral" | "improper", "types"]) => {
             if count(w[0])? != 0 {
@@ -512,7 +524,17 @@ pub fn apply(d: &DataFile, o: &ReadOptions, domain: &mut Domain, atoms: &mut Ato
         }
         _ => {}
     }
-    let ntypes = d.ntypes + o.type_offset + o.extra_types;
+    let ntypes = d
+        .ntypes
+        .saturating_add(o.type_offset)
+        .saturating_add(o.extra_types);
+    if ntypes > crate::commands::MAX_TYPES {
+        return Err(Error::new(format!(
+            "read_data {}: {ntypes} atom types with offset and extra/atom/types, more than the {} allowed",
+            d.path,
+            crate::commands::MAX_TYPES
+        )));
+    }
     if ntypes > atoms.ntypes {
         atoms.ntypes = ntypes;
         atoms.type_mass.resize(ntypes + 1, None);
@@ -820,6 +842,11 @@ set atom 1 omega 0.1 0.2 1e16\nset atom 2 image -3 0 0\nrun 0\n";
         );
         let e = bad(&format!("{head}1 1 1 1 0.5 0.5 0.5\n2 3 1 1 0.5 0.5 0.5\n"));
         assert!(e.contains("type 3 outside 1..1"), "{e}");
+        let e = bad("t\n\n2 atoms\n9223372036854775807 atom types\n");
+        assert!(
+            e.starts_with("bad.data:4:") && e.contains("more than the 1000 allowed"),
+            "{e}"
+        );
         let e = bad(&format!(
             "{head}1 1 1 1 0.5 0.5 0.5 0 0 0\n2 1 1 1 0.5 0.5 0.5\n"
         ));
