@@ -23,6 +23,7 @@ use csh_dem::analysis::{self, AreaFunction, Curve, Options};
 use std::f64::consts::PI;
 use std::path::Path;
 use std::process::Command;
+use std::sync::OnceLock;
 
 const E: f64 = 57000.0;
 const NU: f64 = 0.25;
@@ -198,63 +199,116 @@ fn sneddon_cone_with_the_berkovich_epsilon_is_biased_by_the_closed_form_factor()
 // ---------------------------------------------------------------------------------------
 // (a) The same specimen in csh-dem and in each reference code.
 
-/// Sphere of radius 10 nm into the fcc block, csh-dem vs lmp (reference/indent_xval_sphere.in,
-/// lmp with the wall workaround of REFERENCE-NOTES defect 1). Area function of a sphere,
-/// A = pi (2 R h_c - h_c^2).
-///
-/// Measured (peak 1.02e5 pN at 3 nm; first contact at 0.5 nm): the loads agree to 3e-12 of
-/// the peak until 0.87 nm depth (step 920, 6 % of the peak load). There they part in one
-/// jump: the first atom to differ (dumps every 10 steps) is 677, 12 nm off the axis, whose
-/// z torque differs at step 900 (-0.50 vs -1.25 pN nm) while every other column still agrees
-/// to 1e-8; it is not friction sliding or the rolling cap (the step is the same with the
-/// indenter friction 10 or mu_r 100, 960 with the particle friction 10). It needs the pair
-/// rolling model: without `rolling sds` in the pair style the curves stay identical until
-/// 1.89 nm; the step does not move with k_roll 640 or 6.4, gamma_roll 10 or 0. From there: whole
-/// curve RMS 2.1e-2, worst 6.6e-2 of the peak, M 6.08 vs 6.41 GPa (5.2 %), H 0.910 vs 0.876
-/// GPa (3.9 %). This is a real difference, not chaos: csh-dem against itself with every
-/// diameter changed by 1e-6 nm (curves part at first contact) gives RMS 3-4e-4, worst 1.8e-3,
-/// M and H within 0.2 %, and csh-dem vs liggghts on the same block agrees to that level
-/// (below). Open issue (docs/indenter.md); the tolerances hold the measured state with about
-/// 1.5x margin so that a regression shows: RMS 0.035, M 8 %, H 6 %.
-#[test]
-fn sphere_indent_matches_lmp() {
-    let dir = out_dir("indent_xval_sphere");
+/// The sphere deck's curves in csh-dem and lmp with the lattice moved by `shift` nm in x and y
+/// (`None`: the deck's default, half a lattice row), run in `tests/out/<case>`.
+fn sphere_curves(case: &str, shift: Option<&str>) -> (Curve, Curve) {
+    let dir = out_dir(case);
     let d = deck("indent_xval_sphere.in");
     let data = specimen();
     let gstar = E / (4.0 * (2.0 - NU) * (1.0 + NU));
     let ew = format!("{}", E / (1.0 + NU));
     let kt = format!("{:.15e}", 8.0 * gstar);
-    let ours = csh_dem(&d, &[("data", &data)], &dir, "ours");
-    let theirs = lmp(
-        &d,
-        &[("data", &data), ("Ew", &ew), ("ktw", &kt)],
-        &dir,
-        1,
-        "lmp",
-    );
-    let a = curve_from_thermo(&ours.log, "v_depthnow", "v_load", "csh-dem");
-    let b = curve_from_thermo(&theirs.log, "v_depthnow", "v_load", "lmp");
+    let mut ours_vars = vec![("data", data.as_str())];
+    if let Some(s) = shift {
+        ours_vars.push(("shift", s));
+    }
+    let mut lmp_vars = ours_vars.clone();
+    lmp_vars.extend([("Ew", ew.as_str()), ("ktw", kt.as_str())]);
+    let ours = csh_dem(&d, &ours_vars, &dir, "ours");
+    let theirs = lmp(&d, &lmp_vars, &dir, 1, "lmp");
+    (
+        curve_from_thermo(&ours.log, "v_depthnow", "v_load", "csh-dem"),
+        curve_from_thermo(&theirs.log, "v_depthnow", "v_load", "lmp"),
+    )
+}
+
+/// The deck's own runs (shift half a row, no sort), shared by the tests below.
+fn sphere_default() -> &'static (Curve, Curve) {
+    static RUNS: OnceLock<(Curve, Curve)> = OnceLock::new();
+    RUNS.get_or_init(|| sphere_curves("indent_xval_sphere", None))
+}
+
+/// Area function of a sphere of radius 10 nm, A = pi (2 R h_c - h_c^2).
+fn sphere_options() -> Options {
     let r = 10.0;
-    let o = Options {
+    Options {
         area: AreaFunction {
             coeffs: vec![-PI, 2.0 * PI * r],
         },
         ..Options::default()
-    };
-    let ag = compare_curves(&a, &b, &o, "sphere vs lmp");
+    }
+}
+
+/// Sphere of radius 10 nm into the fcc block, csh-dem vs lmp (reference/indent_xval_sphere.in,
+/// lmp with the wall workaround of REFERENCE-NOTES defect 1, lattice shifted half a row off
+/// the periodic boundaries and no atom sort, so lmp's history swap, docs/reference-codes.md
+/// item 13, never fires).
+///
+/// Measured (peak 1.02e5 pN at 3 nm; first contact at 0.5 nm): the loads agree to 7e-10 of
+/// the peak until 2.37 nm depth. The per-atom difference grows smoothly from rounding
+/// (1e-14 nm at step 600, 2e-9 nm at step 1990, dumps every step) until contacts that form
+/// at the far corner amplify it, as chaos does (first at step 1993, 1.94 nm: four pairs whose
+/// first overlap, 2e-7 nm, differs by 1 % between the codes). Whole curve: RMS 6.7e-5, worst
+/// 8.4e-4 of the peak; M 6.0769 vs 6.0770 GPa, H 0.91014 vs 0.91013 GPa (2e-5). That is below
+/// the chaotic spread of this experiment (csh-dem against itself with every diameter changed
+/// by 1e-6 nm: RMS 3-4e-4, worst 1.8e-3, M and H within 0.2 %). Tolerances as for LIGGGHTS:
+/// three times that spread (RMS 1.2e-3, M and H 0.6 %), and the curves identical until at
+/// least 1.5 nm (the history swap parted them at 0.87 nm).
+#[test]
+fn sphere_indent_matches_lmp() {
+    let (a, b) = sphere_default();
+    let ag = compare_curves(a, b, &sphere_options(), "sphere vs lmp");
     assert!(
         ag.peak > 5e4,
         "the indenter barely loaded the block ({})",
         ag.peak
     );
     assert!(
-        ag.part_depth >= 0.8,
-        "curves part at {} nm, before 0.8 nm (measured 0.87)",
+        ag.part_depth >= 1.5,
+        "curves part at {} nm, before 1.5 nm (measured 2.37)",
         ag.part_depth
     );
-    assert!(ag.rms < 0.035, "RMS {} of peak (measured 0.021)", ag.rms);
-    assert!(ag.dm() < 0.08, "M differs by {} (measured 5.2 %)", ag.dm());
-    assert!(ag.dh() < 0.06, "H differs by {} (measured 3.9 %)", ag.dh());
+    assert!(ag.rms < 1.2e-3, "RMS {} of peak (measured 6.7e-5)", ag.rms);
+    assert!(ag.dm() < 0.006, "M differs by {} (measured 2e-5)", ag.dm());
+    assert!(ag.dh() < 0.006, "H differs by {} (measured 2e-5)", ag.dh());
+}
+
+/// Where the periodic boundary lies is bookkeeping: csh-dem gives the same curve with the
+/// lattice planes on the boundary (shift 0: the spheres of two planes drift across x = 0 and
+/// y = 0 and are re-wrapped at the rebuild of step 893). lmp 2021 does not: after the re-wrap
+/// each pair across the boundary is computed twice (newton off), and one copy starts from the
+/// other atom's stored history negated, which reverses its sds rolling spring (item 13 of
+/// docs/reference-codes.md). This pins that defect, the cause of the 5 % gap in M this test
+/// file once had to tolerate.
+///
+/// Measured, shift 0 against the deck's half-row shift: csh-dem RMS 5.8e-5, worst 7.0e-4 of
+/// the peak (parting at 2.01 nm, the chaotic level); lmp parts at 0.87 nm (step 893, the
+/// re-wrap), RMS 1.17e-2, worst 4.4e-2, M 6.33 vs 6.08 GPa (4.1 %), H 0.890 vs 0.910
+/// (2.2 %); with its atom sort on as well (the old deck) M 6.41, H 0.876.
+/// Asserted: csh-dem within the chaotic tolerance of the comparison (RMS 1.2e-3, M and H
+/// 0.6 %); lmp off by more than five times that RMS (6e-3) and parting before 1 nm, so a
+/// fixed lmp fails here and the notes get updated.
+#[test]
+fn box_origin_moves_lmp_rolling_but_not_csh_dem() {
+    let (a0, b0) = sphere_curves("indent_xval_sphere_shift0", Some("0"));
+    let (a, b) = sphere_default();
+    let o = sphere_options();
+    let ours = compare_curves(&a0, a, &o, "csh-dem shift 0 vs half row");
+    let theirs = compare_curves(&b0, b, &o, "lmp shift 0 vs half row");
+    assert!(
+        ours.rms < 1.2e-3,
+        "csh-dem moved by RMS {} (measured 5.8e-5)",
+        ours.rms
+    );
+    assert!(ours.dm() < 0.006, "csh-dem M moved by {}", ours.dm());
+    assert!(ours.dh() < 0.006, "csh-dem H moved by {}", ours.dh());
+    assert!(
+        theirs.rms > 6e-3 && theirs.part_depth < 1.0,
+        "lmp no longer depends on the box origin (RMS {}, parts at {} nm; measured 1.17e-2 at \
+         0.87 nm): update docs/reference-codes.md item 13",
+        theirs.rms,
+        theirs.part_depth
+    );
 }
 
 /// The Berkovich STL of `csh-dem berkovich` (5 nm tip, 5 nm high) into the same block,
