@@ -311,6 +311,101 @@ fn box_origin_moves_lmp_rolling_but_not_csh_dem() {
     );
 }
 
+/// The defect behind that gap on two spheres (reference/rolling_rewrap.in): sphere B, rolled
+/// on by the spinning sphere A, drifts across x = 0 and is re-wrapped at the rebuild of step
+/// 39. The only torques are the pair's sds rolling torques, so tq(A) + tq(B) = 0 (Newton's
+/// third law). Measured: csh-dem's sum is 0 at every step, its torques bit-identical to lmp
+/// `newton on` over the whole run and to lmp `newton off` until step 38; from step 39
+/// lmp `newton off` has tq_y(B) = -5.068 instead of +5.255 pN nm (its copy of the pair on B's
+/// side starts from A's history negated) and tq_y(A) + tq_y(B) = -10.3232 pN nm =
+/// -2 tq_y(B) of step 38, constant after. Asserted: csh-dem's sum below 1e-12 of the torque,
+/// csh-dem = lmp (newton on) to 1e-9, = lmp (newton off) to 1e-9 until step 38, and lmp
+/// (newton off)'s sum at -2 tq_y(B, step 38) to 1e-9 from step 39 on.
+#[test]
+fn rolling_rewrap_lmp_reverses_the_sds_spring_of_one_side() {
+    let dir = out_dir("indent_xval_rolling_rewrap");
+    let d = deck("rolling_rewrap.in");
+    csh_dem(&d, &[("dump", "ours.dump")], &dir, "ours");
+    lmp(
+        &d,
+        &[("dump", "on.dump"), ("newt", "on")],
+        &dir,
+        1,
+        "lmp-on",
+    );
+    lmp(
+        &d,
+        &[("dump", "off.dump"), ("newt", "off")],
+        &dir,
+        1,
+        "lmp-off",
+    );
+    let load = |f: &str| {
+        let d = read_dump(&dir.join(f));
+        (
+            d.steps(),
+            d.series(1, "tqy"),
+            d.series(2, "tqy"),
+            d.series(2, "x"),
+        )
+    };
+    let (steps, a, b, xb) = load("ours.dump");
+    let (_, a_on, b_on, _) = load("on.dump");
+    let (steps_off, a_off, b_off, _) = load("off.dump");
+    assert_eq!(steps, steps_off, "frame steps");
+    let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(scale > 1.0, "no rolling torque ({scale} pN nm)");
+    // the re-wrap: the first frame with B on the far side of the box
+    let k = xb
+        .iter()
+        .position(|x| *x > 10.0)
+        .expect("B never crossed x = 0");
+    assert_eq!(steps[k], 39, "B re-wrapped at step {}", steps[k]);
+    let close = |u: f64, v: f64| (u - v).abs() <= 1e-9 * scale;
+    for i in 0..steps.len() {
+        assert!(
+            (a[i] + b[i]).abs() < 1e-12 * scale,
+            "step {}: csh-dem torques {} + {}",
+            steps[i],
+            a[i],
+            b[i]
+        );
+        assert!(
+            close(a[i], a_on[i]) && close(b[i], b_on[i]),
+            "step {}: csh-dem {} {} vs lmp newton on {} {}",
+            steps[i],
+            a[i],
+            b[i],
+            a_on[i],
+            b_on[i]
+        );
+        if i < k {
+            assert!(
+                close(a[i], a_off[i]) && close(b[i], b_off[i]),
+                "step {}: csh-dem vs lmp newton off before the re-wrap",
+                steps[i]
+            );
+        } else {
+            let sum = a_off[i] + b_off[i];
+            assert!(
+                close(sum, -2.0 * b_off[k - 1]),
+                "step {}: lmp newton off torque sum {sum}, expected -2 x {} (if lmp no \
+                 longer does this, update docs/reference-codes.md item 13)",
+                steps[i],
+                b_off[k - 1]
+            );
+        }
+    }
+    println!(
+        "rolling re-wrap: step {}: lmp (newton off) tq_y(B) {} (csh-dem {}), sum {} = -2 x {}",
+        steps[k],
+        b_off[k],
+        b[k],
+        a_off[k] + b_off[k],
+        b_off[k - 1]
+    );
+}
+
 /// The Berkovich STL of `csh-dem berkovich` (5 nm tip, 5 nm high) into the same block,
 /// csh-dem vs liggghts (reference/liggghts/indent_xval_berkovich.in). Area function: the
 /// report's 23.96 h_c^2.
