@@ -406,6 +406,78 @@ fn rolling_rewrap_lmp_reverses_the_sds_spring_of_one_side() {
     );
 }
 
+/// The other trigger of lmp's history negation, on two spheres
+/// (reference/rolling_sort_swap.in): lmp's atom sort puts B before A at step 20, so the pair
+/// is listed from B's side and lmp negates its history, reversing the sds rolling spring
+/// (which is even under the swap). Measured: csh-dem (sorted or not) bit-identical to lmp
+/// with `sort 0` over the run and to lmp `sort 10` until step 19; at step 20 lmp's torques
+/// flip (tq_y(A) +2.741 instead of -3.020 pN nm), csh-dem - lmp = 2 csh-dem(19) = -5.761.
+/// Asserted: csh-dem's torque sum below 1e-12, csh-dem = lmp (sort 0) to 1e-9 at every step,
+/// = lmp (sort 10) to 1e-9 before step 20, and the jump at step 20 to 1e-9.
+#[test]
+fn rolling_sort_swap_lmp_reverses_the_sds_spring() {
+    let dir = out_dir("indent_xval_rolling_sort_swap");
+    let d = deck("rolling_sort_swap.in");
+    csh_dem(&d, &[("dump", "ours.dump")], &dir, "ours");
+    lmp(
+        &d,
+        &[("dump", "nosort.dump"), ("sort", "0")],
+        &dir,
+        1,
+        "lmp-nosort",
+    );
+    lmp(&d, &[("dump", "sort.dump")], &dir, 1, "lmp-sort");
+    let load = |f: &str| {
+        let d = read_dump(&dir.join(f));
+        (d.steps(), d.series(1, "tqy"), d.series(2, "tqy"))
+    };
+    let (steps, a, b) = load("ours.dump");
+    let (_, a0, b0) = load("nosort.dump");
+    let (steps_s, a1, b1) = load("sort.dump");
+    assert_eq!(steps, steps_s, "frame steps");
+    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(scale > 1.0, "no rolling torque ({scale} pN nm)");
+    let close = |u: f64, v: f64| (u - v).abs() <= 1e-9 * scale;
+    let k = steps.iter().position(|s| *s == 20).expect("frame 20");
+    for i in 0..steps.len() {
+        assert!(
+            (a[i] + b[i]).abs() < 1e-12 * scale,
+            "step {}: sum",
+            steps[i]
+        );
+        assert!(
+            close(a[i], a0[i]) && close(b[i], b0[i]),
+            "step {}: csh-dem {} {} vs lmp sort 0 {} {}",
+            steps[i],
+            a[i],
+            b[i],
+            a0[i],
+            b0[i]
+        );
+        if i < k {
+            assert!(
+                close(a[i], a1[i]) && close(b[i], b1[i]),
+                "step {}: csh-dem vs lmp sort 10 before the sort swap",
+                steps[i]
+            );
+        }
+    }
+    println!(
+        "rolling sort swap: step 20: csh-dem tq_y(A) {}, lmp {}, difference {} = 2 x {}",
+        a[k],
+        a1[k],
+        a[k] - a1[k],
+        a[k - 1]
+    );
+    assert!(
+        close(a[k] - a1[k], 2.0 * a[k - 1]) && close(b[k] - b1[k], 2.0 * b[k - 1]),
+        "lmp no longer reverses the rolling spring on a sort swap (csh-dem {} lmp {}): \
+         update docs/reference-codes.md item 12",
+        a[k],
+        a1[k]
+    );
+}
+
 /// The Berkovich STL of `csh-dem berkovich` (5 nm tip, 5 nm high) into the same block,
 /// csh-dem vs liggghts (reference/liggghts/indent_xval_berkovich.in). Area function: the
 /// report's 23.96 h_c^2.
