@@ -2,6 +2,11 @@
 //!
 //! - `sphere_indent_matches_lmp`: one random 0.64 specimen (tests/data/xval_specimen.data)
 //!   indented by a rigid sphere in csh-dem and `lmp` (reference/indent_xval_sphere.in).
+//! - `box_origin_moves_lmp_rolling_but_not_csh_dem`, `rolling_rewrap_*`, `rolling_sort_swap_*`:
+//!   why the sphere deck keeps spheres off the periodic boundaries and sorting off: lmp 2021
+//!   reverses the sds rolling spring when a pair is re-wrapped or re-sorted
+//!   (reference/rolling_rewrap.in, reference/rolling_sort_swap.in; docs/reference-codes.md
+//!   items 12-13).
 //! - `berkovich_indent_matches_liggghts`: the same specimen indented by the Berkovich STL of
 //!   `csh-dem berkovich` in csh-dem and `liggghts`
 //!   (reference/liggghts/indent_xval_berkovich.in).
