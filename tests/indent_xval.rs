@@ -1,6 +1,6 @@
 //! Virtual nanoindentation cross-validation (issue 5, items 4-5).
 //!
-//! - `sphere_indent_matches_lmp`: one random 0.64 specimen (tests/data/xval_specimen.data)
+//! - `sphere_indent_matches_lmp`: the 980-sphere fcc specimen (tests/data/xval_specimen.data)
 //!   indented by a rigid sphere in csh-dem and `lmp` (reference/indent_xval_sphere.in).
 //! - `box_origin_moves_lmp_rolling_but_not_csh_dem`, `rolling_rewrap_*`, `rolling_sort_swap_*`:
 //!   why the sphere deck keeps spheres off the periodic boundaries and sorting off: lmp 2021
