@@ -1,7 +1,12 @@
 //! Virtual nanoindentation cross-validation (issue 5, items 4-5).
 //!
-//! - `sphere_indent_matches_lmp`: one random 0.64 specimen (tests/data/xval_specimen.data)
+//! - `sphere_indent_matches_lmp`: the 980-sphere fcc specimen (tests/data/xval_specimen.data)
 //!   indented by a rigid sphere in csh-dem and `lmp` (reference/indent_xval_sphere.in).
+//! - `box_origin_moves_lmp_rolling_but_not_csh_dem`, `rolling_rewrap_*`, `rolling_sort_swap_*`:
+//!   why the sphere deck keeps spheres off the periodic boundaries and sorting off: lmp 2021
+//!   reverses the sds rolling spring when a pair is re-wrapped or re-sorted
+//!   (reference/rolling_rewrap.in, reference/rolling_sort_swap.in; docs/reference-codes.md
+//!   items 12-13).
 //! - `berkovich_indent_matches_liggghts`: the same specimen indented by the Berkovich STL of
 //!   `csh-dem berkovich` in csh-dem and `liggghts`
 //!   (reference/liggghts/indent_xval_berkovich.in).
@@ -23,6 +28,7 @@ use csh_dem::analysis::{self, AreaFunction, Curve, Options};
 use std::f64::consts::PI;
 use std::path::Path;
 use std::process::Command;
+use std::sync::OnceLock;
 
 const E: f64 = 57000.0;
 const NU: f64 = 0.25;
@@ -198,63 +204,283 @@ fn sneddon_cone_with_the_berkovich_epsilon_is_biased_by_the_closed_form_factor()
 // ---------------------------------------------------------------------------------------
 // (a) The same specimen in csh-dem and in each reference code.
 
-/// Sphere of radius 10 nm into the fcc block, csh-dem vs lmp (reference/indent_xval_sphere.in,
-/// lmp with the wall workaround of REFERENCE-NOTES defect 1). Area function of a sphere,
-/// A = pi (2 R h_c - h_c^2).
-///
-/// Measured (peak 1.02e5 pN at 3 nm; first contact at 0.5 nm): the loads agree to 3e-12 of
-/// the peak until 0.87 nm depth (step 920, 6 % of the peak load). There they part in one
-/// jump: the first atom to differ (dumps every 10 steps) is 677, 12 nm off the axis, whose
-/// z torque differs at step 900 (-0.50 vs -1.25 pN nm) while every other column still agrees
-/// to 1e-8; it is not friction sliding or the rolling cap (the step is the same with the
-/// indenter friction 10 or mu_r 100, 960 with the particle friction 10). It needs the pair
-/// rolling model: without `rolling sds` in the pair style the curves stay identical until
-/// 1.89 nm; the step does not move with k_roll 640 or 6.4, gamma_roll 10 or 0. From there: whole
-/// curve RMS 2.1e-2, worst 6.6e-2 of the peak, M 6.08 vs 6.41 GPa (5.2 %), H 0.910 vs 0.876
-/// GPa (3.9 %). This is a real difference, not chaos: csh-dem against itself with every
-/// diameter changed by 1e-6 nm (curves part at first contact) gives RMS 3-4e-4, worst 1.8e-3,
-/// M and H within 0.2 %, and csh-dem vs liggghts on the same block agrees to that level
-/// (below). Open issue (docs/indenter.md); the tolerances hold the measured state with about
-/// 1.5x margin so that a regression shows: RMS 0.035, M 8 %, H 6 %.
-#[test]
-fn sphere_indent_matches_lmp() {
-    let dir = out_dir("indent_xval_sphere");
+/// The sphere deck's curves in csh-dem and lmp with the lattice moved by `shift` nm in x and y
+/// (`None`: the deck's default, half a lattice row), run in `tests/out/<case>`.
+fn sphere_curves(case: &str, shift: Option<&str>) -> (Curve, Curve) {
+    let dir = out_dir(case);
     let d = deck("indent_xval_sphere.in");
     let data = specimen();
     let gstar = E / (4.0 * (2.0 - NU) * (1.0 + NU));
     let ew = format!("{}", E / (1.0 + NU));
     let kt = format!("{:.15e}", 8.0 * gstar);
-    let ours = csh_dem(&d, &[("data", &data)], &dir, "ours");
-    let theirs = lmp(
-        &d,
-        &[("data", &data), ("Ew", &ew), ("ktw", &kt)],
-        &dir,
-        1,
-        "lmp",
-    );
-    let a = curve_from_thermo(&ours.log, "v_depthnow", "v_load", "csh-dem");
-    let b = curve_from_thermo(&theirs.log, "v_depthnow", "v_load", "lmp");
+    let mut ours_vars = vec![("data", data.as_str())];
+    if let Some(s) = shift {
+        ours_vars.push(("shift", s));
+    }
+    let mut lmp_vars = ours_vars.clone();
+    lmp_vars.extend([("Ew", ew.as_str()), ("ktw", kt.as_str())]);
+    let ours = csh_dem(&d, &ours_vars, &dir, "ours");
+    let theirs = lmp(&d, &lmp_vars, &dir, 1, "lmp");
+    (
+        curve_from_thermo(&ours.log, "v_depthnow", "v_load", "csh-dem"),
+        curve_from_thermo(&theirs.log, "v_depthnow", "v_load", "lmp"),
+    )
+}
+
+/// The deck's own runs (shift half a row, no sort), shared by the tests below.
+fn sphere_default() -> &'static (Curve, Curve) {
+    static RUNS: OnceLock<(Curve, Curve)> = OnceLock::new();
+    RUNS.get_or_init(|| sphere_curves("indent_xval_sphere", None))
+}
+
+/// Area function of a sphere of radius 10 nm, A = pi (2 R h_c - h_c^2).
+fn sphere_options() -> Options {
     let r = 10.0;
-    let o = Options {
+    Options {
         area: AreaFunction {
             coeffs: vec![-PI, 2.0 * PI * r],
         },
         ..Options::default()
-    };
-    let ag = compare_curves(&a, &b, &o, "sphere vs lmp");
+    }
+}
+
+/// Sphere of radius 10 nm into the fcc block, csh-dem vs lmp (reference/indent_xval_sphere.in,
+/// lmp with the wall workaround of REFERENCE-NOTES defect 1, lattice shifted half a row off
+/// the periodic boundaries and no atom sort, so lmp's history swap, docs/reference-codes.md
+/// item 13, never fires).
+///
+/// Measured (peak 1.02e5 pN at 3 nm; first contact at 0.5 nm): the loads agree to 7e-10 of
+/// the peak until 2.37 nm depth. The per-atom difference grows smoothly from rounding
+/// (1e-14 nm at step 600, 2e-9 nm at step 1990, dumps every step) until contacts that form
+/// at the far corner amplify it, as chaos does (first at step 1993, 1.94 nm: four pairs whose
+/// first overlap, 2e-7 nm, differs by 1 % between the codes). Whole curve: RMS 6.7e-5, worst
+/// 8.4e-4 of the peak; M 6.0769 vs 6.0770 GPa, H 0.91014 vs 0.91013 GPa (2e-5). That is below
+/// the chaotic spread of this experiment (csh-dem against itself with every diameter changed
+/// by 1e-6 nm: RMS 3-4e-4, worst 1.8e-3, M and H within 0.2 %). Tolerances as for LIGGGHTS:
+/// three times that spread (RMS 1.2e-3, M and H 0.6 %), and the curves identical until at
+/// least 1.5 nm (the history swap parted them at 0.87 nm).
+#[test]
+fn sphere_indent_matches_lmp() {
+    let (a, b) = sphere_default();
+    let ag = compare_curves(a, b, &sphere_options(), "sphere vs lmp");
     assert!(
         ag.peak > 5e4,
         "the indenter barely loaded the block ({})",
         ag.peak
     );
     assert!(
-        ag.part_depth >= 0.8,
-        "curves part at {} nm, before 0.8 nm (measured 0.87)",
+        ag.part_depth >= 1.5,
+        "curves part at {} nm, before 1.5 nm (measured 2.37)",
         ag.part_depth
     );
-    assert!(ag.rms < 0.035, "RMS {} of peak (measured 0.021)", ag.rms);
-    assert!(ag.dm() < 0.08, "M differs by {} (measured 5.2 %)", ag.dm());
-    assert!(ag.dh() < 0.06, "H differs by {} (measured 3.9 %)", ag.dh());
+    assert!(ag.rms < 1.2e-3, "RMS {} of peak (measured 6.7e-5)", ag.rms);
+    assert!(ag.dm() < 0.006, "M differs by {} (measured 2e-5)", ag.dm());
+    assert!(ag.dh() < 0.006, "H differs by {} (measured 2e-5)", ag.dh());
+}
+
+/// Where the periodic boundary lies is bookkeeping: csh-dem gives the same curve with the
+/// lattice planes on the boundary (shift 0: the spheres of two planes drift across x = 0 and
+/// y = 0 and are re-wrapped at the rebuild of step 893). lmp 2021 does not: after the re-wrap
+/// each pair across the boundary is computed twice (newton off), and one copy starts from the
+/// other atom's stored history negated, which reverses its sds rolling spring (item 13 of
+/// docs/reference-codes.md). This pins that defect, the cause of the 5 % gap in M this test
+/// file once had to tolerate.
+///
+/// Measured, shift 0 against the deck's half-row shift: csh-dem RMS 5.8e-5, worst 7.0e-4 of
+/// the peak (parting at 2.01 nm, the chaotic level); lmp parts at 0.87 nm (step 893, the
+/// re-wrap), RMS 1.17e-2, worst 4.4e-2, M 6.33 vs 6.08 GPa (4.1 %), H 0.890 vs 0.910
+/// (2.2 %); with its atom sort on as well (the old deck) M 6.41, H 0.876.
+/// Asserted: csh-dem within the chaotic tolerance of the comparison (RMS 1.2e-3, M and H
+/// 0.6 %); lmp off by more than five times that RMS (6e-3) and parting before 1 nm, so a
+/// fixed lmp fails here and the notes get updated.
+#[test]
+fn box_origin_moves_lmp_rolling_but_not_csh_dem() {
+    let (a0, b0) = sphere_curves("indent_xval_sphere_shift0", Some("0"));
+    let (a, b) = sphere_default();
+    let o = sphere_options();
+    let ours = compare_curves(&a0, a, &o, "csh-dem shift 0 vs half row");
+    let theirs = compare_curves(&b0, b, &o, "lmp shift 0 vs half row");
+    assert!(
+        ours.rms < 1.2e-3,
+        "csh-dem moved by RMS {} (measured 5.8e-5)",
+        ours.rms
+    );
+    assert!(ours.dm() < 0.006, "csh-dem M moved by {}", ours.dm());
+    assert!(ours.dh() < 0.006, "csh-dem H moved by {}", ours.dh());
+    assert!(
+        theirs.rms > 6e-3 && theirs.part_depth < 1.0,
+        "lmp no longer depends on the box origin (RMS {}, parts at {} nm; measured 1.17e-2 at \
+         0.87 nm): update docs/reference-codes.md item 13",
+        theirs.rms,
+        theirs.part_depth
+    );
+}
+
+/// The defect behind that gap on two spheres (reference/rolling_rewrap.in): sphere B, rolled
+/// on by the spinning sphere A, drifts across x = 0 and is re-wrapped at the rebuild of step
+/// 39. The only torques are the pair's sds rolling torques, so tq(A) + tq(B) = 0 (Newton's
+/// third law). Measured: csh-dem's sum is 0 at every step, its torques bit-identical to lmp
+/// `newton on` over the whole run and to lmp `newton off` until step 38; from step 39
+/// lmp `newton off` has tq_y(B) = -5.068 instead of +5.255 pN nm (its copy of the pair on B's
+/// side starts from A's history negated) and tq_y(A) + tq_y(B) = -10.3232 pN nm =
+/// -2 tq_y(B) of step 38, constant after. Asserted: csh-dem's sum below 1e-12 of the torque,
+/// csh-dem = lmp (newton on) to 1e-9, = lmp (newton off) to 1e-9 until step 38, and lmp
+/// (newton off)'s sum at -2 tq_y(B, step 38) to 1e-9 from step 39 on.
+#[test]
+fn rolling_rewrap_lmp_reverses_the_sds_spring_of_one_side() {
+    let dir = out_dir("indent_xval_rolling_rewrap");
+    let d = deck("rolling_rewrap.in");
+    csh_dem(&d, &[("dump", "ours.dump")], &dir, "ours");
+    lmp(
+        &d,
+        &[("dump", "on.dump"), ("newt", "on")],
+        &dir,
+        1,
+        "lmp-on",
+    );
+    lmp(
+        &d,
+        &[("dump", "off.dump"), ("newt", "off")],
+        &dir,
+        1,
+        "lmp-off",
+    );
+    let load = |f: &str| {
+        let d = read_dump(&dir.join(f));
+        (
+            d.steps(),
+            d.series(1, "tqy"),
+            d.series(2, "tqy"),
+            d.series(2, "x"),
+        )
+    };
+    let (steps, a, b, xb) = load("ours.dump");
+    let (_, a_on, b_on, _) = load("on.dump");
+    let (steps_off, a_off, b_off, _) = load("off.dump");
+    assert_eq!(steps, steps_off, "frame steps");
+    let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(scale > 1.0, "no rolling torque ({scale} pN nm)");
+    // the re-wrap: the first frame with B on the far side of the box
+    let k = xb
+        .iter()
+        .position(|x| *x > 10.0)
+        .expect("B never crossed x = 0");
+    assert_eq!(steps[k], 39, "B re-wrapped at step {}", steps[k]);
+    let close = |u: f64, v: f64| (u - v).abs() <= 1e-9 * scale;
+    for i in 0..steps.len() {
+        assert!(
+            (a[i] + b[i]).abs() < 1e-12 * scale,
+            "step {}: csh-dem torques {} + {}",
+            steps[i],
+            a[i],
+            b[i]
+        );
+        assert!(
+            close(a[i], a_on[i]) && close(b[i], b_on[i]),
+            "step {}: csh-dem {} {} vs lmp newton on {} {}",
+            steps[i],
+            a[i],
+            b[i],
+            a_on[i],
+            b_on[i]
+        );
+        if i < k {
+            assert!(
+                close(a[i], a_off[i]) && close(b[i], b_off[i]),
+                "step {}: csh-dem vs lmp newton off before the re-wrap",
+                steps[i]
+            );
+        } else {
+            let sum = a_off[i] + b_off[i];
+            assert!(
+                close(sum, -2.0 * b_off[k - 1]),
+                "step {}: lmp newton off torque sum {sum}, expected -2 x {} (if lmp no \
+                 longer does this, update docs/reference-codes.md item 13)",
+                steps[i],
+                b_off[k - 1]
+            );
+        }
+    }
+    println!(
+        "rolling re-wrap: step {}: lmp (newton off) tq_y(B) {} (csh-dem {}), sum {} = -2 x {}",
+        steps[k],
+        b_off[k],
+        b[k],
+        a_off[k] + b_off[k],
+        b_off[k - 1]
+    );
+}
+
+/// The other trigger of lmp's history negation, on two spheres
+/// (reference/rolling_sort_swap.in): lmp's atom sort puts B before A at step 20, so the pair
+/// is listed from B's side and lmp negates its history, reversing the sds rolling spring
+/// (which is even under the swap). Measured: csh-dem (sorted or not) bit-identical to lmp
+/// with `sort 0` over the run and to lmp `sort 10` until step 19; at step 20 lmp's torques
+/// flip (tq_y(A) +2.741 instead of -3.020 pN nm), csh-dem - lmp = 2 csh-dem(19) = -5.761.
+/// Asserted: csh-dem's torque sum below 1e-12, csh-dem = lmp (sort 0) to 1e-9 at every step,
+/// = lmp (sort 10) to 1e-9 before step 20, and the jump at step 20 to 1e-9.
+#[test]
+fn rolling_sort_swap_lmp_reverses_the_sds_spring() {
+    let dir = out_dir("indent_xval_rolling_sort_swap");
+    let d = deck("rolling_sort_swap.in");
+    csh_dem(&d, &[("dump", "ours.dump")], &dir, "ours");
+    lmp(
+        &d,
+        &[("dump", "nosort.dump"), ("sort", "0")],
+        &dir,
+        1,
+        "lmp-nosort",
+    );
+    lmp(&d, &[("dump", "sort.dump")], &dir, 1, "lmp-sort");
+    let load = |f: &str| {
+        let d = read_dump(&dir.join(f));
+        (d.steps(), d.series(1, "tqy"), d.series(2, "tqy"))
+    };
+    let (steps, a, b) = load("ours.dump");
+    let (_, a0, b0) = load("nosort.dump");
+    let (steps_s, a1, b1) = load("sort.dump");
+    assert_eq!(steps, steps_s, "frame steps");
+    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(scale > 1.0, "no rolling torque ({scale} pN nm)");
+    let close = |u: f64, v: f64| (u - v).abs() <= 1e-9 * scale;
+    let k = steps.iter().position(|s| *s == 20).expect("frame 20");
+    for i in 0..steps.len() {
+        assert!(
+            (a[i] + b[i]).abs() < 1e-12 * scale,
+            "step {}: sum",
+            steps[i]
+        );
+        assert!(
+            close(a[i], a0[i]) && close(b[i], b0[i]),
+            "step {}: csh-dem {} {} vs lmp sort 0 {} {}",
+            steps[i],
+            a[i],
+            b[i],
+            a0[i],
+            b0[i]
+        );
+        if i < k {
+            assert!(
+                close(a[i], a1[i]) && close(b[i], b1[i]),
+                "step {}: csh-dem vs lmp sort 10 before the sort swap",
+                steps[i]
+            );
+        }
+    }
+    println!(
+        "rolling sort swap: step 20: csh-dem tq_y(A) {}, lmp {}, difference {} = 2 x {}",
+        a[k],
+        a1[k],
+        a[k] - a1[k],
+        a[k - 1]
+    );
+    assert!(
+        close(a[k] - a1[k], 2.0 * a[k - 1]) && close(b[k] - b1[k], 2.0 * b[k - 1]),
+        "lmp no longer reverses the rolling spring on a sort swap (csh-dem {} lmp {}): \
+         update docs/reference-codes.md item 12",
+        a[k],
+        a1[k]
+    );
 }
 
 /// The Berkovich STL of `csh-dem berkovich` (5 nm tip, 5 nm high) into the same block,
