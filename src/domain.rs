@@ -85,6 +85,21 @@ impl Domain {
             if !self.periodic(d) {
                 continue;
             }
+            // A particle many periods away (a huge displace_atoms) wraps by division, not in a
+            // loop of 1e20 steps; the usual one-period crossing keeps LAMMPS's single
+            // add/subtract, bit for bit. Image counts saturate rather than overflow.
+            // A non-finite coordinate is left for the caller to report (it would never wrap).
+            if !x[d].is_finite() {
+                continue;
+            }
+            loop {
+                let periods = ((x[d] - self.lo[d]) / l[d]).floor();
+                if periods.abs() <= 2.0 {
+                    break;
+                }
+                x[d] -= periods * l[d];
+                image[d] = image[d].saturating_add(periods as i32);
+            }
             while x[d] < self.lo[d] {
                 x[d] += l[d];
                 image[d] -= 1;
@@ -136,5 +151,35 @@ impl Domain {
             );
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn remap_wraps_one_period_exactly_and_huge_displacements_without_looping() {
+        let d = Domain {
+            lo: Vec3::new(-20.0, -20.0, -20.0),
+            hi: Vec3::new(20.0, 20.0, 20.0),
+            ..Domain::default()
+        };
+        // One crossing: LAMMPS's single subtraction, bit for bit.
+        let (mut x, mut img) = (Vec3::new(20.3, -20.1, 0.0), [0; 3]);
+        d.remap(&mut x, &mut img);
+        assert_eq!((x.x, x.y, img), (20.3 - 40.0, -20.1 + 40.0, [1, -1, 0]));
+        // 1e23 is 2.5e21 periods away: wrapped into the box at once, image saturated.
+        let (mut x, mut img) = (Vec3::new(1e23, -1e23, 3.0), [0; 3]);
+        d.remap(&mut x, &mut img);
+        assert!(
+            (-20.0..20.0).contains(&x.x) && (-20.0..20.0).contains(&x.y),
+            "{x:?}"
+        );
+        assert_eq!((img[0], img[1], x.z), (i32::MAX, i32::MIN, 3.0));
+        // Non-finite coordinates are left for the caller's blow-up message.
+        let (mut x, mut img) = (Vec3::new(f64::INFINITY, f64::NAN, 0.0), [0; 3]);
+        d.remap(&mut x, &mut img);
+        assert!(x.x.is_infinite() && x.y.is_nan() && img == [0; 3]);
     }
 }

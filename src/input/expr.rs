@@ -234,10 +234,19 @@ impl Expr {
     fn span_of(&self, at: At) -> Span {
         let mut s = self.span.clone();
         if let Some(skip) = self.skip {
-            let pre = &self.text[..at.off as usize];
-            s.col += skip + pre.chars().count();
-            let end = (at.off + at.len).min(self.text.len() as u32) as usize;
-            s.len = self.text[at.off as usize..end].chars().count().max(1);
+            // Byte offsets may land inside a multi-byte character (a stray 'é' in a formula):
+            // widen to whole characters rather than slicing through one.
+            let t = &self.text;
+            let mut off = (at.off as usize).min(t.len());
+            while !t.is_char_boundary(off) {
+                off -= 1;
+            }
+            let mut end = (at.off as usize + at.len as usize).clamp(off, t.len());
+            while !t.is_char_boundary(end) {
+                end += 1;
+            }
+            s.col += skip + t[..off].chars().count();
+            s.len = t[off..end].chars().count().max(1);
         }
         s
     }
@@ -792,7 +801,13 @@ impl Parser<'_> {
         Err(self.err_at(
             start,
             1,
-            format!("invalid syntax in variable formula at '{}'", c as char),
+            format!(
+                "invalid syntax in variable formula at '{}'",
+                String::from_utf8_lossy(&self.s[start..])
+                    .chars()
+                    .next()
+                    .unwrap_or('?')
+            ),
         ))
     }
 
