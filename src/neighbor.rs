@@ -138,6 +138,11 @@ impl NeighList {
             .any(|(&x, &x0)| (x - x0).norm2() > trigger)
     }
 
+    /// Positions of the particles at the last build (in the order of that build).
+    pub fn build_positions(&self) -> &[Vec3] {
+        &self.x_at_build
+    }
+
     /// Whether the list was built for these particles in this order.
     pub fn built_for(&self, atoms: &Atoms) -> bool {
         self.valid && self.tags_at_build == atoms.tag

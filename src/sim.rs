@@ -376,6 +376,14 @@ impl Simulation {
             pair.init(self.atoms.ntypes)?;
         }
         self.each_fix(|f, s| f.init(s))?;
+        // `run ... pre exact` and the first run after read_restart: the last step's list,
+        // histories and forces (restart/exact.rs); the fixes' setup forces are discarded.
+        if crate::restart::exact::begin(self)? {
+            let kept = crate::restart::exact::Kept::take(self);
+            self.each_fix(|f, s| f.setup(s))?;
+            kept.restore(self);
+            return Ok(());
+        }
         // `run ... pre no` (lmp's setup_minimal): no re-wrap and no rebuild while the list is
         // still good for these particles.
         let keep = !self.run_pre
@@ -419,6 +427,7 @@ impl Simulation {
             progress.tick(&self.screen);
         }
         progress.finish(&self.screen);
+        crate::restart::exact::record(self);
         crate::thermo::finish_run(self)?;
         Ok(())
     }

@@ -1,7 +1,8 @@
 //! Restart files (docs/restart.md): a run split by write_restart / read_restart across two
-//! processes continues bit for bit, at 1 and 2 threads; damaged files are refused with the
-//! cause; SIGTERM leaves a readable last restart; SIGKILL during checkpointing never leaves an
-//! unreadable one.
+//! processes, or by `run N pre exact` in one, is the uninterrupted run bit for bit, at 1 and 2
+//! threads; `pre yes` and a model change in between give lmp's setup; damaged files are
+//! refused with the cause; SIGTERM leaves a readable last restart; SIGKILL during
+//! checkpointing never leaves an unreadable one.
 
 mod common;
 
@@ -76,6 +77,7 @@ fn worst_relative(a: &str, b: &str) -> f64 {
 struct Case {
     deck: &'static str,
     restart: &'static str,
+    /// Deck variables of every part.
     extra: Vec<(&'static str, String)>,
 }
 
@@ -86,94 +88,314 @@ fn table() -> String {
         .into_owned()
 }
 
-/// part 1 (run N, write_restart, run M) and part 2 (new process: read_restart, run M) must
-/// write the same frames after step N, byte for byte, and the same last ave/time line.
-fn continues_bit_for_bit(case: &Case, tag: &str, threads: usize) -> (Vec<(i64, String)>, PathBuf) {
+/// The line an exact setup that could not happen prints.
+const FALLBACK: &str = "not an exact continuation";
+
+/// The granular deck with a small skin (a list rebuild every few steps) and a dump every 10
+/// steps; its fcc block sits on the periodic x and y faces, so particles cross them all along.
+fn granular() -> Case {
+    Case {
+        deck: "restart_granular.in",
+        restart: "granular.restart",
+        extra: vec![("skin", "0.05".into()), ("every", "10".into())],
+    }
+}
+
+/// The C-S-H deck (hybrid/overlay granular + table, contact_gap, rolling csh, Berkovich
+/// indenter moving down) with a spatial sort every 200 steps: the one at step 200 falls in the
+/// second half.
+fn csh() -> Case {
+    Case {
+        deck: "restart_csh.in",
+        restart: "csh.restart",
+        extra: vec![
+            ("table", table()),
+            ("skin", "0.1".into()),
+            ("every", "10".into()),
+            ("sort", "200".into()),
+        ],
+    }
+}
+
+/// One part of a case in `dir` (created), with `vars` on top of the case's.
+fn part(case: &Case, dir: &Path, threads: usize, vars: &[(&'static str, String)]) -> String {
+    std::fs::create_dir_all(dir).unwrap();
+    let mut v = case.extra.clone();
+    v.extend_from_slice(vars);
+    let out = ok(csh_dem(&common::deck(case.deck), &v, dir, threads), "run");
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The three runs of a case: straight (`run 2N`), split (`run N; write_restart; run N` with
+/// the second run's `pre` = `pre1`) and second (new process: read_restart of split's file,
+/// `run N` with `pre2` 0: no keyword, 1: yes, 2: exact; `tweak` as in the deck).
+struct Runs {
+    straight: PathBuf,
+    split: PathBuf,
+    second: PathBuf,
+    split_log: String,
+    second_log: String,
+}
+
+fn three_runs(case: &Case, tag: &str, threads: usize, pre1: &str, pre2: &str, tweak: &str) -> Runs {
     let dir = common::out_dir(&format!("restart_{tag}_{threads}t"));
-    let deck = common::deck(case.deck);
-    let (d1, d2) = (dir.join("split"), dir.join("second"));
-    std::fs::create_dir_all(&d1).unwrap();
-    std::fs::create_dir_all(&d2).unwrap();
-    let rfile = d1.join(case.restart).to_string_lossy().into_owned();
-    let mut v1 = case.extra.clone();
-    v1.push(("part", "1".into()));
-    ok(csh_dem(&deck, &v1, &d1, threads), "split run");
-    let mut v2 = case.extra.clone();
-    v2.push(("part", "2".into()));
-    v2.push(("rfile", rfile));
-    ok(csh_dem(&deck, &v2, &d2, threads), "restarted run");
-    let f1 = frames(&d1.join("final.dump"));
-    let f2 = frames(&d2.join("final.dump"));
-    let n = f2[0].0;
-    assert!(n > 0, "the restarted run starts at step {n}");
-    let after: Vec<_> = f1.into_iter().filter(|f| f.0 > n).collect();
-    assert_eq!(after.len(), f2.len() - 1, "frames after the restart step");
-    for (a, b) in after.iter().zip(&f2[1..]) {
-        assert_eq!(a.0, b.0);
+    let (straight, split, second) = (dir.join("straight"), dir.join("split"), dir.join("second"));
+    part(case, &straight, threads, &[("part", "0".into())]);
+    let split_log = part(
+        case,
+        &split,
+        threads,
+        &[("part", "1".into()), ("pre1", pre1.into())],
+    );
+    let rfile = split.join(case.restart).to_string_lossy().into_owned();
+    let second_log = part(
+        case,
+        &second,
+        threads,
+        &[
+            ("part", "2".into()),
+            ("rfile", rfile),
+            ("pre2", pre2.into()),
+            ("tweak", tweak.into()),
+        ],
+    );
+    Runs {
+        straight,
+        split,
+        second,
+        split_log,
+        second_log,
+    }
+}
+
+/// `b`'s frames are `a`'s frames of the same steps, byte for byte (how many compared).
+fn same_frames(a: &Path, b: &Path, what: &str) -> usize {
+    same_frames_after(a, b, what, i64::MIN)
+}
+
+/// `same_frames` for the steps after `after`.
+fn same_frames_after(a: &Path, b: &Path, what: &str, after: i64) -> usize {
+    let fa = frames(&a.join("final.dump"));
+    let mut fb = frames(&b.join("final.dump"));
+    fb.retain(|f| f.0 > after);
+    assert!(!fb.is_empty(), "{what}: no frames");
+    for (step, text) in &fb {
+        let other = fa
+            .iter()
+            .find(|f| f.0 == *step)
+            .unwrap_or_else(|| panic!("{what}: no frame at step {step}"));
         assert!(
-            a.1 == b.1,
-            "{tag}, {threads} thread(s): step {} differs after the restart (worst relative {:.3e})",
-            a.0,
-            worst_relative(&a.1, &b.1)
+            other.1 == *text,
+            "{what}: step {step} differs (worst relative {:.3e})",
+            worst_relative(&other.1, text)
         );
     }
+    fb.len()
+}
+
+/// Neighbor list builds in each run of a log ("N neighbor list builds" is cumulative).
+fn builds(log: &str) -> Vec<u64> {
+    log.lines()
+        .filter_map(|l| l.strip_suffix(" neighbor list builds"))
+        .map(|l| l.rsplit(' ').next().unwrap().parse().unwrap())
+        .collect()
+}
+
+/// Image flags (last three columns) of a frame, by atom ID.
+fn images(frame: &str) -> Vec<(String, String)> {
+    frame
+        .split("ITEM: ATOMS")
+        .nth(1)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            (w[0].to_string(), w[w.len() - 3..].join(" "))
+        })
+        .collect()
+}
+
+/// Uninterrupted 2N steps = N + `run N pre exact` in one process = N + write_restart + new
+/// process read_restart + N, byte for byte in every frame (`%.17g` id x v omega f torque
+/// image), at 1 and 2 threads, and the same frames at both.
+fn continues_exactly(case: Case, tag: &str) -> Runs {
+    let mut by_threads = Vec::new();
+    for threads in [1, 2] {
+        let r = three_runs(&case, tag, threads, "exact", "0", "0");
+        assert!(!r.split_log.contains(FALLBACK), "{}", r.split_log);
+        assert!(!r.second_log.contains(FALLBACK), "{}", r.second_log);
+        let n1 = same_frames(
+            &r.straight,
+            &r.split,
+            &format!("{tag} pre exact, {threads}t"),
+        );
+        let n2 = same_frames(
+            &r.straight,
+            &r.second,
+            &format!("{tag} restarted, {threads}t"),
+        );
+        let first = frames(&r.second.join("final.dump"))[0].0;
+        assert_eq!(first, 150, "the second half starts at the restart step");
+        for d in [&r.split, &r.second] {
+            assert_eq!(
+                last_line(&r.straight.join("avg.txt")),
+                last_line(&d.join("avg.txt"))
+            );
+        }
+        println!(
+            "{tag}, {threads} thread(s): {n1} frames of the same-process split and {n2} of the \
+             restarted half identical to the uninterrupted run, byte for byte"
+        );
+        by_threads.push((std::fs::read(r.straight.join("final.dump")).unwrap(), r));
+    }
+    assert!(
+        by_threads[0].0 == by_threads[1].0,
+        "{tag}: 1 and 2 threads differ"
+    );
+    by_threads.pop().unwrap().1
+}
+
+#[test]
+fn granular_split_through_a_restart_is_the_uninterrupted_run() {
+    let r = continues_exactly(granular(), "granular");
+    // several list rebuilds in each half (split: cumulative counts after each run)
+    let b = builds(&r.split_log);
+    assert_eq!(b.len(), 2, "{}", r.split_log);
+    assert!(
+        b[0] >= 10 && b[1] - b[0] >= 10,
+        "list builds per half: {b:?}"
+    );
+    // particles cross the periodic faces in the second half
+    let f = frames(&r.straight.join("final.dump"));
+    let crossings = f
+        .windows(2)
+        .filter(|w| w[0].0 >= 150)
+        .map(|w| {
+            let (a, b) = (images(&w[0].1), images(&w[1].1));
+            a.iter().zip(&b).filter(|(x, y)| x.1 != y.1).count()
+        })
+        .sum::<usize>();
+    assert!(
+        crossings >= 5,
+        "{crossings} periodic crossings in the second half"
+    );
+    println!("granular: list builds {b:?}, {crossings} periodic crossings after the split");
+}
+
+#[test]
+fn csh_law_split_through_a_restart_across_a_sort_is_the_uninterrupted_run() {
+    let r = continues_exactly(csh(), "csh");
+    let b = builds(&r.split_log);
+    assert!(b[0] >= 3 && b[1] - b[0] >= 3, "list builds per half: {b:?}");
+    // the sort at step 200 (first build on or after it) reorders the particles
+    let order = frames(&r.straight.join("order.dump"));
+    let ids = |f: &str| f.split("ITEM: ATOMS id").nth(1).unwrap().to_string();
+    let changed: Vec<i64> = order
+        .windows(2)
+        .filter(|w| ids(&w[0].1) != ids(&w[1].1))
+        .map(|w| w[1].0)
+        .collect();
+    assert!(
+        changed.iter().any(|&s| s > 150),
+        "no reorder after the split: {changed:?}"
+    );
+    println!("csh: list builds {b:?}, particle order changed at steps {changed:?}");
+}
+
+#[test]
+fn pre_yes_is_the_lammps_setup_in_one_process_and_after_a_restart() {
+    // `pre yes` recomputes the setup forces (v(t), histories not advanced), as lmp: the split
+    // run leaves the uninterrupted one, the same way with and without the restart
+    let r = three_runs(&granular(), "granular_pre_yes", 1, "yes", "1", "0");
+    assert!(!r.second_log.contains(FALLBACK), "{}", r.second_log);
+    // (the setup frame at the restart step shows the recomputed forces; the first run's last
+    // frame, the step's)
+    same_frames_after(&r.split, &r.second, "pre yes, split vs restarted", 150);
+    let s = frames(&r.straight.join("final.dump"));
+    let p = frames(&r.split.join("final.dump"));
+    let (a, b) = (&s.last().unwrap().1, &p.last().unwrap().1);
+    assert!(a != b, "pre yes continued exactly");
+    println!(
+        "pre yes: straight vs split at step 300: worst relative difference {:.3e}",
+        worst_relative(a, b)
+    );
+}
+
+#[test]
+fn a_model_change_after_read_restart_falls_back_to_the_normal_setup() {
+    // neigh_modify every 2 before the second half: one line says so, and the run is the one
+    // an explicit `pre yes` gives
+    let case = granular();
+    let r = three_runs(&case, "granular_tweak", 1, "exact", "0", "1");
+    assert!(
+        r.second_log.contains(
+            "run: normal setup (forces recomputed), not an exact continuation: the neighbor \
+             settings differ from those the last step left"
+        ),
+        "{}",
+        r.second_log
+    );
+    let normal = r.second.with_file_name("normal");
+    part(
+        &case,
+        &normal,
+        1,
+        &[
+            ("part", "2".into()),
+            (
+                "rfile",
+                r.split.join(case.restart).to_string_lossy().into_owned(),
+            ),
+            ("pre2", "1".into()),
+            ("tweak", "1".into()),
+        ],
+    );
+    same_frames(&normal, &r.second, "fallback vs pre yes");
+    assert!(
+        std::fs::read(normal.join("final.dump")).unwrap()
+            != std::fs::read(r.straight.join("final.dump")).unwrap()
+    );
+    // re-giving timestep and neigh_modify with the values they have changes nothing
+    let r = three_runs(&case, "granular_same_values", 1, "exact", "0", "2");
+    assert!(!r.second_log.contains(FALLBACK), "{}", r.second_log);
+    same_frames(&r.straight, &r.second, "same values re-given");
+}
+
+#[test]
+fn pre_exact_after_a_change_says_why_it_sets_up_normally() {
+    let dir = common::out_dir("restart_pre_exact_changes");
+    // the file of restart_granular.in (six fixes); this deck re-creates one
+    let f = make_restart(&dir);
+    let deck = dir.join("in.changes");
+    std::fs::write(
+        &deck,
+        "read_restart ${f}\npair_style granular\npair_coeff * * hertz/material 57000 0.5 0.25 \
+         damping tsuji tangential mindlin NULL 1.0 0.5 rolling sds 2000 0 0.1\n\
+         fix nve all nve/sphere\nrun 5 pre exact\nrun 5 pre exact\nvelocity all scale 100\n\
+         run 5 pre exact\nfix drag all viscous 0.01\nrun 5 pre exact\nrun 5 pre exact\n",
+    )
+    .unwrap();
+    let out = ok(
+        csh_dem(&deck, &[("f", f.to_string_lossy().into_owned())], &dir, 1),
+        "pre exact deck",
+    );
+    let log = String::from_utf8_lossy(&out.stdout);
+    let why: Vec<&str> = log
+        .lines()
+        .filter_map(|l| l.split(FALLBACK).nth(1))
+        .collect();
     assert_eq!(
-        last_line(&d1.join("avg.txt")),
-        last_line(&d2.join("avg.txt"))
-    );
-    println!(
-        "{tag}, {threads} thread(s): {} frames after step {n} identical byte for byte",
-        after.len()
-    );
-    (after, dir)
-}
-
-/// The same continuation at 1 and 2 threads, and the same numbers at both.
-fn both_thread_counts(case: Case, tag: &str) {
-    let (a1, dir) = continues_bit_for_bit(&case, tag, 1);
-    let (a2, _) = continues_bit_for_bit(&case, tag, 2);
-    assert!(a1 == a2, "{tag}: 1 and 2 threads differ");
-    // For the record: an uninterrupted N+M run differs from any split run (the run setup
-    // recomputes forces without history update, as LAMMPS does), restart or not.
-    let d0 = dir.join("straight");
-    std::fs::create_dir_all(&d0).unwrap();
-    let mut v0 = case.extra.clone();
-    v0.push(("part", "0".into()));
-    ok(
-        csh_dem(&common::deck(case.deck), &v0, &d0, 1),
-        "straight run",
-    );
-    let f0 = frames(&d0.join("final.dump"));
-    let last = a1.last().unwrap();
-    let s = f0.iter().find(|f| f.0 == last.0).unwrap();
-    println!(
-        "{tag}: straight N+M vs split run at step {}: worst relative difference {:.3e} (not a restart effect)",
-        last.0,
-        worst_relative(&s.1, &last.1)
-    );
-}
-
-#[test]
-fn granular_history_rolling_moving_region_restarts_bit_for_bit() {
-    both_thread_counts(
-        Case {
-            deck: "restart_granular.in",
-            restart: "granular.restart",
-            extra: vec![],
-        },
-        "granular",
-    );
-}
-
-#[test]
-fn csh_law_with_table_and_berkovich_restarts_bit_for_bit() {
-    both_thread_counts(
-        Case {
-            deck: "restart_csh.in",
-            restart: "csh.restart",
-            extra: vec![("table", table())],
-        },
-        "csh",
+        why,
+        [
+            ": the fixes [nve nve/sphere] differ from those of the last step [shake move, \
+             nve nve/sphere, drag viscous, floor wall/gran, tip wall/gran/region, avg ave/time] \
+             (fix, unfix)",
+            ": the velocities differ from those the last step left (changed by velocity, set?)",
+            ": the fixes [nve nve/sphere, drag viscous] differ from those of the last step [nve \
+             nve/sphere] (fix, unfix)",
+        ],
+        "{log}"
     );
 }
 

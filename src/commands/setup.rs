@@ -276,15 +276,23 @@ pub fn run(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let mut start = None;
     let mut stop = None;
     let mut pre = true;
+    use crate::restart::exact::Pre;
+    let mut mode = Pre::Default;
     let mut every: Option<(i64, Vec<crate::input::words::Word>)> = None;
     const KEYWORDS: &[&str] = &["upto", "start", "stop", "pre", "post", "every"];
     while let Some(kw) = a.next_keyword() {
         match kw.text.as_str() {
             "upto" => upto = true,
             "pre" => {
-                if !a.yes_no("pre")? {
-                    pre = false;
-                }
+                // `exact` is a csh-dem extension (docs/restart.md)
+                let w = a.word("pre yes|no|exact")?;
+                mode = match w.text.as_str() {
+                    "yes" | "on" | "true" => Pre::Yes,
+                    "no" | "off" | "false" => Pre::No,
+                    "exact" => Pre::Exact,
+                    _ => return Err(unknown(w, "run pre value", &["yes", "no", "exact"])),
+                };
+                pre = mode != Pre::No;
             }
             "post" => {
                 a.yes_no("post")?;
@@ -345,11 +353,13 @@ pub fn run(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         return Ok(());
     }
     sim.run_pre = pre;
+    sim.restart.pre = mode;
     let r = match every {
         None => sim.run(last - first, false),
         Some((m, cmds)) => run_every(sim, last, m, &cmds),
     };
     sim.run_pre = true;
+    sim.restart.pre = Pre::Default;
     sim.thermo.begin = None;
     r
 }

@@ -1,4 +1,4 @@
-//! The csh-dem restart file format (version 1), byte level. All integers and floats are
+//! The csh-dem restart file format (version 2; version 1 is still read), byte level. All integers and floats are
 //! little-endian; floats are stored as their IEEE-754 bits, so a round trip is exact.
 //!
 //! ```text
@@ -18,7 +18,9 @@ use crate::error::{Error, Result};
 use crate::math::Vec3;
 
 pub const MAGIC: &[u8; 8] = b"CSHDEMRS";
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
+/// The oldest version this csh-dem still reads (version 1 lacks the `step` section).
+pub const OLDEST_VERSION: u32 = 1;
 
 /// FNV-1a, 64 bit (offset basis 0xcbf29ce484222325, prime 0x100000001b3).
 pub fn fnv1a64(bytes: &[u8]) -> u64 {
@@ -230,8 +232,8 @@ pub fn frame(units: &str, payload: &[u8]) -> Vec<u8> {
     e.buf
 }
 
-/// Check a file's header and checksum; return its units style and payload.
-pub fn unframe<'a>(bytes: &'a [u8], path: &str) -> Result<(String, &'a [u8])> {
+/// Check a file's header and checksum; return its format version, units style and payload.
+pub fn unframe<'a>(bytes: &'a [u8], path: &str) -> Result<(u32, String, &'a [u8])> {
     let bad = |msg: String| {
         Error::new(format!(
             "{path}: not a readable csh-dem restart file: {msg}"
@@ -245,9 +247,9 @@ pub fn unframe<'a>(bytes: &'a [u8], path: &str) -> Result<(String, &'a [u8])> {
     }
     let mut d = Decoder::new(&bytes[MAGIC.len()..], "header");
     let version = d.u32().map_err(|_| bad("truncated header".into()))?;
-    if version != FORMAT_VERSION {
+    if !(OLDEST_VERSION..=FORMAT_VERSION).contains(&version) {
         return Err(bad(format!(
-            "format version {version}, this csh-dem reads version {FORMAT_VERSION}"
+            "format version {version}, this csh-dem reads versions {OLDEST_VERSION} to {FORMAT_VERSION}"
         )));
     }
     let units = d.str().map_err(|_| bad("truncated header".into()))?;
@@ -272,7 +274,7 @@ pub fn unframe<'a>(bytes: &'a [u8], path: &str) -> Result<(String, &'a [u8])> {
             "checksum mismatch: the file was damaged after it was written".into(),
         ));
     }
-    Ok((units, payload))
+    Ok((version, units, payload))
 }
 
 #[cfg(test)]
@@ -309,7 +311,7 @@ mod tests {
     #[test]
     fn damaged_frames_are_refused_with_the_cause() {
         let f = frame("nano", b"some payload bytes");
-        assert_eq!(unframe(&f, "x").unwrap().1, b"some payload bytes");
+        assert_eq!(unframe(&f, "x").unwrap().2, b"some payload bytes");
         let mut flipped = f.clone();
         *flipped.last_mut().unwrap() ^= 1;
         let e = unframe(&flipped, "x").unwrap_err().to_string();

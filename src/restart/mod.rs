@@ -13,6 +13,7 @@
 //! `Encoder`/`Decoder` here; per-atom arrays go through `write_per_atom` / `read_per_atom`, which
 //! key them by atom ID.
 
+pub mod exact;
 pub mod format;
 pub mod signal;
 pub mod state;
@@ -170,6 +171,10 @@ pub struct Periodic {
 pub struct RestartState {
     pub pending: Pending,
     pub periodic: Option<Periodic>,
+    /// `run ... pre` of the run being set up.
+    pub pre: exact::Pre,
+    /// What the next run may continue exactly from (`exact`).
+    pub continuation: Option<exact::Continuation>,
 }
 
 /// LAMMPS's `*` in a file name: the current step.
@@ -209,9 +214,10 @@ pub fn write_atomic(path: &str, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
-/// Encode `sim` and write it to `path` (`*` already expanded).
-pub fn write_file(sim: &Simulation, path: &str) -> Result<()> {
-    let payload = state::capture(sim)?;
+/// Encode `sim` and write it to `path` (`*` already expanded). `within_run`: at the end of a
+/// step of a run (checkpoints, interrupts), where the step state is always current.
+pub fn write_file(sim: &Simulation, path: &str, within_run: bool) -> Result<()> {
+    let payload = state::capture(sim, within_run)?;
     write_atomic(path, &format::frame(sim.units.name, &payload))
 }
 
@@ -219,13 +225,13 @@ pub fn write_file(sim: &Simulation, path: &str) -> Result<()> {
 pub fn read_file(sim: &mut Simulation, path: &str) -> Result<()> {
     let bytes = std::fs::read(path)
         .map_err(|e| Error::new(format!("cannot read restart file '{path}': {e}")))?;
-    let (units, payload) = format::unframe(&bytes, path)?;
+    let (version, units, payload) = format::unframe(&bytes, path)?;
     let u = crate::units::Units::from_name(&units).ok_or_else(|| {
         Error::new(format!(
             "{path}: not a readable csh-dem restart file: unknown units style '{units}'"
         ))
     })?;
-    state::restore(sim, payload, u).map_err(|e| Error::new(format!("{path}: {e}")))
+    state::restore(sim, payload, u, version).map_err(|e| Error::new(format!("{path}: {e}")))
 }
 
 /// `write_restart file`.
@@ -238,7 +244,7 @@ pub fn cmd_write_restart(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         return Ok(());
     }
     let path = expand_star(&w.text, sim.step);
-    write_file(sim, &path).map_err(|e| e.or_at(&w.span))
+    write_file(sim, &path, false).map_err(|e| e.or_at(&w.span))
 }
 
 /// `read_restart file`.
@@ -413,12 +419,12 @@ pub fn end_of_step(sim: &mut Simulation) -> Result<()> {
         .is_some_and(|p| sim.step % p.every == 0);
     if due {
         if let Some(path) = next_checkpoint(sim) {
-            write_file(sim, &path)?;
+            write_file(sim, &path, true)?;
         }
     }
     if let Some(sig) = signal::caught() {
         let path = next_checkpoint(sim).unwrap_or_else(|| FINAL_RESTART.to_string());
-        write_file(sim, &path)?;
+        write_file(sim, &path, true)?;
         sim.screen.flush();
         return Err(Error::new(format!(
             "interrupted by {sig} at step {}: restart file '{path}' written (continue with \

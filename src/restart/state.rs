@@ -3,7 +3,8 @@
 //! pending until the deck has re-created the fixes and the pair style (`super::Pending`).
 //!
 //! Sections, in file order: `sim` (step, time origin, dt, atom style), `domain`, `neighbor`,
-//! `groups`, `atoms`, `pair_history`, then one `fix` section per fix with state.
+//! `groups`, `atoms`, `pair_history`, `step` (version 2: what an exact continuation needs,
+//! `super::exact::StepState`, or nothing), then one `fix` section per fix with state.
 //! To store something new: encode it in `capture`, decode it in `restore` in the same order,
 //! and bump `format::FORMAT_VERSION`.
 
@@ -16,7 +17,8 @@ use crate::group::Groups;
 use crate::sim::Simulation;
 
 /// The payload of a restart file for the current state of `sim`.
-pub fn capture(sim: &Simulation) -> Result<Vec<u8>> {
+/// `within_run`: written at the end of a step of a run (see `exact::step_state`).
+pub fn capture(sim: &Simulation, within_run: bool) -> Result<Vec<u8>> {
     let mut e = Encoder::default();
     e.section("sim", |e| {
         e.i64(sim.step);
@@ -57,6 +59,13 @@ pub fn capture(sim: &Simulation) -> Result<Vec<u8>> {
         None => PairHistory::export(sim),
     };
     e.section("pair_history", |e| pairs.encode(e));
+    let step = super::exact::step_state(sim, within_run);
+    e.section("step", |e| {
+        e.bool(step.is_some());
+        if let Some(s) = &step {
+            s.encode(e);
+        }
+    });
     let pending = &sim.restart.pending.fixes;
     let saved = |id: &str, style: &str| {
         pending
@@ -112,7 +121,7 @@ pub fn capture(sim: &Simulation) -> Result<Vec<u8>> {
     Ok(e.buf)
 }
 
-fn encode_domain(e: &mut Encoder, d: &Domain) {
+pub(super) fn encode_domain(e: &mut Encoder, d: &Domain) {
     e.vec3(d.lo);
     e.vec3(d.hi);
     for b in d.boundary.iter().flatten() {
@@ -241,8 +250,13 @@ fn decode_groups(d: &mut Decoder) -> Result<Groups> {
     Ok(g)
 }
 
-/// Rebuild `sim` from a payload (the box must not exist yet).
-pub fn restore(sim: &mut Simulation, payload: &[u8], units: crate::units::Units) -> Result<()> {
+/// Rebuild `sim` from a payload of format `version` (the box must not exist yet).
+pub fn restore(
+    sim: &mut Simulation,
+    payload: &[u8],
+    units: crate::units::Units,
+    version: u32,
+) -> Result<()> {
     let mut d = Decoder::new(payload, "payload");
     let mut next = |want: &str| -> Result<Decoder> {
         let (name, body) = d.section()?;
@@ -286,6 +300,18 @@ pub fn restore(sim: &mut Simulation, payload: &[u8], units: crate::units::Units)
     let mut s = next("pair_history")?;
     let pairs = PairHistory::decode(&mut s)?;
     s.finish()?;
+    let step_state = if version >= 2 {
+        let mut s = next("step")?;
+        let st = if s.bool()? {
+            Some(super::exact::StepState::decode(&mut s)?)
+        } else {
+            None
+        };
+        s.finish()?;
+        st
+    } else {
+        None
+    };
     let mut fixes = Vec::new();
     while !d.is_empty() {
         let (name, mut s) = d.section()?;
@@ -323,5 +349,6 @@ pub fn restore(sim: &mut Simulation, payload: &[u8], units: crate::units::Units)
         pairs: Some(pairs),
         fixes,
     };
+    super::exact::after_read(sim, step_state);
     Ok(())
 }
