@@ -133,6 +133,7 @@ struct Runs {
     straight: PathBuf,
     split: PathBuf,
     second: PathBuf,
+    straight_log: String,
     split_log: String,
     second_log: String,
 }
@@ -140,7 +141,7 @@ struct Runs {
 fn three_runs(case: &Case, tag: &str, threads: usize, pre1: &str, pre2: &str, tweak: &str) -> Runs {
     let dir = common::out_dir(&format!("restart_{tag}_{threads}t"));
     let (straight, split, second) = (dir.join("straight"), dir.join("split"), dir.join("second"));
-    part(case, &straight, threads, &[("part", "0".into())]);
+    let straight_log = part(case, &straight, threads, &[("part", "0".into())]);
     let split_log = part(
         case,
         &split,
@@ -163,6 +164,7 @@ fn three_runs(case: &Case, tag: &str, threads: usize, pre1: &str, pre2: &str, tw
         straight,
         split,
         second,
+        straight_log,
         split_log,
         second_log,
     }
@@ -216,6 +218,18 @@ fn images(frame: &str) -> Vec<(String, String)> {
         .collect()
 }
 
+/// The `pe` and `press` columns (the last two of the decks' thermo_style) of the thermo lines
+/// at `step`.
+fn pe_press(log: &str, step: i64) -> Vec<String> {
+    log.lines()
+        .filter(|l| l.split_whitespace().next() == Some(&step.to_string()))
+        .map(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            w[w.len() - 2..].join(" ")
+        })
+        .collect()
+}
+
 /// Uninterrupted 2N steps = N + `run N pre exact` in one process = N + write_restart + new
 /// process read_restart + N, byte for byte in every frame (`%.17g` id x v omega f torque
 /// image), at 1 and 2 threads, and the same frames at both.
@@ -237,6 +251,11 @@ fn continues_exactly(case: Case, tag: &str) -> Runs {
         );
         let first = frames(&r.second.join("final.dump"))[0].0;
         assert_eq!(first, 150, "the second half starts at the restart step");
+        // the setup line prints the last step's pe and press (the stored virial)
+        let p0 = pe_press(&r.straight_log, 150);
+        assert_eq!(p0.len(), 1, "{}", r.straight_log);
+        assert_eq!(pe_press(&r.split_log, 150), [p0[0].clone(), p0[0].clone()]);
+        assert_eq!(pe_press(&r.second_log, 150), p0);
         for d in [&r.split, &r.second] {
             assert_eq!(
                 last_line(&r.straight.join("avg.txt")),
