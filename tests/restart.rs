@@ -418,6 +418,61 @@ fn pre_exact_after_a_change_says_why_it_sets_up_normally() {
     );
 }
 
+/// The same restart file in format version 1: without the `step` section.
+fn as_version_1(bytes: &[u8]) -> Vec<u8> {
+    let u32_at = |b: &[u8], k: usize| u32::from_le_bytes(b[k..k + 4].try_into().unwrap()) as usize;
+    let u64_at = |b: &[u8], k: usize| u64::from_le_bytes(b[k..k + 8].try_into().unwrap()) as usize;
+    // magic, version, units; then payload length and checksum
+    let head = 12 + 4 + u32_at(bytes, 12);
+    let payload = &bytes[head + 16..];
+    let mut kept = Vec::new();
+    let mut k = 0;
+    while k < payload.len() {
+        let n = u32_at(payload, k);
+        let name = &payload[k + 4..k + 4 + n];
+        let end = k + 4 + n + 8 + u64_at(payload, k + 4 + n);
+        if name != b"step" {
+            kept.extend_from_slice(&payload[k..end]);
+        }
+        k = end;
+    }
+    assert!(kept.len() < payload.len(), "no step section found");
+    let mut out = bytes[..head].to_vec();
+    out[8..12].copy_from_slice(&1u32.to_le_bytes());
+    out.extend_from_slice(&(kept.len() as u64).to_le_bytes());
+    out.extend_from_slice(&csh_dem::restart::format::fnv1a64(&kept).to_le_bytes());
+    out.extend_from_slice(&kept);
+    out
+}
+
+#[test]
+fn a_version_1_file_is_read_and_continues_with_the_normal_setup() {
+    let case = granular();
+    let r = three_runs(&case, "granular_v1", 1, "exact", "1", "0");
+    let v1 = r.split.join("v1.restart");
+    std::fs::write(
+        &v1,
+        as_version_1(&std::fs::read(r.split.join(case.restart)).unwrap()),
+    )
+    .unwrap();
+    let d = r.second.with_file_name("from_v1");
+    let log = part(
+        &case,
+        &d,
+        1,
+        &[
+            ("part", "2".into()),
+            ("rfile", v1.to_string_lossy().into_owned()),
+        ],
+    );
+    assert!(
+        log.contains(&format!("{FALLBACK}: the restart file holds no step state")),
+        "{log}"
+    );
+    // the same as `pre yes` from the version 2 file
+    same_frames(&r.second, &d, "version 1 vs pre yes");
+}
+
 /// A deck that only reads a restart file (and optionally writes it back).
 fn read_only_deck(dir: &Path) -> PathBuf {
     let p = dir.join("in.read");
@@ -580,6 +635,8 @@ fn sigterm_finishes_the_step_writes_a_last_restart_and_fails() {
     );
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("read_restart: 160 atoms at step"), "{text}");
+    // the last restart was written at the end of a step: the run continues exactly
+    assert!(!text.contains(FALLBACK), "{text}");
 }
 
 #[test]
