@@ -661,3 +661,17 @@ fn sigkill_during_checkpoints_leaves_only_readable_files() {
         assert_eq!(checked, 2);
     }
 }
+
+#[test]
+fn run_pre_takes_yes_no_or_exact() {
+    let dir = common::out_dir("restart_pre_value");
+    let deck = dir.join("in.pre");
+    std::fs::write(&deck, "run 1 pre maybe\n").unwrap();
+    let out = csh_dem(&deck, &[], &dir, 1);
+    assert!(!out.status.success());
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        e.contains("unknown run pre value 'maybe' (known: yes, no, exact)"),
+        "{e}"
+    );
+}
