@@ -7,8 +7,10 @@
 //! of every fix that has one (keyed by fix ID and style). Pair styles, regions, fixes, computes,
 //! variables and outputs are re-specified by the deck, as in LAMMPS (docs/restart.md).
 //!
-//! Layout: `format` (bytes, header, checksum), `state` (which sections hold what), `signal`
-//! (the interrupt flag), this file (the commands, the run hooks, helpers for fixes).
+//! Layout: `format` (bytes, header, checksum), `state` (which sections hold what), `exact`
+//! (`run ... pre exact` and the exact first run after read_restart: a setup that recomputes
+//! nothing, and the check that nothing changed since the last step), `signal` (the interrupt
+//! flag), this file (the commands, the run hooks, helpers for fixes).
 //! To give a fix restart state: implement `Fix::write_restart` / `Fix::read_restart` with the
 //! `Encoder`/`Decoder` here; per-atom arrays go through `write_per_atom` / `read_per_atom`, which
 //! key them by atom ID.
