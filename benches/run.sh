@@ -3,9 +3,13 @@
 #   bash benches/run.sh            # 3 repeats, median
 #   REPEAT=1 bash benches/run.sh   # quick
 #   SKIP_CSH_DEM=1 / SKIP_LMP=1    # one side only
-# Cases: fcc_walls.in (2,048 spheres, six granular walls) and bench_fcc.in with 14 and 30 cells
-# (10,976 and 108,000 spheres: the 10^4 and 10^5 sizes; periodic fcc squeezed to 0.999 d, 12
-# contacts each); all use hertz/material + tsuji + mindlin + rolling sds. Both codes do the same
+# Cases: fcc_walls.in (2,048 spheres, six granular walls) and bench_fcc.in with 14, 30 and 56
+# cells (10,976, 108,000 and 702,464 spheres: the 10^4, 10^5 and full 7x10^5 sizes; periodic fcc
+# squeezed to 0.999 d, 12 contacts each), all hertz/material + tsuji + mindlin + rolling sds;
+# then csh_law_full_bench.in at the same three sizes: law 1 (granular + sds + the cohesion table
+# under hybrid/overlay, both codes) and law 2 (the full C-S-H law of inputs/in.indent: csh-dem
+# only, its ratios are against lmp's law 1 row of the same size, the nearest law lmp runs).
+# FULL=0 skips the 7x10^5 cases. Both codes do the same
 # work: the decks set `neighbor 0.5 bin` and `neigh_modify every 1 delay 0 check yes` (rebuild
 # when a particle moved half the skin), and both loop times exclude the run setup. csh-dem runs with RAYON_NUM_THREADS=1 and 2,
 # lmp with `mpirun -np 1` and `-np 2`. Throughput = atoms x steps / loop time, read from the
@@ -26,12 +30,25 @@ if [ -z "${SKIP_CSH_DEM:-}" ]; then
 fi
 CSH_DEM="$ROOT/target/release/csh-dem"
 
-# name | deck | -var list (lmp gets the wall workaround of REFERENCE-NOTES.md defect 1)
+# name | deck | -var list | lmp (yes, or no: csh-dem only, ratios against the case before)
+# (lmp gets the wall workaround of REFERENCE-NOTES.md defect 1)
+TABLE="-var table $ROOT/inputs/cohesion-0.19nN.table"
 CASES=(
-    "walls_2k|fcc_walls.in|-var steps 1000 -var every 1000000"
-    "fcc_11k|bench_fcc.in|-var cells 14 -var steps 200"
-    "fcc_108k|bench_fcc.in|-var cells 30 -var steps 200"
+    "walls_2k|fcc_walls.in|-var steps 1000 -var every 1000000|yes"
+    "fcc_11k|bench_fcc.in|-var cells 14 -var steps 200|yes"
+    "fcc_108k|bench_fcc.in|-var cells 30 -var steps 200|yes"
+    "csh1_11k|csh_law_full_bench.in|-var law 1 -var cells 14 -var steps 200 $TABLE|yes"
+    "csh2_11k|csh_law_full_bench.in|-var law 2 -var cells 14 -var steps 200 $TABLE|no"
+    "csh1_108k|csh_law_full_bench.in|-var law 1 -var cells 30 -var steps 100 $TABLE|yes"
+    "csh2_108k|csh_law_full_bench.in|-var law 2 -var cells 30 -var steps 100 $TABLE|no"
 )
+if [ "${FULL:-1}" != 0 ]; then
+    CASES+=(
+        "fcc_702k|bench_fcc.in|-var cells 56 -var steps 20|yes"
+        "csh1_702k|csh_law_full_bench.in|-var law 1 -var cells 56 -var steps 10 $TABLE|yes"
+        "csh2_702k|csh_law_full_bench.in|-var law 2 -var cells 56 -var steps 10 $TABLE|no"
+    )
+fi
 LMP_WALL="-var Ew 45600 -var ktw 52114.2857142857"
 
 # run_one LABEL DIR CMD... : runs CMD in DIR under /usr/bin/time; prints "psps rss_kib mark"
@@ -61,16 +78,22 @@ median() { sort -g | awk '{v[NR]=$1} END {print (NR%2) ? v[(NR+1)/2] : (v[NR/2]+
 printf "\n| case | code | workers | particle-steps/s | peak RSS (MiB) | vs lmp 1 rank | vs lmp 2 ranks | RSS vs lmp 1 rank |\n"
 printf "|---|---|---|---|---|---|---|---|\n"
 for c in "${CASES[@]}"; do
-    IFS='|' read -r name deck vars <<< "$c"
+    IFS='|' read -r name deck vars with_lmp <<< "$c"
     base="$OUT/$name"; mkdir -p "$base"
-    # atoms and steps for runs whose log has no Loop time line: from a lmp run of 0 steps
-    (cd "$base" && lmp -in "$ROOT/reference/$deck" $vars -var steps 0 -log count.log -screen none $LMP_WALL >/dev/null)
-    awk '/^Loop time of/ {print $12}' "$base/count.log" | tail -1 > "$base/atoms"
+    if [ "$with_lmp" = yes ]; then
+        # atoms and steps for runs whose log has no Loop time line: from a lmp run of 0 steps
+        (cd "$base" && lmp -in "$ROOT/reference/$deck" $vars -var steps 0 -log count.log -screen none $LMP_WALL >/dev/null)
+        awk '/^Loop time of/ {print $12}' "$base/count.log" | tail -1 > "$base/atoms"
+        unset lmp_psps lmp_rss
+        declare -A lmp_psps=()
+        declare -A lmp_rss=()
+    else
+        cp "$OUT/$prev/atoms" "$base/atoms"
+    fi
+    prev="$name"
     echo "$vars" | sed -n 's/.*-var steps \([0-9]*\).*/\1/p' > "$base/steps"
-    declare -A lmp_psps=()
-    declare -A lmp_rss=()
     for code in lmp csh-dem; do
-        [ "$code" = lmp ] && [ -n "${SKIP_LMP:-}" ] && continue
+        [ "$code" = lmp ] && { [ -n "${SKIP_LMP:-}" ] || [ "$with_lmp" != yes ]; } && continue
         [ "$code" = csh-dem ] && [ -n "${SKIP_CSH_DEM:-}" ] && continue
         for np in 1 2; do
             results=()
@@ -99,7 +122,6 @@ for c in "${CASES[@]}"; do
                 "$code" "$np" "$psps" "$mark" "$(awk -v k="$rss" 'BEGIN {printf "%.0f", k/1024}')" "$r1" "$r2" "$rm"
         done
     done
-    unset lmp_psps lmp_rss
 done
 echo
 echo "lmp: mpirun -np N; csh-dem: RAYON_NUM_THREADS=N; median of $REPEAT; * = whole-process wall time"
