@@ -275,7 +275,7 @@ impl Region {
             }
             _ => return Err(unknown(sw, "region style", &STYLES)),
         };
-        let mut shape_words: Vec<&Word> = Vec::with_capacity(nshape);
+        let mut shape_words: Vec<&Word> = Vec::with_capacity(nshape.min(64));
         for i in 0..nshape {
             shape_words.push(args.word(&format!("{} argument {}", sw.text, i + 1))?);
         }

@@ -77,7 +77,7 @@ pub fn write_table(net: &NetCohesion, spec: &TableSpec, header: &[String]) -> St
     // Energy by integrating inward from the outermost point: one pass, each interval once.
     let contact = net.r1 + net.r2;
     let mut e_out = net.energy(spec.rhi - contact);
-    let mut rows = Vec::with_capacity(spec.n);
+    let mut rows = Vec::with_capacity(spec.n.min(1 << 16));
     for i in (0..spec.n).rev() {
         let r = at(i) / lf;
         if i + 1 < spec.n {

@@ -220,7 +220,7 @@ impl LiggghtsWall {
             return Err(kw.err("expected 'meshes ID1 ...' after 'n_meshes N'"));
         }
         let nhist = models.history_size();
-        let mut meshes = Vec::with_capacity(n);
+        let mut meshes = Vec::with_capacity(n.min(64));
         for _ in 0..n {
             let w = args.word("mesh fix ID")?;
             let state = find_mesh(sim, w)?;

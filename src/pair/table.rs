@@ -151,9 +151,9 @@ impl FileTable {
         // LAMMPS skips exactly one line after the parameters, whatever it holds.
         k = pline + 2;
         let (mut r, mut e, mut f) = (
-            Vec::with_capacity(n),
-            Vec::with_capacity(n),
-            Vec::with_capacity(n),
+            Vec::with_capacity(n.min(1 << 16)),
+            Vec::with_capacity(n.min(1 << 16)),
+            Vec::with_capacity(n.min(1 << 16)),
         );
         for i in 0..n {
             while k < lines.len() && content(lines[k]).is_none() {
