@@ -79,9 +79,17 @@ pub struct NeighList {
     /// Contact history, `nhist` doubles per pair.
     pub history: Vec<f64>,
     pub nhist: usize,
-    /// For each particle, the pairs it takes part in as the second member (`second_offsets` CSR).
+    /// Particles per force chunk ([`force_chunk`] of the particle count at the build): pairs
+    /// whose partner lies in a later chunk are "cross" pairs.
+    pub chunk: usize,
+    /// CSR over particles of the cross pairs: particle i's cross pairs are its last
+    /// `cross_offsets[i+1] - cross_offsets[i]` pairs (partners are sorted), and they own the
+    /// consecutive cross slots from `cross_offsets[i]`.
+    pub cross_offsets: Vec<u32>,
+    /// For each particle j, the cross slots of the pairs it is second in, in pair order
+    /// (`second_offsets` CSR into `second_slots`).
     pub second_offsets: Vec<usize>,
-    pub second_pairs: Vec<u32>,
+    pub second_slots: Vec<u32>,
     /// Positions at the last build, for the displacement trigger.
     x_at_build: Vec<Vec3>,
     natoms_at_build: usize,
@@ -96,20 +104,36 @@ pub struct NeighList {
     pub valid: bool,
 }
 
-/// One build chunk: pair counts of its particles, then their (partner, image) pairs.
-type ChunkPairs = (Vec<u32>, Vec<(u32, u8)>);
+/// One build chunk: (pairs, cross pairs) of each of its particles, their (partner, image)
+/// pairs, and the chunk's number of cross pairs.
+struct ChunkPairs {
+    counts: Vec<(u32, u32)>,
+    pairs: Vec<(u32, u8)>,
+    ncross: usize,
+}
 
-/// Particles per parallel task of the list build.
+/// Particles per parallel task of the history carry-over.
 const BUILD_CHUNK: usize = 512;
 
-/// A raw pointer shared by parallel tasks that write disjoint histories.
+/// Particles per force chunk for `n` particles: the power of two nearest below n/32, within
+/// 128..=4096. The pair loop accumulates pairs inside a chunk directly into the chunk's forces
+/// and keeps a slot only for pairs reaching into a later chunk: larger chunks mean fewer slots,
+/// at least ~32 chunks keep two threads balanced, and 4096 particles' f and torque (192 KiB)
+/// stay in L2. A function of n alone, so results never depend on the thread count.
+pub fn force_chunk(n: usize) -> usize {
+    let target = (n / 32).max(1);
+    (1usize << target.ilog2()).clamp(128, 4096)
+}
+
+/// A raw pointer shared by parallel tasks that write disjoint elements.
 #[derive(Clone, Copy)]
-struct HistPtr(*mut f64);
-unsafe impl Send for HistPtr {}
-unsafe impl Sync for HistPtr {}
-impl HistPtr {
+struct SharedMut<T>(*mut T);
+// SAFETY: only used to write disjoint elements from parallel tasks (see each use).
+unsafe impl<T> Send for SharedMut<T> {}
+unsafe impl<T> Sync for SharedMut<T> {}
+impl<T> SharedMut<T> {
     #[inline(always)]
-    fn get(self) -> *mut f64 {
+    fn get(self) -> *mut T {
         self.0
     }
 }
@@ -169,7 +193,7 @@ impl NeighList {
                 }
             }
         }
-        let max_radius = atoms.radius.iter().cloned().fold(0.0, f64::max);
+        let max_radius = atoms.radius.par_iter().cloned().reduce(|| 0.0, f64::max);
         let cut = range_fn.max_range(max_radius) + skin;
         if cut.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) || !cut.is_finite() {
             return Err(Error::new(format!(
@@ -186,47 +210,39 @@ impl NeighList {
             }
         }
         let bins = Bins::new(atoms, domain, cut);
-        // Candidates per fixed chunk of particles, in parallel; then one concatenation in
-        // particle order (the list is the same whatever the thread count).
-        let chunks: Vec<ChunkPairs> = (0..n.div_ceil(BUILD_CHUNK))
+        // Candidates per force chunk, in parallel; then a parallel copy into the CSR arrays at
+        // offsets from a prefix sum over chunks (the list is the same whatever the thread count).
+        let chunk = force_chunk(n);
+        let nchunks = n.div_ceil(chunk);
+        let chunks: Vec<ChunkPairs> = (0..nchunks)
             .into_par_iter()
             .map(|c| {
-                let range = c * BUILD_CHUNK..((c + 1) * BUILD_CHUNK).min(n);
+                let range = c * chunk..((c + 1) * chunk).min(n);
+                let end = range.end as u32;
                 let mut counts = Vec::with_capacity(range.len());
                 let mut pairs = Vec::new();
+                let mut ncross_chunk = 0;
                 for i in range {
                     let before = pairs.len();
                     bins.neighbors_of(i, atoms, range_fn, skin, &self.shifts, &mut pairs);
-                    counts.push((pairs.len() - before) as u32);
+                    // partners are sorted: the cross-chunk pairs are the last ones
+                    let ncross = pairs[before..].iter().filter(|&&(j, _)| j >= end).count();
+                    counts.push(((pairs.len() - before) as u32, ncross as u32));
+                    ncross_chunk += ncross;
                 }
-                (counts, pairs)
+                ChunkPairs {
+                    counts,
+                    pairs,
+                    ncross: ncross_chunk,
+                }
             })
             .collect();
         drop(bins);
-        let total: usize = chunks.iter().map(|c| c.1.len()).sum();
         let old_offsets = std::mem::take(&mut self.offsets);
         let old_partner = std::mem::take(&mut self.partner);
-        self.offsets.reserve_exact(n + 1);
-        self.partner.reserve_exact(total);
-        self.image.clear();
-        self.image.reserve_exact(total);
-        self.first.clear();
-        self.first.reserve_exact(total);
-        self.offsets.push(0);
-        let mut i = 0u32;
-        for (counts, pairs) in chunks {
-            let mut k = 0;
-            for c in counts {
-                for &(j, img) in &pairs[k..k + c as usize] {
-                    self.first.push(i);
-                    self.partner.push(j);
-                    self.image.push(img);
-                }
-                k += c as usize;
-                self.offsets.push(self.partner.len());
-                i += 1;
-            }
-        }
+        self.chunk = chunk;
+        self.fill_csr(n, &chunks);
+        drop(chunks);
         self.build_second_index(n);
         if same_order {
             self.merge_history(&old_offsets, &old_partner);
@@ -258,7 +274,7 @@ impl NeighList {
         let n = self.offsets.len() - 1;
         let offsets = &self.offsets;
         let partner = &self.partner;
-        let hist = HistPtr(self.history.as_mut_ptr());
+        let hist = SharedMut(self.history.as_mut_ptr());
         (0..n.div_ceil(BUILD_CHUNK)).into_par_iter().for_each(|c| {
             for i in c * BUILD_CHUNK..((c + 1) * BUILD_CHUNK).min(n) {
                 let (mut q, qend) = (old_offsets[i], old_offsets[i + 1]);
@@ -279,22 +295,160 @@ impl NeighList {
         });
     }
 
+    /// Copies each chunk's candidate pairs into its own ranges of the CSR arrays (offsets,
+    /// partner, image, first, cross_offsets), chunks in parallel.
+    fn fill_csr(&mut self, n: usize, chunks: &[ChunkPairs]) {
+        let chunk = self.chunk;
+        // where chunk c's pairs and cross slots start
+        let mut bases = Vec::with_capacity(chunks.len());
+        let (mut np, mut nc) = (0usize, 0usize);
+        for ch in chunks {
+            bases.push((np, nc));
+            np += ch.pairs.len();
+            nc += ch.ncross;
+        }
+        for v in [&mut self.offsets, &mut self.second_offsets] {
+            v.clear();
+            v.resize(n + 1, 0);
+        }
+        self.cross_offsets.clear();
+        self.cross_offsets.resize(n + 1, 0);
+        self.partner.clear();
+        self.partner.resize(np, 0);
+        self.image.clear();
+        self.image.resize(np, 0);
+        self.first.clear();
+        self.first.resize(np, 0);
+        // disjoint output ranges, one set per chunk
+        let mut parts = Vec::with_capacity(chunks.len());
+        let mut off = &mut self.offsets[1..];
+        let mut cro = &mut self.cross_offsets[1..];
+        let mut pa = &mut self.partner[..];
+        let mut im = &mut self.image[..];
+        let mut fi = &mut self.first[..];
+        for ch in chunks {
+            let (k, m) = (ch.counts.len(), ch.pairs.len());
+            let (a, r) = std::mem::take(&mut off).split_at_mut(k);
+            off = r;
+            let (b, r) = std::mem::take(&mut cro).split_at_mut(k);
+            cro = r;
+            let (c, r) = std::mem::take(&mut pa).split_at_mut(m);
+            pa = r;
+            let (d, r) = std::mem::take(&mut im).split_at_mut(m);
+            im = r;
+            let (e, r) = std::mem::take(&mut fi).split_at_mut(m);
+            fi = r;
+            parts.push((a, b, c, d, e));
+        }
+        parts
+            .into_par_iter()
+            .zip(chunks.par_iter())
+            .enumerate()
+            .for_each(|(c, ((off, cro, pa, im, fi), ch))| {
+                let (mut p, mut q) = bases[c];
+                let mut k = 0;
+                for (l, &(cnt, ncr)) in ch.counts.iter().enumerate() {
+                    fi[k..k + cnt as usize].fill((c * chunk + l) as u32);
+                    k += cnt as usize;
+                    p += cnt as usize;
+                    q += ncr as usize;
+                    off[l] = p;
+                    cro[l] = q as u32;
+                }
+                for (k, &(j, img)) in ch.pairs.iter().enumerate() {
+                    pa[k] = j;
+                    im[k] = img;
+                }
+            });
+    }
+
+    /// For each particle j, the cross slots of the pairs it is second in, in slot (= pair)
+    /// order: a parallel bucket sort by receiving chunk (sender chunks write disjoint ranges of
+    /// each bucket, in sender order), then a counting sort inside each bucket.
     fn build_second_index(&mut self, n: usize) {
-        let mut count = vec![0usize; n + 1];
-        for &j in &self.partner {
-            count[j as usize + 1] += 1;
+        let chunk = self.chunk;
+        let k = n.div_ceil(chunk);
+        let ncross = self.cross_offsets[n] as usize;
+        let (offsets, cross, partner) = (&self.offsets, &self.cross_offsets, &self.partner);
+        // the cross pairs of particle i: pairs cross_start(i)..offsets[i+1]
+        let cross_start = |i: usize| offsets[i + 1] - (cross[i + 1] - cross[i]) as usize;
+        let senders = |c: usize| c * chunk..((c + 1) * chunk).min(n);
+        let counts: Vec<Vec<u32>> = (0..k)
+            .into_par_iter()
+            .map(|c| {
+                let mut cnt = vec![0u32; k];
+                for i in senders(c) {
+                    for &j in &partner[cross_start(i)..offsets[i + 1]] {
+                        cnt[j as usize / chunk] += 1;
+                    }
+                }
+                cnt
+            })
+            .collect();
+        // bucket d (receivers in chunk d) holds sender c's entries from start[d * k + c]
+        let mut start = vec![0usize; k * k + 1];
+        let mut s = 0;
+        for d in 0..k {
+            for (c, cnt) in counts.iter().enumerate() {
+                start[d * k + c] = s;
+                s += cnt[d] as usize;
+            }
         }
-        for k in 0..n {
-            count[k + 1] += count[k];
+        start[k * k] = s;
+        let mut entries = vec![(0u32, 0u32); ncross];
+        let out = SharedMut(entries.as_mut_ptr());
+        (0..k).into_par_iter().for_each(|c| {
+            let mut pos: Vec<usize> = (0..k).map(|d| start[d * k + c]).collect();
+            for i in senders(c) {
+                let mut slot = cross[i];
+                for &j in &partner[cross_start(i)..offsets[i + 1]] {
+                    let d = j as usize / chunk;
+                    // SAFETY: sender c alone writes start[d*k+c] .. + counts[c][d], and these
+                    // ranges are disjoint and inside `entries` (their sizes sum to ncross).
+                    unsafe { *out.get().add(pos[d]) = (j, slot) };
+                    pos[d] += 1;
+                    slot += 1;
+                }
+            }
+        });
+        self.second_slots.clear();
+        self.second_slots.resize(ncross, 0);
+        let mut parts = Vec::with_capacity(k);
+        let mut rest = &mut self.second_slots[..];
+        for d in 0..k {
+            let (a, r) = std::mem::take(&mut rest).split_at_mut(start[(d + 1) * k] - start[d * k]);
+            rest = r;
+            parts.push(a);
         }
-        self.second_offsets = count.clone();
-        self.second_pairs = vec![0; self.partner.len()];
-        // Pairs are visited in increasing index, so each particle's list is in a fixed order.
-        for p in 0..self.partner.len() {
-            let j = self.partner[p] as usize;
-            self.second_pairs[count[j]] = p as u32;
-            count[j] += 1;
-        }
+        self.second_offsets[1..]
+            .par_chunks_mut(chunk)
+            .zip(parts)
+            .enumerate()
+            .for_each(|(d, (ends, slots))| {
+                let base = start[d * k];
+                let bucket = &entries[base..base + slots.len()];
+                let j0 = d * chunk;
+                ends.fill(0);
+                for &(j, _) in bucket {
+                    ends[j as usize - j0] += 1;
+                }
+                let mut run = 0;
+                for e in ends.iter_mut() {
+                    let c = *e;
+                    *e = run;
+                    run += c;
+                }
+                // stable: each receiver's slots stay in bucket (= slot) order
+                for &(j, slot) in bucket {
+                    let e = &mut ends[j as usize - j0];
+                    slots[*e] = slot;
+                    *e += 1;
+                }
+                // now ends[l] is where receiver j0 + l's slots end
+                for e in ends.iter_mut() {
+                    *e += base;
+                }
+            });
     }
 
     /// Histories of the current pairs that hold anything, keyed by the tags the list was built
@@ -344,7 +498,7 @@ impl NeighList {
         keyed.par_sort_unstable_by_key(|k| k.0);
         let n = self.offsets.len() - 1;
         let (offsets, partner) = (&self.offsets, &self.partner);
-        let hist = HistPtr(self.history.as_mut_ptr());
+        let hist = SharedMut(self.history.as_mut_ptr());
         (0..n.div_ceil(BUILD_CHUNK)).into_par_iter().for_each(|c| {
             for i in c * BUILD_CHUNK..((c + 1) * BUILD_CHUNK).min(n) {
                 let ti = atoms.tag[i];
@@ -515,7 +669,8 @@ impl Bins {
         let nb = (n[0] * n[1] * n[2]) as usize;
         let bin_of: Vec<[i32; 3]> = atoms
             .x
-            .iter()
+            .par_iter()
+            .with_min_len(1024)
             .map(|x| {
                 let mut b = [0i32; 3];
                 for d in 0..3 {
@@ -624,6 +779,106 @@ impl Bins {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    struct Fixed(f64);
+    impl PairRange for Fixed {
+        fn range(&self, _: usize, _: usize, _: f64, _: f64) -> f64 {
+            self.0
+        }
+        fn max_range(&self, _: f64) -> f64 {
+            self.0
+        }
+    }
+
+    /// `n` particles at pseudo-random positions in a periodic 10^3 box.
+    fn scattered(n: usize) -> (Atoms, Domain) {
+        let domain = Domain {
+            lo: Vec3::ZERO,
+            hi: Vec3::new(10.0, 10.0, 10.0),
+            ..Default::default()
+        };
+        let mut atoms = Atoms::default();
+        let mut s = 12345u64;
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 10.0
+        };
+        for k in 0..n {
+            let x = Vec3::new(next(), next(), next());
+            atoms.push(k as i64 + 1, 1, x, 0.5, 1.0);
+        }
+        (atoms, domain)
+    }
+
+    #[test]
+    fn force_chunk_is_a_power_of_two_in_range() {
+        assert_eq!(force_chunk(0), 128);
+        assert_eq!(force_chunk(2048), 128);
+        assert_eq!(force_chunk(10976), 256);
+        assert_eq!(force_chunk(108_000), 2048);
+        assert_eq!(force_chunk(10_000_000), 4096);
+    }
+
+    /// The parallel CSR fill, cross-pair split and second index agree with a brute-force
+    /// O(n^2) search: every pair within range + skin once, partners sorted, cross pairs (partner
+    /// in a later force chunk) last, and each particle's cross slots as second member in order.
+    #[test]
+    fn list_matches_brute_force_and_second_index_lists_cross_slots_in_order() {
+        let n = 700; // 128-particle force chunks: 6 chunks, the last one short
+        let (atoms, domain) = scattered(n);
+        let (cut, skin) = (1.0, 0.2);
+        let mut list = NeighList::default();
+        list.build(&atoms, &domain, &Fixed(cut), skin, 0)
+            .expect("build");
+        assert_eq!(list.chunk, 128);
+        let l = domain.length();
+        let r2 = (cut + skin) * (cut + skin);
+        let mut ncross = 0;
+        for i in 0..n {
+            let mut want = Vec::new();
+            for j in i + 1..n {
+                let mut d = atoms.x[i] - atoms.x[j];
+                for k in 0..3 {
+                    d[k] -= l[k] * (d[k] / l[k]).round();
+                }
+                if d.norm2() < r2 {
+                    want.push(j as u32);
+                }
+            }
+            let got = &list.partner[list.offsets[i]..list.offsets[i + 1]];
+            assert_eq!(got, want.as_slice(), "partners of {i}");
+            assert!(list.first[list.offsets[i]..list.offsets[i + 1]]
+                .iter()
+                .all(|&f| f as usize == i));
+            let end = (i / 128 + 1) * 128;
+            let nc = got.iter().filter(|&&j| j as usize >= end).count();
+            assert_eq!(
+                (list.cross_offsets[i + 1] - list.cross_offsets[i]) as usize,
+                nc
+            );
+            assert!(got[got.len() - nc..].iter().all(|&j| j as usize >= end));
+            assert_eq!(list.cross_offsets[i] as usize, ncross);
+            ncross += nc;
+        }
+        assert!(ncross > 0 && ncross < list.npairs(), "{ncross} cross pairs");
+        // second index: slot s of pair (i, j) is listed under j, in increasing s
+        let mut want: Vec<Vec<u32>> = vec![Vec::new(); n];
+        for i in 0..n {
+            let c = (list.cross_offsets[i + 1] - list.cross_offsets[i]) as usize;
+            let p0 = list.offsets[i + 1] - c;
+            for k in 0..c {
+                want[list.partner[p0 + k] as usize].push(list.cross_offsets[i] + k as u32);
+            }
+        }
+        assert_eq!(list.second_offsets[0], 0);
+        for j in 0..n {
+            let got = &list.second_slots[list.second_offsets[j]..list.second_offsets[j + 1]];
+            assert_eq!(got, want[j].as_slice(), "cross slots of {j}");
+        }
+        assert_eq!(list.second_offsets[n], ncross);
+    }
 
     #[test]
     fn morton_interleaves_x_y_z_bits() {

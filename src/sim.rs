@@ -190,34 +190,39 @@ impl Simulation {
 
     /// Wrap particles into periodic boxes and check fixed boundaries.
     fn remap_and_check(&mut self) -> Result<()> {
-        let d = &self.domain;
-        for i in 0..self.atoms.len() {
-            let mut x = self.atoms.x[i];
-            let mut img = self.atoms.image[i];
-            d.remap(&mut x, &mut img);
-            self.atoms.x[i] = x;
-            self.atoms.image[i] = img;
-        }
-        let mut lost = Vec::new();
-        for i in 0..self.atoms.len() {
+        use rayon::prelude::*;
+        // Parallel over particles; the first non-finite and the lost particles are found in
+        // index order, so the outcome does not depend on the thread count.
+        // Non-finite first: remapping an infinite coordinate would never end.
+        if let Some(i) = self.atoms.x.par_iter().position_first(|x| !x.is_finite()) {
             let x = self.atoms.x[i];
-            if !x.is_finite() {
-                return Err(Error::new(format!(
-                    "step {}: particle {} has a non-finite position ({}, {}, {}): the run blew up (timestep too large or overlaps too deep?)",
-                    self.step, self.atoms.tag[i], x.x, x.y, x.z
-                )));
-            }
-            for dim in 0..3 {
-                let fixed_lo = self.domain.boundary[dim][0] == crate::domain::Boundary::Fixed;
-                let fixed_hi = self.domain.boundary[dim][1] == crate::domain::Boundary::Fixed;
-                if (fixed_lo && x[dim] < self.domain.lo[dim])
-                    || (fixed_hi && x[dim] > self.domain.hi[dim])
-                {
-                    lost.push(i);
-                    break;
-                }
-            }
+            return Err(Error::new(format!(
+                "step {}: particle {} has a non-finite position ({}, {}, {}): the run blew up (timestep too large or overlaps too deep?)",
+                self.step, self.atoms.tag[i], x.x, x.y, x.z
+            )));
         }
+        let d = &self.domain;
+        self.atoms
+            .x
+            .par_iter_mut()
+            .zip(self.atoms.image.par_iter_mut())
+            .with_min_len(1024)
+            .for_each(|(x, img)| d.remap(x, img));
+        let fixed =
+            |dim: usize, side: usize| d.boundary[dim][side] == crate::domain::Boundary::Fixed;
+        let fixed = [0, 1, 2].map(|dim| [fixed(dim, 0), fixed(dim, 1)]);
+        let (lo, hi) = (d.lo, d.hi);
+        let lost: Vec<usize> = self
+            .atoms
+            .x
+            .par_iter()
+            .enumerate()
+            .with_min_len(1024)
+            .filter(|(_, x)| {
+                (0..3).any(|k| (fixed[k][0] && x[k] < lo[k]) || (fixed[k][1] && x[k] > hi[k]))
+            })
+            .map(|(i, _)| i)
+            .collect();
         if !lost.is_empty() {
             let i = lost[0];
             let x = self.atoms.x[i];

@@ -59,6 +59,10 @@ impl StressAtom {
             ke = true;
             pair = true;
         }
+        if pair {
+            // the pair loop keeps per-pair forces only on request
+            sim.pair_forces.record_pair_forces();
+        }
         Ok(StressAtom {
             id,
             group,

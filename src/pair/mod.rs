@@ -20,10 +20,10 @@ use rayon::prelude::*;
 pub mod hamaker;
 pub mod table;
 
-/// Particles per parallel task in [`Pair::compute`] (fixed, so sums never depend on threads).
-const CHUNK: usize = 256;
+/// Pass 2 of [`Pair::compute`]: particles per parallel task.
+const GATHER_CHUNK: usize = 256;
 
-/// What pass 1 of [`Pair::compute`] leaves for the second particle of a pair.
+/// What pass 1 of [`Pair::compute`] leaves for the second particle of a cross-chunk pair.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct JSlot {
     f: Vec3,
@@ -34,7 +34,12 @@ pub struct JSlot {
 /// the step loop once the list stops growing).
 #[derive(Debug, Default)]
 pub struct PairBuffers {
+    /// One per cross-chunk pair (`NeighList::cross_offsets`).
     slots: Vec<JSlot>,
+    /// The force on the first particle of every pair, kept only once
+    /// [`PairBuffers::record_pair_forces`] asked for it (compute stress/atom).
+    pair_f: Vec<Vec3>,
+    record: std::sync::atomic::AtomicBool,
     virial: Vec<[f64; 6]>,
     /// 1 + the first pair (list order) whose overlap exceeded the smaller radius, 0 if none:
     /// a blown-up run (the timestep too large for the stiffness, or a particle shot in).
@@ -45,6 +50,8 @@ impl Clone for PairBuffers {
     fn clone(&self) -> Self {
         PairBuffers {
             slots: self.slots.clone(),
+            pair_f: self.pair_f.clone(),
+            record: std::sync::atomic::AtomicBool::new(self.records()),
             virial: self.virial.clone(),
             blowup: std::sync::atomic::AtomicUsize::new(self.blowup_pair().map_or(0, |p| p + 1)),
         }
@@ -52,12 +59,22 @@ impl Clone for PairBuffers {
 }
 
 impl PairBuffers {
-    /// Number of pairs of the last force computation.
+    /// Keep the force of every pair from the next force computation on (for
+    /// [`PairBuffers::force`]; costs a 24-byte store per pair and step).
+    pub fn record_pair_forces(&self) {
+        self.record
+            .store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+    fn records(&self) -> bool {
+        self.record.load(std::sync::atomic::Ordering::Relaxed)
+    }
+    /// Number of pairs whose forces the last force computation kept (0 unless
+    /// [`PairBuffers::record_pair_forces`] was called before it).
     pub fn len(&self) -> usize {
-        self.slots.len()
+        self.pair_f.len()
     }
     pub fn is_empty(&self) -> bool {
-        self.slots.is_empty()
+        self.pair_f.is_empty()
     }
     /// The pair (list order) whose overlap exceeded the smaller radius in the last force
     /// computation, if any.
@@ -70,7 +87,7 @@ impl PairBuffers {
     /// Force on the first particle of pair `p` (list order) in the last force computation.
     #[inline]
     pub fn force(&self, p: usize) -> Vec3 {
-        self.slots[p].f
+        self.pair_f[p]
     }
 }
 
@@ -467,13 +484,18 @@ impl Pair {
     /// Sets `atoms.f` and `atoms.torque` to the pair forces and torques (overwriting them);
     /// returns the pair virial (xx yy zz xy xz yz).
     ///
-    /// Two passes, both parallel over particles in fixed chunks of [`CHUNK`]:
-    /// 1. for each particle i, its pairs (i, j) in list order: evaluate the law, add f and
-    ///    torque_i to i's running sum, and leave (f, torque_j) in the pair's slot for j;
-    /// 2. for each particle j, subtract the slots of the pairs it is second in, in list order.
+    /// Two passes, both parallel over fixed chunks of particles:
+    /// 1. per force chunk of the list (`NeighList::chunk`), zero the chunk's f and torque, then
+    ///    for each particle i, its pairs (i, j) in list order: evaluate the law, add f and
+    ///    torque_i to i; if j is in the same chunk add -f and torque_j to j directly, else
+    ///    (a cross pair: j in a later chunk) leave (f, torque_j) in the pair's cross slot;
+    /// 2. for each particle j, subtract the cross slots of the pairs it is second in, in list
+    ///    order.
     ///
-    /// Every sum runs in an order fixed by the list alone, so the result does not depend on the
-    /// thread count; per particle the additions are those of a serial sweep over its pairs.
+    /// Every sum runs in an order fixed by the list alone (a chunk is one task's sequential
+    /// work, and chunks depend on the particle count only), so the result does not depend on
+    /// the thread count. Only cross pairs go through memory: with a spatially sorted list most
+    /// pairs stay in the chunk, in cache.
     pub fn compute(
         &self,
         atoms: &mut Atoms,
@@ -622,13 +644,17 @@ impl Pair {
         if list.history.len() < npairs * hist_stride {
             list.history.resize(npairs * hist_stride, 0.0);
         }
+        let chunk = list.chunk.max(1);
+        let cross = &list.cross_offsets;
+        let ncross = cross.get(n).map_or(0, |&c| c as usize);
         // Every slot is written in pass 1: resizing only allocates when the list grew.
-        buf.slots.resize(npairs, JSlot::default());
-        let nchunks = n.div_ceil(CHUNK);
+        buf.slots.resize(ncross, JSlot::default());
+        let record = buf.records();
+        buf.pair_f
+            .resize(if record { npairs } else { 0 }, Vec3::ZERO);
+        let nchunks = n.div_ceil(chunk);
         buf.virial.resize(nchunks, [0.0; 6]);
 
-        let f_out = SyncPtr(atoms.f.as_mut_ptr());
-        let t_out = SyncPtr(atoms.torque.as_mut_ptr());
         let a = AtomsView {
             x: &atoms.x,
             v: &atoms.v,
@@ -643,92 +669,115 @@ impl Pair {
         let image = &list.image;
         let shifts = &list.shifts;
         let slots = SyncPtr(buf.slots.as_mut_ptr());
+        let pair_f = SyncPtr(buf.pair_f.as_mut_ptr());
         let hist = SyncPtr(list.history.as_mut_ptr());
         let blowup = &buf.blowup;
         blowup.store(0, std::sync::atomic::Ordering::Relaxed);
-        buf.virial.par_iter_mut().enumerate().for_each(|(c, w)| {
-            let mut wc = [0.0; 6];
-            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                let (xi, vi, oi) = (a.x[i], a.v[i], a.omega[i]);
-                let (ri, mi, ti) = (a.radius[i], a.rmass[i], a.type_[i]);
-                let frozen_i = a.mask[i] & freeze != 0;
-                let mut f = Vec3::ZERO;
-                let mut t = Vec3::ZERO;
-                for p in first[i]..first[i + 1] {
-                    let j = partner[p] as usize;
-                    let xj = a.x[j] + shifts[image[p] as usize];
-                    let mj = a.rmass[j];
-                    let mut meff = mi * mj / (mi + mj);
-                    if frozen_i {
-                        meff = mj;
-                    }
-                    if a.mask[j] & freeze != 0 {
-                        meff = mi;
-                    }
-                    let dx = xi - xj;
-                    let c = Contact {
-                        dx,
-                        ri,
-                        rj: a.radius[j],
-                        meff,
-                        vi,
-                        vj: a.v[j],
-                        omegai: oi,
-                        omegaj: a.omega[j],
-                        dt,
-                        history_update: !setup,
-                    };
-                    // SAFETY: pair p belongs to particle i only, and each particle to one
-                    // chunk: no two tasks touch the same history or slot.
-                    let h = unsafe {
-                        std::slice::from_raw_parts_mut(hist.get().add(p * hist_stride), nh)
-                    };
-                    let o = eval(ti, a.type_[j], &c, h);
-                    if o.touching && o.overlap > ri.min(c.rj) {
-                        // keep the lowest pair index, whatever the thread order
-                        blowup.fetch_min_nonzero(p + 1);
-                    }
-                    unsafe {
-                        *slots.get().add(p) = JSlot {
-                            f: o.f,
-                            torque_j: o.torque_j,
+        atoms
+            .f
+            .par_chunks_mut(chunk)
+            .zip(atoms.torque.par_chunks_mut(chunk))
+            .zip(buf.virial.par_iter_mut())
+            .enumerate()
+            .for_each(|(c, ((fc, tc), w))| {
+                let lo = c * chunk;
+                fc.fill(Vec3::ZERO);
+                tc.fill(Vec3::ZERO);
+                let mut wc = [0.0; 6];
+                for i in lo..lo + fc.len() {
+                    let (xi, vi, oi) = (a.x[i], a.v[i], a.omega[i]);
+                    let (ri, mi, ti) = (a.radius[i], a.rmass[i], a.type_[i]);
+                    let frozen_i = a.mask[i] & freeze != 0;
+                    // i's sum so far: the pairs of earlier particles of the chunk
+                    let mut f = fc[i - lo];
+                    let mut t = tc[i - lo];
+                    // pairs from here on reach into a later chunk (partners are sorted)
+                    let cross_from = first[i + 1] - (cross[i + 1] - cross[i]) as usize;
+                    let slot0 = cross[i] as usize;
+                    for p in first[i]..first[i + 1] {
+                        let j = partner[p] as usize;
+                        let xj = a.x[j] + shifts[image[p] as usize];
+                        let mj = a.rmass[j];
+                        let mut meff = mi * mj / (mi + mj);
+                        if frozen_i {
+                            meff = mj;
+                        }
+                        if a.mask[j] & freeze != 0 {
+                            meff = mi;
+                        }
+                        let dx = xi - xj;
+                        let c = Contact {
+                            dx,
+                            ri,
+                            rj: a.radius[j],
+                            meff,
+                            vi,
+                            vj: a.v[j],
+                            omegai: oi,
+                            omegaj: a.omega[j],
+                            dt,
+                            history_update: !setup,
                         };
+                        // SAFETY: pair p belongs to particle i only, and each particle to one
+                        // chunk: no two tasks touch the same history, slot or pair force.
+                        let h = unsafe {
+                            std::slice::from_raw_parts_mut(hist.get().add(p * hist_stride), nh)
+                        };
+                        // one call site: the law stays inlined (two loops, one for the pairs
+                        // inside the chunk and one for the cross pairs, would outline it)
+                        let o = eval(ti, a.type_[j], &c, h);
+                        if o.touching && o.overlap > ri.min(c.rj) {
+                            // keep the lowest pair index, whatever the thread order
+                            blowup.fetch_min_nonzero(p + 1);
+                        }
+                        if p < cross_from {
+                            fc[j - lo] -= o.f;
+                            tc[j - lo] += o.torque_j;
+                        } else {
+                            // SAFETY: as above; the cross slots of i are slot0.. (one per pair).
+                            unsafe {
+                                *slots.get().add(slot0 + (p - cross_from)) = JSlot {
+                                    f: o.f,
+                                    torque_j: o.torque_j,
+                                };
+                            }
+                        }
+                        if record {
+                            // SAFETY: as above (pair_f has npairs elements when recording).
+                            unsafe { *pair_f.get().add(p) = o.f };
+                        }
+                        f += o.f;
+                        t += o.torque_i;
+                        wc[0] += dx.x * o.f.x;
+                        wc[1] += dx.y * o.f.y;
+                        wc[2] += dx.z * o.f.z;
+                        wc[3] += dx.x * o.f.y;
+                        wc[4] += dx.x * o.f.z;
+                        wc[5] += dx.y * o.f.z;
                     }
-                    f += o.f;
-                    t += o.torque_i;
-                    wc[0] += dx.x * o.f.x;
-                    wc[1] += dx.y * o.f.y;
-                    wc[2] += dx.z * o.f.z;
-                    wc[3] += dx.x * o.f.y;
-                    wc[4] += dx.x * o.f.z;
-                    wc[5] += dx.y * o.f.z;
+                    fc[i - lo] = f;
+                    tc[i - lo] = t;
                 }
-                // SAFETY: particle i is in this chunk only.
-                unsafe {
-                    *f_out.get().add(i) = f;
-                    *t_out.get().add(i) = t;
-                }
-            }
-            *w = wc;
-        });
+                *w = wc;
+            });
         let second_offsets = &list.second_offsets;
-        let second_pairs = &list.second_pairs;
+        let second_slots = &list.second_slots;
         let slots: &[JSlot] = &buf.slots;
         atoms
             .f
             .par_iter_mut()
             .zip(atoms.torque.par_iter_mut())
             .enumerate()
-            .with_min_len(CHUNK)
+            .with_min_len(GATHER_CHUNK)
             .for_each(|(i, (fi, ti))| {
                 let mut f = *fi;
                 let mut t = *ti;
-                for &p in &second_pairs[second_offsets[i]..second_offsets[i + 1]] {
-                    let o = &slots[p as usize];
+                for &s in &second_slots[second_offsets[i]..second_offsets[i + 1]] {
+                    let o = &slots[s as usize];
                     f -= o.f;
                     t += o.torque_j;
                 }
-                // `+ 0` as the former accumulate-into-zero: -0.0 sums read +0.0, bit for bit
+                // `+ 0` as an accumulate-into-zero: -0.0 sums read +0.0
                 *fi = f + Vec3::ZERO;
                 *ti = t + Vec3::ZERO;
             });
