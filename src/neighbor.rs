@@ -12,8 +12,12 @@
 //! sim.rs permutes the particles before a build). To add a per-pair history quantity, give its
 //! swap sign in `ContactModel::history_swap_sign`.
 //!
-//! Forces are made deterministic and independent of the thread count by computing each pair's
-//! result into its own slot and then summing per particle in a fixed order (`partners`).
+//! The list is cut into force chunks ([`force_chunk`]: a function of the particle count only).
+//! The pair loop sums pairs inside a chunk directly and leaves a slot only for cross pairs (the
+//! partner in a later chunk), gathered per particle through `second_offsets`/`second_slots`:
+//! every sum runs in an order fixed by the list, so forces do not depend on the thread count.
+//! Every stage of a build is a parallel loop over fixed chunks with prefix sums between them,
+//! so the list itself does not depend on the thread count either.
 
 use crate::atoms::Atoms;
 use crate::domain::Domain;
@@ -400,14 +404,12 @@ impl NeighList {
         (0..k).into_par_iter().for_each(|c| {
             let mut pos: Vec<usize> = (0..k).map(|d| start[d * k + c]).collect();
             for i in senders(c) {
-                let mut slot = cross[i];
-                for &j in &partner[cross_start(i)..offsets[i + 1]] {
+                for (slot, &j) in (cross[i]..).zip(&partner[cross_start(i)..offsets[i + 1]]) {
                     let d = j as usize / chunk;
                     // SAFETY: sender c alone writes start[d*k+c] .. + counts[c][d], and these
                     // ranges are disjoint and inside `entries` (their sizes sum to ncross).
                     unsafe { *out.get().add(pos[d]) = (j, slot) };
                     pos[d] += 1;
-                    slot += 1;
                 }
             }
         });

@@ -1,8 +1,10 @@
 //! Pair styles: granular contact laws between particle pairs, and `hybrid` / `hybrid/overlay`
 //! that assign sub-styles to type pairs.
 //!
-//! The force loop runs over the half neighbor list, one independent slot per pair, then sums per
-//! particle in a fixed order: results do not depend on the number of threads.
+//! The force loop runs over the half neighbor list in the list's force chunks: pairs inside a
+//! chunk add to both particles directly, pairs reaching into a later chunk leave a slot that a
+//! second pass adds to the partner, in list order: results do not depend on the number of
+//! threads (see [`Pair::compute`]).
 //! `Pair::compute` has inlined fast paths for the common decks (one granular law for every type
 //! pair; `hybrid/overlay granular table`, the C-S-H law) that must stay bit for bit the generic
 //! `Pair::eval` path.
