@@ -15,7 +15,7 @@ mod common;
 use common::*;
 use csh_dem::cohesion::ionic::IonicCurve;
 use csh_dem::ionic::ewald::min_image;
-use csh_dem::ionic::mc::{Model, RunSettings, System};
+use csh_dem::ionic::mc::{Model, MoveKind, MoveMix, MoveStats, RunSettings, Steps, System};
 use csh_dem::ionic::pb::PbCell;
 use csh_dem::math::Vec3;
 use std::f64::consts::PI;
@@ -158,27 +158,51 @@ fn lone_macro_ion_feels_no_mean_force() {
         lone: true,
         ..Model::default()
     };
-    let run = settings(100, 1500, 11);
+    let run = settings(200, 1500, 11);
     let p = System::new(&m, &run).unwrap().run(&run, &|| {});
     eprintln!(
-        "lone: el {:?} contact {:?} total {:?} virtual {:?}",
-        p.electrostatic, p.contact, p.total, p.virtual_route
+        "lone: el {:?} contact {:?} total {:?} virtual {:?} tau [sweeps] {:?} plateau {:?} \
+         steps {:?} acceptance small {:.3} ({:.3} near) large {:.3} ({:.3}) jump {:.3} ({:.3}) \
+         rotate {:.3} ({:.3})",
+        p.electrostatic,
+        p.contact,
+        p.total,
+        p.virtual_route,
+        p.tau,
+        p.plateau,
+        p.steps,
+        p.stats.acceptance(MoveKind::Small),
+        p.stats.near_acceptance(MoveKind::Small),
+        p.stats.acceptance(MoveKind::Large),
+        p.stats.near_acceptance(MoveKind::Large),
+        p.stats.acceptance(MoveKind::Jump),
+        p.stats.near_acceptance(MoveKind::Jump),
+        p.stats.acceptance(MoveKind::Rotate),
+        p.stats.near_acceptance(MoveKind::Rotate),
     );
     assert_eq!(p.direct, 0.0);
+    // the blocking analysis found a plateau: the error is not a lower bound
+    assert!(p.plateau.iter().all(|&x| x), "{:?}", p.plateau);
     // the contact term alone is ~kT/dr per collision: it must be resolved, and vanish
     let kt_dr = m.kt_per_nm_pn() / run.dr;
     assert!(p.total.err < 0.5 * kt_dr, "too noisy: {:?}", p.total);
-    assert!(p.total.mean.abs() < 3.5 * p.total.err, "{:?}", p.total);
+    assert!(p.total.mean.abs() < 3.0 * p.total.err, "{:?}", p.total);
     assert!(
         p.virtual_route.mean.abs() < 3.5 * p.virtual_route.err,
         "{:?}",
         p.virtual_route
     );
+    // the condensed layer moves: small steps and rotations of the near ions are accepted
+    for k in [MoveKind::Small, MoveKind::Rotate] {
+        assert!(p.stats.near_acceptance(k) > 0.2, "{k:?}: {:?}", p.stats);
+    }
 }
 
-/// Two ions (+1, -1) and a neutral hard sphere: the pair-distance histogram of the Metropolis
-/// chain equals the Boltzmann-weighted histogram of uniformly drawn configurations, priced by
-/// the same Ewald energy from scratch.
+/// Two ions (+1, -1) and a neutral hard sphere: the pair-distance and ion-sphere distance
+/// histograms of the Metropolis chain equal the Boltzmann-weighted histograms of uniformly
+/// drawn configurations, priced by the same Ewald energy from scratch, for every move type
+/// alone (rotations, which keep the distance to the sphere, mixed with jumps) and for the
+/// production mixture (detailed balance of each proposal).
 #[test]
 fn metropolis_samples_the_boltzmann_distribution() {
     let l = 5.0;
@@ -197,29 +221,16 @@ fn metropolis_samples_the_boltzmann_distribution() {
     };
     assert_eq!(m.species(), vec![(1, 1), (-1, 1)]);
     let run = settings(0, 0, 3);
-    let mut s = System::new(&m, &run).unwrap();
+    let s = System::new(&m, &run).unwrap();
     let rc = m.contact();
     let bins = [0.4, 0.6, 0.9, 1.3, 1.8, 2.5];
     let bin = |r: f64| bins.windows(2).position(|w| r >= w[0] && r < w[1]);
-    // Metropolis
-    let n_mc = 400_000;
-    let mut hist_mc = vec![0.0; bins.len() - 1];
-    let mut e_mc = 0.0;
-    for k in 0..n_mc {
-        s.try_move(1.0);
-        if k % 4 == 0 {
-            let r = min_image(s.pos[2] - s.pos[3], l).norm();
-            if let Some(b) = bin(r) {
-                hist_mc[b] += 1.0;
-            }
-            e_mc += s.energy();
-        }
-    }
-    let n_s = (n_mc / 4) as f64;
-    e_mc /= n_s;
+    let rbins = [0.7, 0.9, 1.3, 1.8, 2.5];
+    let rbin = |r: f64| rbins.windows(2).position(|w| r >= w[0] && r < w[1]);
     // direct integration: uniform pairs outside the sphere and each other, weight exp(-U)
     let mut rng = csh_dem::xoshiro::Rng::new(17);
     let mut hist_w = vec![0.0; bins.len() - 1];
+    let mut rhist_w = vec![0.0; rbins.len() - 1];
     let (mut wsum, mut ew) = (0.0, 0.0);
     let centre = s.pos[0];
     let mut trial = s.pos.clone();
@@ -244,19 +255,77 @@ fn metropolis_samples_the_boltzmann_distribution() {
         if let Some(k) = bin(min_image(a - b, l).norm()) {
             hist_w[k] += w;
         }
+        if let Some(k) = rbin(min_image(a - centre, l).norm()) {
+            rhist_w[k] += w;
+        }
     }
     ew /= wsum;
-    for k in 0..hist_mc.len() {
-        let (p_mc, p_w) = (hist_mc[k] / n_s, hist_w[k] / wsum);
-        // binomial errors; the chain's samples are correlated (x2 in sigma allowed)
-        let err = 2.0 * (p_mc * (1.0 - p_mc) / n_s).sqrt() + 3.0 * (p_w / draws as f64).sqrt();
-        eprintln!("bin {k}: MC {p_mc:.4} Boltzmann {p_w:.4} +- {err:.4}");
-        assert!((p_mc - p_w).abs() < 4.0 * err, "bin {k}: {p_mc} vs {p_w}");
-    }
-    eprintln!("<U> MC {e_mc:.4} Boltzmann {ew:.4}");
     // the pair is bound often enough for the test to see the attraction
     assert!(ew < -0.3, "{ew}");
-    assert!((e_mc - ew).abs() < 0.06, "<U> {e_mc} vs {ew}");
+    let steps = Steps {
+        small: 0.3,
+        large: 1.5,
+        angle: 1.0,
+    };
+    let mixes = [
+        ("small", MoveMix::only(MoveKind::Small)),
+        ("large", MoveMix::only(MoveKind::Large)),
+        ("jump", MoveMix::only(MoveKind::Jump)),
+        (
+            "rotate+jump",
+            MoveMix {
+                p: [0.0, 0.0, 0.3, 0.7],
+            },
+        ),
+        ("production mix", MoveMix::default()),
+    ];
+    for (name, mix) in mixes {
+        let mut s = System::new(&m, &run).unwrap();
+        let n_mc = 400_000;
+        let mut hist_mc = vec![0.0; bins.len() - 1];
+        let mut rhist_mc = vec![0.0; rbins.len() - 1];
+        let mut e_mc = 0.0;
+        let mut stats = MoveStats::default();
+        for _ in 0..n_mc / 4 {
+            s.mixed_moves(4, &mix, &steps, &mut stats);
+            let r = min_image(s.pos[2] - s.pos[3], l).norm();
+            if let Some(b) = bin(r) {
+                hist_mc[b] += 1.0;
+            }
+            if let Some(b) = rbin(min_image(s.pos[2] - s.pos[0], l).norm()) {
+                rhist_mc[b] += 1.0;
+            }
+            e_mc += s.energy();
+        }
+        let n_s = (n_mc / 4) as f64;
+        e_mc /= n_s;
+        let check = |what: &str, mc: &[f64], w: &[f64]| {
+            for k in 0..mc.len() {
+                let (p_mc, p_w) = (mc[k] / n_s, w[k] / wsum);
+                // binomial errors; the chain's samples are correlated (x2 in sigma allowed)
+                let err =
+                    2.0 * (p_mc * (1.0 - p_mc) / n_s).sqrt() + 3.0 * (p_w / draws as f64).sqrt();
+                eprintln!("{name}: {what} bin {k}: MC {p_mc:.4} Boltzmann {p_w:.4} +- {err:.4}");
+                assert!(
+                    (p_mc - p_w).abs() < 4.0 * err,
+                    "{name}: {what} bin {k}: {p_mc} vs {p_w}"
+                );
+            }
+        };
+        check("pair distance", &hist_mc, &hist_w);
+        check("ion-sphere distance", &rhist_mc, &rhist_w);
+        eprintln!(
+            "{name}: <U> MC {e_mc:.4} Boltzmann {ew:.4}, acceptance {:.3}",
+            stats.overall()
+        );
+        assert!((e_mc - ew).abs() < 0.06, "{name}: <U> {e_mc} vs {ew}");
+        // every move type of the mix was tried and some accepted
+        for k in MoveKind::ALL {
+            if mix.p[k as usize] > 0.0 {
+                assert!(stats.acceptance(k) > 0.05, "{name}: {k:?} {stats:?}");
+            }
+        }
+    }
 }
 
 #[test]

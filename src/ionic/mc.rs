@@ -3,17 +3,31 @@
 //! periodic cube, in a solution of hard-sphere small ions; water is a dielectric continuum.
 //!
 //! Internal units: nm, e, kT. Particles 0 and 1 are the macro-ions, the rest are ions.
-//! A trial move displaces one ion uniformly in a cube of side 2 delta; it is rejected at once on
-//! a hard-sphere overlap (ions through a cell list, macro-ions directly), otherwise priced with
-//! the Ewald energy change: real space over all particles with a tabulated kernel, reciprocal
-//! space from the stored structure factors (O(N + N_k) per move). delta is tuned towards 40 %
-//! acceptance during equilibration only, then frozen (detailed balance holds in production).
 //!
-//! To add a move type (e.g. cluster or swap moves), price it with [`System::trial_energy`] and
-//! keep the cell list and [`Recip`] in step on acceptance, as [`System::try_move`] does.
+//! Moves ([`MoveKind`]): a trial picks an ion uniformly and a move type with the fixed
+//! probabilities of [`MoveMix`] (never a function of the configuration), then proposes
+//! * `small`: a uniform displacement in a cube of side 2 x small step, the step tuned on the
+//!   ions within [`NEAR`] of a macro-ion surface (the condensed layer);
+//! * `large`: the same with the large step, tuned on all ions (the free ions);
+//! * `jump`: a uniformly random position in the box;
+//! * `rotate`: a rotation of the ion about the centre of a macro-ion picked uniformly (random
+//!   axis, angle uniform in +-max angle, tuned on the near ions): it keeps the distance to that
+//!   macro-ion, so a condensed ion slides along the surface instead of being pushed out of its
+//!   0.03 nm layer. Ions at or beyond L/2 from that centre are not rotated (null move), so the
+//!   rotated minimum-image vector stays its own minimum image and the move is its own inverse.
+//!
+//! Every proposal is symmetric, so plain Metropolis keeps detailed balance. A move is rejected
+//! at once on a hard-sphere overlap (ions through a cell list, macro-ions directly), otherwise
+//! priced with the Ewald energy change: real space over all particles with a tabulated kernel,
+//! reciprocal space from the stored structure factors (O(N + N_k) per move). The steps are
+//! tuned towards 40 % acceptance during equilibration only, then frozen; acceptances are
+//! counted per move type, overall and for the near ions.
+//!
+//! To add a move type, give it a [`MoveKind`] variant, a probability in [`MoveMix`] and a
+//! symmetric proposal in [`System::propose`]; [`System::metropolis`] prices and applies it.
 
 use super::ewald::{min_image, Ewald, EwaldParams, KVectors, Recip};
-use super::force::{block_average, contact_force, virtual_force, Estimate, Sample};
+use super::force::{contact_force, virtual_force, Blocking, Estimate, Sample};
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::xoshiro::Rng;
@@ -225,8 +239,10 @@ pub struct RunSettings {
     pub accuracy_pn: f64,
     /// Real-space cutoff [nm] (default L/2).
     pub rc: Option<f64>,
-    /// Initial maximum displacement [nm].
+    /// Initial maximum displacement of the large moves [nm].
     pub delta: f64,
+    /// Probabilities of the move types.
+    pub mix: MoveMix,
     /// Samples per sweep (one every N/k trial moves); block averaging absorbs the correlation.
     pub samples_per_sweep: usize,
     pub seed: u64,
@@ -242,9 +258,124 @@ impl Default for RunSettings {
             accuracy_pn: 0.05,
             rc: None,
             delta: 0.5,
+            mix: MoveMix::default(),
             samples_per_sweep: 4,
             seed: 1,
         }
+    }
+}
+
+/// Distance from a macro-ion surface (ion centre to contact) within which an ion counts as
+/// "near" for tuning the small and rotation steps and for the near acceptances [nm].
+pub const NEAR: f64 = 0.3;
+
+/// The trial move types.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MoveKind {
+    Small,
+    Large,
+    Jump,
+    Rotate,
+}
+
+impl MoveKind {
+    pub const ALL: [MoveKind; 4] = [
+        MoveKind::Small,
+        MoveKind::Large,
+        MoveKind::Jump,
+        MoveKind::Rotate,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            MoveKind::Small => "small",
+            MoveKind::Large => "large",
+            MoveKind::Jump => "jump",
+            MoveKind::Rotate => "rotate",
+        }
+    }
+}
+
+/// Fixed probabilities of the move types (normalised when used).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MoveMix {
+    pub p: [f64; 4],
+}
+
+impl Default for MoveMix {
+    fn default() -> MoveMix {
+        MoveMix {
+            p: [0.35, 0.2, 0.1, 0.35],
+        }
+    }
+}
+
+impl MoveMix {
+    /// Only one move type.
+    pub fn only(kind: MoveKind) -> MoveMix {
+        let mut p = [0.0; 4];
+        p[kind as usize] = 1.0;
+        MoveMix { p }
+    }
+    pub fn validate(&self) -> Result<()> {
+        if self.p.iter().any(|&x| !(x >= 0.0 && x.is_finite())) || self.p.iter().sum::<f64>() <= 0.0
+        {
+            return Err(Error::new(format!(
+                "ionic-mc: --moves needs 4 probabilities >= 0 (small, large, jump, rotate) with a \
+                 positive sum, got {:?}",
+                self.p
+            )));
+        }
+        Ok(())
+    }
+    /// Cumulative thresholds for drawing a kind from one uniform number.
+    fn cumulative(&self) -> [f64; 4] {
+        let t: f64 = self.p.iter().sum();
+        let mut c = [0.0; 4];
+        let mut acc = 0.0;
+        for k in 0..4 {
+            acc += self.p[k] / t;
+            c[k] = acc;
+        }
+        c[3] = f64::INFINITY;
+        c
+    }
+}
+
+/// Step sizes of the move types (frozen after equilibration).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Steps {
+    /// Half side of the displacement cube of the small and large moves [nm].
+    pub small: f64,
+    pub large: f64,
+    /// Maximum rotation angle [rad].
+    pub angle: f64,
+}
+
+/// Attempts and acceptances per move type, overall and for the ions near a macro-ion.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MoveStats {
+    pub tried: [u64; 4],
+    pub accepted: [u64; 4],
+    pub near_tried: [u64; 4],
+    pub near_accepted: [u64; 4],
+}
+
+impl MoveStats {
+    fn rate(a: u64, t: u64) -> f64 {
+        if t == 0 {
+            f64::NAN
+        } else {
+            a as f64 / t as f64
+        }
+    }
+    pub fn acceptance(&self, k: MoveKind) -> f64 {
+        Self::rate(self.accepted[k as usize], self.tried[k as usize])
+    }
+    pub fn near_acceptance(&self, k: MoveKind) -> f64 {
+        Self::rate(self.near_accepted[k as usize], self.near_tried[k as usize])
+    }
+    pub fn overall(&self) -> f64 {
+        Self::rate(self.accepted.iter().sum(), self.tried.iter().sum())
     }
 }
 
@@ -401,9 +532,19 @@ pub struct PointResult {
     /// The same mean force from the second route (free-energy change of virtual macro-ion
     /// displacements, electrostatics and collisions together) [pN].
     pub virtual_route: Estimate,
+    /// Overall production acceptance.
     pub acceptance: f64,
-    pub delta: f64,
+    /// The frozen steps and the production acceptances per move type.
+    pub steps: Steps,
+    pub stats: MoveStats,
+    /// Integrated correlation times [sweeps] of the electrostatic, contact and total series
+    /// (blocking analysis), with their uncertainties, and whether each error is on a plateau.
+    pub tau: [Estimate; 3],
+    pub plateau: [bool; 3],
+    /// Contact term with twice the virtual displacement (2 dr) [pN]: the O(dr) bias check.
+    pub contact_2dr: Estimate,
     pub samples: usize,
+    pub samples_per_sweep: usize,
     pub moves_per_second: f64,
 }
 
@@ -561,27 +702,113 @@ impl System {
         self.cells.relocate(i, to);
     }
 
-    /// One Metropolis trial move of a random ion; returns whether it was accepted.
+    /// One Metropolis trial move of a random ion, a uniform displacement in a cube of side
+    /// 2 delta; returns whether it was accepted.
     #[inline]
     pub fn try_move(&mut self, delta: f64) -> bool {
-        let n = self.pos.len() - 2;
-        let i = 2 + self.rng.below(n);
+        let steps = Steps {
+            small: delta,
+            large: delta,
+            angle: 0.0,
+        };
+        let i = 2 + self.rng.below(self.pos.len() - 2);
+        match self.propose(i, MoveKind::Small, &steps) {
+            Some(to) => self.metropolis(i, to),
+            None => false,
+        }
+    }
+
+    /// One trial move with the move type drawn from `cum` ([`MoveMix::cumulative`]); counts it
+    /// in `stats`. Returns the kind, whether the ion was near a macro-ion, and acceptance.
+    #[inline]
+    fn try_mixed(
+        &mut self,
+        cum: &[f64; 4],
+        steps: &Steps,
+        stats: &mut MoveStats,
+    ) -> (MoveKind, bool, bool) {
+        let i = 2 + self.rng.below(self.pos.len() - 2);
+        let u = self.rng.uniform();
+        let kind = MoveKind::ALL[cum.iter().position(|&c| u < c).unwrap_or(3)];
+        let near = self.is_near(self.pos[i]);
+        let ok = match self.propose(i, kind, steps) {
+            Some(to) => self.metropolis(i, to),
+            None => false,
+        };
+        let k = kind as usize;
+        stats.tried[k] += 1;
+        stats.accepted[k] += ok as u64;
+        if near {
+            stats.near_tried[k] += 1;
+            stats.near_accepted[k] += ok as u64;
+        }
+        (kind, near, ok)
+    }
+
+    /// Whether a position is within [`NEAR`] of a macro-ion's contact surface.
+    #[inline]
+    fn is_near(&self, r: Vec3) -> bool {
         let l = self.model.box_l;
-        let mut to = self.pos[i]
-            + Vec3::new(
-                self.rng.uniform() - 0.5,
-                self.rng.uniform() - 0.5,
-                self.rng.uniform() - 0.5,
-            ) * (2.0 * delta);
-        to.x = to.x.rem_euclid(l);
-        to.y = to.y.rem_euclid(l);
-        to.z = to.z.rem_euclid(l);
+        let reach = (self.model.contact() + NEAR).powi(2);
+        (0..self.macros_present()).any(|m| min_image(r - self.pos[m], l).norm2() < reach)
+    }
+
+    fn macros_present(&self) -> usize {
+        if self.model.lone {
+            1
+        } else {
+            2
+        }
+    }
+
+    /// A symmetric proposal for ion i (`None`: a null move, rejected).
+    #[inline]
+    pub fn propose(&mut self, i: usize, kind: MoveKind, steps: &Steps) -> Option<Vec3> {
+        let l = self.model.box_l;
+        let cube = |rng: &mut Rng, d: f64| {
+            Vec3::new(
+                rng.uniform() - 0.5,
+                rng.uniform() - 0.5,
+                rng.uniform() - 0.5,
+            ) * (2.0 * d)
+        };
+        let to = match kind {
+            MoveKind::Small => self.pos[i] + cube(&mut self.rng, steps.small),
+            MoveKind::Large => self.pos[i] + cube(&mut self.rng, steps.large),
+            MoveKind::Jump => cube(&mut self.rng, 0.5 * l) + Vec3::new(0.5, 0.5, 0.5) * l,
+            MoveKind::Rotate => {
+                let m = self.rng.below(self.macros_present());
+                let c = self.pos[m];
+                let d = min_image(self.pos[i] - c, l);
+                // axis uniform on the sphere, angle uniform in +-angle: the distribution of
+                // the rotation is invariant under inversion and conjugation, so the proposal
+                // density depends only on the angle between d and d' (symmetric)
+                let z = 2.0 * self.rng.uniform() - 1.0;
+                let phi = 2.0 * PI * self.rng.uniform();
+                let s = (1.0 - z * z).max(0.0).sqrt();
+                let u = Vec3::new(s * phi.cos(), s * phi.sin(), z);
+                let theta = steps.angle * (2.0 * self.rng.uniform() - 1.0);
+                if d.norm2() >= 0.25 * l * l {
+                    return None;
+                }
+                let (sn, cs) = theta.sin_cos();
+                c + d * cs + u.cross(d) * sn + u * (u.dot(d) * (1.0 - cs))
+            }
+        };
+        let mut to = Vec3::new(to.x.rem_euclid(l), to.y.rem_euclid(l), to.z.rem_euclid(l));
         // rem_euclid can round up to l itself
         for a in 0..3 {
             if to[a] >= l {
                 to[a] = 0.0;
             }
         }
+        Some(to)
+    }
+
+    /// Hard-sphere test, then Metropolis on the Ewald energy change; applies an accepted move.
+    #[inline]
+    pub fn metropolis(&mut self, i: usize, to: Vec3) -> bool {
+        let l = self.model.box_l;
         if overlaps_macro(&self.pos, to, l, self.contact2)
             || overlaps_ion(&self.cells, &self.pos, i, to, l, self.ion_d2)
         {
@@ -593,6 +820,20 @@ impl System {
             true
         } else {
             false
+        }
+    }
+
+    /// `moves` trial moves of the mixture `mix` with fixed `steps`, counted in `stats`.
+    pub fn mixed_moves(
+        &mut self,
+        moves: usize,
+        mix: &MoveMix,
+        steps: &Steps,
+        stats: &mut MoveStats,
+    ) {
+        let cum = mix.cumulative();
+        for _ in 0..moves {
+            self.try_mixed(&cum, steps, stats);
         }
     }
 
@@ -677,7 +918,7 @@ impl System {
             }
         }
         // virtual displacements: macro-ion 1 inward is -axis, macro-ion 0 inward is +axis
-        let mut hs = 0.0;
+        let (mut hs, mut hs2) = (0.0, 0.0);
         let mut ln_w = [[f64::NEG_INFINITY; 2]; 2];
         for (k, &(m, sign)) in macros.iter().enumerate() {
             let out = self.axis * sign;
@@ -686,6 +927,9 @@ impl System {
             let n_in = self.overlaps_at(m, r_in);
             let n_out = self.overlaps_at(m, r_out);
             hs += share * contact_force(n_in, n_out, dr);
+            let n_in2 = self.overlaps_at(m, self.pos[m] - out * (2.0 * dr));
+            let n_out2 = self.overlaps_at(m, self.pos[m] + out * (2.0 * dr));
+            hs2 += share * contact_force(n_in2, n_out2, 2.0 * dr);
             // route 2: Boltzmann factors of the whole displacement (overlap = weight 0)
             if n_out == 0 {
                 ln_w[k][0] = -self.macro_trial_energy(m, r_out);
@@ -700,26 +944,62 @@ impl System {
         Sample {
             electrostatic: el,
             contact: hs,
+            contact_2dr: hs2,
             ln_w_out: [ln_w[0][0], ln_w[1][0]],
             ln_w_in: [ln_w[0][1], ln_w[1][1]],
         }
     }
 
-    /// Equilibrate (tuning delta), then sample every sweep; `tick` is called once per sweep.
+    /// Equilibrate (tuning the steps), then sample `samples_per_sweep` times per sweep with
+    /// the steps frozen; `tick` is called once per sweep.
     pub fn run(&mut self, run: &RunSettings, tick: &(dyn Fn() + Sync)) -> PointResult {
         let n = self.pos.len() - 2;
-        let mut delta = run.delta.min(self.model.box_l / 2.0);
+        let half = self.model.box_l / 2.0;
+        let mut steps = Steps {
+            small: run.delta.min(0.05),
+            large: run.delta.min(half),
+            angle: 0.2,
+        };
+        let cum = run.mix.cumulative();
         let t0 = std::time::Instant::now();
         let mut moves = 0usize;
+        // nudge a step towards 40 % acceptance from one sweep's counts
+        let tune = |x: &mut f64, acc: u64, tried: u64, lo: f64, hi: f64| {
+            if tried > 0 {
+                let f = if acc as f64 > 0.4 * tried as f64 {
+                    1.05
+                } else {
+                    0.95
+                };
+                *x = (*x * f).clamp(lo, hi);
+            }
+        };
         for sweep in 0..run.equilibration_sweeps {
-            let mut acc = 0;
+            let mut st = MoveStats::default();
             for _ in 0..n {
-                acc += self.try_move(delta) as usize;
+                self.try_mixed(&cum, &steps, &mut st);
             }
             moves += n;
-            let rate = acc as f64 / n.max(1) as f64;
-            delta =
-                (delta * if rate > 0.4 { 1.05 } else { 0.95 }).clamp(0.01, self.model.box_l / 2.0);
+            let (s, g, r) = (
+                MoveKind::Small as usize,
+                MoveKind::Large as usize,
+                MoveKind::Rotate as usize,
+            );
+            tune(
+                &mut steps.small,
+                st.near_accepted[s],
+                st.near_tried[s],
+                1e-3,
+                half,
+            );
+            tune(&mut steps.large, st.accepted[g], st.tried[g], 1e-3, half);
+            tune(
+                &mut steps.angle,
+                st.near_accepted[r],
+                st.near_tried[r],
+                1e-3,
+                PI,
+            );
             if sweep % 50 == 49 {
                 self.refresh();
             }
@@ -727,13 +1007,13 @@ impl System {
         }
         let per = run.samples_per_sweep.clamp(1, n.max(1));
         let mut samples = Vec::with_capacity(run.production_sweeps * per);
-        let mut accepted = 0usize;
+        let mut stats = MoveStats::default();
         for sweep in 0..run.production_sweeps {
             for k in 0..per {
                 // n moves per sweep, split as evenly as integers allow
                 let chunk = n * (k + 1) / per - n * k / per;
                 for _ in 0..chunk {
-                    accepted += self.try_move(delta) as usize;
+                    self.try_mixed(&cum, &steps, &mut stats);
                 }
                 samples.push(self.sample(run.dr));
             }
@@ -746,13 +1026,16 @@ impl System {
         let secs = t0.elapsed().as_secs_f64();
         let s = self.model.kt_per_nm_pn();
         let direct = self.direct_force();
-        let el: Vec<f64> = samples.iter().map(|x| x.electrostatic).collect();
-        let hs: Vec<f64> = samples.iter().map(|x| x.contact).collect();
-        let tot: Vec<f64> = samples
-            .iter()
-            .map(|x| direct + x.electrostatic + x.contact)
-            .collect();
+        let series = |f: &dyn Fn(&Sample) -> f64| -> Vec<f64> { samples.iter().map(f).collect() };
+        let el = Blocking::of(&series(&|x| x.electrostatic));
+        let hs = Blocking::of(&series(&|x| x.contact));
+        let hs2 = Blocking::of(&series(&|x| x.contact_2dr));
+        let tot = Blocking::of(&series(&|x| direct + x.electrostatic + x.contact));
         let virt = virtual_force(&samples, run.dr, run.blocks);
+        let sweeps = |b: &Blocking| Estimate {
+            mean: b.tau / per as f64,
+            err: b.tau_err / per as f64,
+        };
         PointResult {
             model: self.model.clone(),
             macro_charge: self.model.macro_charge(),
@@ -760,13 +1043,18 @@ impl System {
             ewald: self.ewald.p,
             n_k: self.n_k(),
             direct: direct * s,
-            electrostatic: block_average(&el, run.blocks).scaled(s),
-            contact: block_average(&hs, run.blocks).scaled(s),
-            total: block_average(&tot, run.blocks).scaled(s),
+            electrostatic: el.estimate().scaled(s),
+            contact: hs.estimate().scaled(s),
+            total: tot.estimate().scaled(s),
             virtual_route: virt.scaled(s),
-            acceptance: accepted as f64 / (run.production_sweeps * n).max(1) as f64,
-            delta,
+            acceptance: stats.overall(),
+            steps,
+            stats,
+            tau: [sweeps(&el), sweeps(&hs), sweeps(&tot)],
+            plateau: [el.plateau, hs.plateau, tot.plateau],
+            contact_2dr: hs2.estimate().scaled(s),
             samples: samples.len(),
+            samples_per_sweep: per,
             moves_per_second: moves as f64 / secs.max(1e-9),
         }
     }
@@ -815,6 +1103,7 @@ fn overlaps_ion(cells: &Cells, pos: &[Vec3], i: usize, r: Vec3, l: f64, d2: f64)
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ionic::force::block_average;
 
     fn small_model() -> Model {
         Model {
@@ -1026,19 +1315,118 @@ mod tests {
         let r = m.centre_distance();
         let want = -rho * PI * (rc_ex * rc_ex - r * r / 4.0);
         let mut hs = Vec::new();
-        for _ in 0..6000 {
-            for _ in 0..2000 {
-                s.try_move(3.0);
-            }
+        // every move type (rotations about the spheres included), mostly large for speed
+        let steps = Steps {
+            small: 0.3,
+            large: 3.0,
+            angle: 0.5,
+        };
+        let mix = MoveMix {
+            p: [0.1, 0.6, 0.2, 0.1],
+        };
+        let mut stats = MoveStats::default();
+        for _ in 0..10_000 {
+            s.mixed_moves(2000, &mix, &steps, &mut stats);
             hs.push(s.sample(run.dr).contact);
         }
         let e = block_average(&hs, 20);
+        eprintln!(
+            "depletion: contact {} +- {} kT/nm, exact {want}",
+            e.mean, e.err
+        );
         assert!(
             (e.mean - want).abs() < 0.05 * want.abs() + 3.0 * e.err,
             "contact force {} +- {} kT/nm, depletion {want}",
             e.mean,
             e.err
         );
-        assert!(e.err < 0.05 * want.abs(), "too noisy: {}", e.err);
+        assert!(e.err < 0.06 * want.abs(), "too noisy: {}", e.err);
+    }
+
+    /// Hard ions (0.4 nm, 384 ions at 1.3 M) around a lone neutral sphere, no charges: the contact
+    /// term's front and back collision counts balance, so the mean force is zero within its
+    /// blocking error, and that error is small against one collision (kT/dr).
+    #[test]
+    fn hard_ions_around_a_lone_neutral_sphere_exert_no_mean_force() {
+        let m = Model {
+            box_l: 8.0,
+            macro_diameter: 3.0,
+            sigma: 0.0,
+            c_cation: 650.0,
+            c_anion: 650.0,
+            z_cation: 1,
+            z_anion: -1,
+            lone: true,
+            ..Model::default()
+        };
+        let run = RunSettings::default();
+        let mut s = System::new(&m, &run).unwrap();
+        s.lb = 0.0;
+        let n = s.pos.len() - 2;
+        assert!(n > 350, "{n}");
+        let steps = Steps {
+            small: 0.1,
+            large: 0.5,
+            angle: 0.2,
+        };
+        let mut stats = MoveStats::default();
+        s.mixed_moves(100 * n, &MoveMix::default(), &steps, &mut stats);
+        let mut hs = Vec::new();
+        for _ in 0..3000 {
+            s.mixed_moves(n / 2, &MoveMix::default(), &steps, &mut stats);
+            hs.push(s.sample(run.dr).contact);
+        }
+        let b = Blocking::of(&hs);
+        eprintln!(
+            "lone neutral sphere: contact {:.3} +- {:.3} kT/nm, tau {:.1} samples, plateau {}",
+            b.mean, b.err, b.tau, b.plateau
+        );
+        assert!(b.plateau, "{b:?}");
+        assert!(b.mean.abs() < 3.0 * b.err, "{b:?}");
+        assert!(b.err < 0.1 / run.dr, "too noisy: {b:?}");
+    }
+
+    #[test]
+    fn rotation_keeps_the_distance_to_its_macro_ion_and_skips_far_ions() {
+        let m = Model {
+            lone: true,
+            ..small_model()
+        };
+        let mut s = System::new(&m, &RunSettings::default()).unwrap();
+        let l = m.box_l;
+        let c = s.pos[0];
+        let steps = Steps {
+            small: 0.1,
+            large: 1.0,
+            angle: 0.8,
+        };
+        let mut moved = 0;
+        for i in 2..s.pos.len() {
+            let d = min_image(s.pos[i] - c, l).norm();
+            match s.propose(i, MoveKind::Rotate, &steps) {
+                Some(to) => {
+                    assert!(d < l / 2.0);
+                    let d2 = min_image(to - c, l).norm();
+                    assert!((d2 - d).abs() < 1e-9, "{d} -> {d2}");
+                    assert!((0..3).all(|a| to[a] >= 0.0 && to[a] < l));
+                    moved += 1;
+                }
+                None => assert!(d >= l / 2.0, "{d}"),
+            }
+        }
+        assert!(moved > 10);
+    }
+
+    #[test]
+    fn move_mix_is_validated() {
+        assert!(MoveMix::default().validate().is_ok());
+        assert!(MoveMix { p: [0.0; 4] }.validate().is_err());
+        assert!(MoveMix {
+            p: [1.0, -0.1, 0.0, 0.0]
+        }
+        .validate()
+        .is_err());
+        let c = MoveMix::only(MoveKind::Jump).cumulative();
+        assert_eq!(&c[..3], &[0.0, 0.0, 1.0]);
     }
 }

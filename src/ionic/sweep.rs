@@ -15,7 +15,7 @@
 
 use super::ewald::EwaldParams;
 use super::force::Estimate;
-use super::mc::{Model, PointResult, RunSettings, System};
+use super::mc::{Model, MoveKind, MoveStats, PointResult, RunSettings, Steps, System};
 use crate::error::{Error, Result};
 use crate::plot::{write_atomic, Figure, Series};
 use crate::screen::{Progress, Screen};
@@ -70,6 +70,7 @@ impl Sweep {
                 "ionic-mc: need --sweeps >= --blocks >= 2 for block errors",
             ));
         }
+        r.mix.validate()?;
         if !(r.dr > 0.0 && r.accuracy_pn > 0.0 && r.delta > 0.0) {
             return Err(Error::new(
                 "ionic-mc: --dr, --accuracy and --delta must be positive",
@@ -154,7 +155,7 @@ pub fn point_seed(seed: u64, sigma: f64, gap: f64) -> u64 {
 
 /// The fingerprint a stored point must carry to be reused: everything that determines it.
 fn fingerprint(m: &Model, r: &RunSettings) -> String {
-    format!("{m:?} {r:?} v2")
+    format!("{m:?} {r:?} v3")
 }
 
 /// One finished point as a small text file: fingerprint line, then `name value` lines.
@@ -169,18 +170,41 @@ pub fn point_text(p: &PointResult, r: &RunSettings) -> String {
     e(&mut s, "contact", p.contact);
     e(&mut s, "total", p.total);
     e(&mut s, "virtual_route", p.virtual_route);
+    e(&mut s, "contact_2dr", p.contact_2dr);
+    for (k, name) in ["tau_electrostatic", "tau_contact", "tau_total"]
+        .iter()
+        .enumerate()
+    {
+        let _ = writeln!(
+            s,
+            "{name} {:e} {:e} {}",
+            p.tau[k].mean, p.tau[k].err, p.plateau[k] as u8
+        );
+    }
     let _ = writeln!(
         s,
-        "ewald {:e} {:e} {}\nn_k {}\nacceptance {:e}\ndelta {:e}\nsamples {}\nmoves_per_second {:e}",
+        "ewald {:e} {:e} {}\nn_k {}\nacceptance {:e}\nsteps {:e} {:e} {:e}\nsamples {} {}\nmoves_per_second {:e}",
         p.ewald.alpha,
         p.ewald.rc,
         p.ewald.n_max,
         p.n_k,
         p.acceptance,
-        p.delta,
+        p.steps.small,
+        p.steps.large,
+        p.steps.angle,
         p.samples,
+        p.samples_per_sweep,
         p.moves_per_second
     );
+    let st = &p.stats;
+    for (name, v) in [
+        ("tried", st.tried),
+        ("accepted", st.accepted),
+        ("near_tried", st.near_tried),
+        ("near_accepted", st.near_accepted),
+    ] {
+        let _ = writeln!(s, "{name} {} {} {} {}", v[0], v[1], v[2], v[3]);
+    }
     s
 }
 
@@ -199,6 +223,14 @@ pub fn parse_point(text: &str, m: &Model, r: &RunSettings) -> Option<PointResult
         }
     }
     let num = |k: &str, i: usize| -> Option<f64> { f.get(k)?.get(i)?.parse().ok() };
+    let counts = |k: &str| -> Option<[u64; 4]> {
+        let v = f.get(k)?;
+        let mut c = [0u64; 4];
+        for (i, x) in c.iter_mut().enumerate() {
+            *x = v.get(i)?.parse().ok()?;
+        }
+        Some(c)
+    };
     let est = |k: &str| -> Option<Estimate> {
         Some(Estimate {
             mean: num(k, 0)?,
@@ -221,8 +253,30 @@ pub fn parse_point(text: &str, m: &Model, r: &RunSettings) -> Option<PointResult
         total: est("total")?,
         virtual_route: est("virtual_route")?,
         acceptance: num("acceptance", 0)?,
-        delta: num("delta", 0)?,
+        steps: Steps {
+            small: num("steps", 0)?,
+            large: num("steps", 1)?,
+            angle: num("steps", 2)?,
+        },
+        stats: MoveStats {
+            tried: counts("tried")?,
+            accepted: counts("accepted")?,
+            near_tried: counts("near_tried")?,
+            near_accepted: counts("near_accepted")?,
+        },
+        tau: [
+            est("tau_electrostatic")?,
+            est("tau_contact")?,
+            est("tau_total")?,
+        ],
+        plateau: [
+            num("tau_electrostatic", 2)? != 0.0,
+            num("tau_contact", 2)? != 0.0,
+            num("tau_total", 2)? != 0.0,
+        ],
+        contact_2dr: est("contact_2dr")?,
         samples: num("samples", 0)? as usize,
+        samples_per_sweep: num("samples", 1)? as usize,
         moves_per_second: num("moves_per_second", 0)?,
     })
 }
@@ -255,7 +309,7 @@ pub fn curve_text(results: &[PointResult], sigma: f64, command: &str) -> String 
         );
         let _ = writeln!(
             s,
-            "# {} samples per gap, errors from block averaging; command: {command}",
+            "# {} samples per gap, errors from blocking analysis; command: {command}",
             p.samples
         );
     }
@@ -275,19 +329,27 @@ pub fn curve_text(results: &[PointResult], sigma: f64, command: &str) -> String 
     s
 }
 
-/// Every term of every point, in pN.
+/// Every term of every point, in pN, with correlation times [sweeps], steps and acceptances.
 pub fn details_text(results: &[PointResult], command: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# csh-dem ionic-mc: mean force on a macro-ion along the line of centres, pN (positive = repulsion)");
     let _ = writeln!(s, "# command: {command}");
     let _ = writeln!(
         s,
-        "# sigma[C/m2] gap[nm] Z[e] N_cation N_anion F_direct F_elec err_elec F_contact err_contact F_total err_total F_virtual err_virtual acceptance delta[nm] samples alpha[1/nm] rc[nm] n_max N_k moves_per_s"
+        "# errors: blocking analysis (Flyvbjerg-Petersen, Jonsson plateau); tau = integrated correlation time in sweeps; plateau 0 = series too short, error is a lower bound"
     );
+    let mut head = String::from(
+        "# sigma[C/m2] gap[nm] Z[e] N_cation N_anion F_direct F_elec err_elec F_contact err_contact F_total err_total F_virtual err_virtual F_contact_2dr err_contact_2dr tau_elec tau_contact tau_total err_tau_total plateau_total sweeps acceptance small[nm] large[nm] angle[rad]",
+    );
+    for k in MoveKind::ALL {
+        let _ = write!(head, " acc_{0} acc_{0}_near", k.name());
+    }
+    let _ = write!(head, " alpha[1/nm] rc[nm] n_max N_k moves_per_s");
+    let _ = writeln!(s, "{head}");
     for p in results {
-        let _ = writeln!(
+        let _ = write!(
             s,
-            "{} {:.4} {} {} {} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {} {:.5} {:.3} {} {} {:.0}",
+            "{} {:.4} {} {} {} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.2} {:.2} {:.2} {:.2} {} {} {:.4} {:.4} {:.4} {:.4}",
             p.model.sigma,
             p.model.gap,
             p.macro_charge,
@@ -302,14 +364,31 @@ pub fn details_text(results: &[PointResult], command: &str) -> String {
             p.total.err,
             p.virtual_route.mean,
             p.virtual_route.err,
+            p.contact_2dr.mean,
+            p.contact_2dr.err,
+            p.tau[0].mean,
+            p.tau[1].mean,
+            p.tau[2].mean,
+            p.tau[2].err,
+            p.plateau[2] as u8,
+            p.samples / p.samples_per_sweep.max(1),
             p.acceptance,
-            p.delta,
-            p.samples,
-            p.ewald.alpha,
-            p.ewald.rc,
-            p.ewald.n_max,
-            p.n_k,
-            p.moves_per_second
+            p.steps.small,
+            p.steps.large,
+            p.steps.angle,
+        );
+        for k in MoveKind::ALL {
+            let _ = write!(
+                s,
+                " {:.4} {:.4}",
+                p.stats.acceptance(k),
+                p.stats.near_acceptance(k)
+            );
+        }
+        let _ = writeln!(
+            s,
+            " {:.5} {:.3} {} {} {:.0}",
+            p.ewald.alpha, p.ewald.rc, p.ewald.n_max, p.n_k, p.moves_per_second
         );
     }
     s

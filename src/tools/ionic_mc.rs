@@ -4,7 +4,7 @@
 //! table of every term, and a Figure 7 style plot. See docs/ionic-mc.md.
 
 use crate::error::{Error, Result};
-use crate::ionic::mc::{Model, RunSettings};
+use crate::ionic::mc::{Model, MoveKind, MoveMix, RunSettings};
 use crate::ionic::sweep::{curve_text, details_text, figure, Sweep};
 use crate::plot::{write_png, write_svg};
 use crate::screen::Screen;
@@ -80,9 +80,14 @@ pub struct Args {
     /// Real-space cutoff [nm] (default: half the box).
     #[arg(long, allow_negative_numbers = true)]
     pub rc: Option<f64>,
-    /// Initial maximum displacement of a trial move [nm] (tuned during equilibration).
+    /// Initial maximum displacement of the large moves [nm] (tuned during equilibration).
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     pub delta: f64,
+    /// Probabilities of the trial move types small,large,jump,rotate (normalised): small and
+    /// rotation steps tuned on the ions near a macro-ion, large steps on all, jumps anywhere.
+    #[arg(long, value_delimiter = ',', num_args = 4, allow_negative_numbers = true,
+          default_values_t = MoveMix::default().p)]
+    pub moves: Vec<f64>,
     /// Random seed: the same seed gives the same results.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -127,6 +132,14 @@ impl Args {
                 accuracy_pn: self.accuracy,
                 rc: self.rc,
                 delta: self.delta,
+                mix: MoveMix {
+                    p: [
+                        self.moves.first().copied().unwrap_or(f64::NAN),
+                        self.moves.get(1).copied().unwrap_or(f64::NAN),
+                        self.moves.get(2).copied().unwrap_or(f64::NAN),
+                        self.moves.get(3).copied().unwrap_or(f64::NAN),
+                    ],
+                },
                 samples_per_sweep: self.samples_per_sweep,
                 seed: self.seed,
             },
@@ -138,6 +151,11 @@ pub fn main(argv: &[String]) -> Result<()> {
     let Some(args) = super::parse_args::<Args>("ionic-mc", argv)? else {
         return Ok(());
     };
+    if args.moves.len() != 4 {
+        return Err(Error::new(
+            "ionic-mc: --moves takes 4 probabilities: small,large,jump,rotate",
+        ));
+    }
     let sweep = args.sweep();
     sweep.validate()?;
     if args.sigmas.iter().any(|s| s.is_nan() || *s <= 0.0) {
@@ -183,12 +201,12 @@ pub fn main(argv: &[String]) -> Result<()> {
     let store = (args.output_dir.as_path(), args.prefix.as_str());
     let results = pool.install(|| sweep.run(&screen, Some(store)))?;
     screen.line(&format!(
-        "{:>6} {:>6} {:>5} {:>10} {:>16} {:>16} {:>16} {:>16}  acc",
-        "sigma", "gap", "Z", "direct", "electrostatic", "contact", "total [pN]", "virtual route"
+        "{:>6} {:>6} {:>5} {:>10} {:>16} {:>16} {:>16} {:>16} {:>9}  acceptance small/large/jump/rotate (near)",
+        "sigma", "gap", "Z", "direct", "electrostatic", "contact", "total [pN]", "virtual route", "tau[sw]"
     ));
     for p in &results {
         screen.line(&format!(
-            "{:>6} {:>6} {:>5} {:>10.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:.2}",
+            "{:>6} {:>6} {:>5} {:>10.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>8.1}{} {}",
             p.model.sigma,
             p.model.gap,
             p.macro_charge,
@@ -201,8 +219,24 @@ pub fn main(argv: &[String]) -> Result<()> {
             p.total.err,
             p.virtual_route.mean,
             p.virtual_route.err,
-            p.acceptance
+            p.tau[2].mean,
+            if p.plateau[2] { " " } else { "!" },
+            MoveKind::ALL
+                .iter()
+                .map(|&k| format!(
+                    "{:.2} ({:.2})",
+                    p.stats.acceptance(k),
+                    p.stats.near_acceptance(k)
+                ))
+                .collect::<Vec<_>>()
+                .join(" ")
         ));
+    }
+    if results.iter().any(|p| !p.plateau[2]) {
+        screen.line(
+            "ionic-mc: '!' = no blocking plateau: the series is shorter than its correlation \
+             time allows, the error is a lower bound",
+        );
     }
     let write = |name: String, text: String| -> Result<()> {
         let path = args.output_dir.join(name);
