@@ -3,9 +3,12 @@
 //! gives the same table, and bad options fail before any work.
 //!
 //! Physics of the Monte Carlo (small systems, a few seconds in release):
-//! * a lone macro-ion feels no mean force (symmetry), by both routes;
-//! * Metropolis samples the Boltzmann distribution: an ion pair's distance histogram against
-//!   direct Boltzmann-weighted integration of the same Ewald energy (detailed balance);
+//! * a lone macro-ion feels no mean force (symmetry), by both routes, within the blocking
+//!   errors, which must have reached their plateau;
+//! * Metropolis samples the Boltzmann distribution with every move type (small, large, jump,
+//!   rotation about the macro-ion) and the production mixture: an ion pair's distance and
+//!   ion-sphere distance histograms against direct Boltzmann-weighted integration of the same
+//!   Ewald energy (detailed balance);
 //! * at low coupling (monovalent ions, low sigma) the ion profiles around a lone sphere follow
 //!   the Poisson-Boltzmann cell model of the same volume (`ionic::pb`);
 //! * the force route (direct + electrostatic + contact) and the virtual-displacement

@@ -88,6 +88,10 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', num_args = 4, allow_negative_numbers = true,
           default_values_t = MoveMix::default().p)]
     pub moves: Vec<f64>,
+    /// One macro-ion only (the partner absent): its mean force must vanish by symmetry, a
+    /// check of the estimators and of the error bars at the production settings.
+    #[arg(long)]
+    pub lone: bool,
     /// Random seed: the same seed gives the same results.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -120,7 +124,7 @@ impl Args {
                 z_anion: self.z_anion,
                 eps_r: self.eps_r,
                 temperature: self.temperature,
-                lone: false,
+                lone: self.lone,
             },
             gaps: self.gaps.clone(),
             sigmas: self.sigmas.clone(),
