@@ -92,12 +92,12 @@ impl Domain {
             if !x[d].is_finite() {
                 continue;
             }
-            loop {
-                let periods = ((x[d] - self.lo[d]) / l[d]).floor();
-                if periods.abs() <= 2.0 {
-                    break;
-                }
-                x[d] -= periods * l[d];
+            let periods = ((x[d] - self.lo[d]) / l[d]).floor();
+            if periods.abs() > 2.0 {
+                // Keep the fraction of a period only: subtracting periods * L could miss the
+                // box for a huge x or a denormal L, and the loops below would never end.
+                let frac = (x[d] - self.lo[d]) / l[d] - periods;
+                x[d] = self.lo[d] + frac.clamp(0.0, 1.0) * l[d];
                 image[d] = image[d].saturating_add(periods as i32);
             }
             while x[d] < self.lo[d] {
@@ -108,6 +108,8 @@ impl Domain {
                 x[d] -= l[d];
                 image[d] += 1;
             }
+            // As LAMMPS: rounding may leave x a hair below lo after the subtraction.
+            x[d] = x[d].max(self.lo[d]);
         }
     }
     /// The shortest periodic image of a separation vector.

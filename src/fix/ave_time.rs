@@ -22,6 +22,10 @@ use crate::sim::Simulation;
 use std::fs::File;
 use std::io::Write;
 
+/// The longest `ave window M`: M epochs of every value are kept (LAMMPS allocates them too);
+/// M x values is held to 64 times that (512 MB).
+const MAX_WINDOW: usize = 1_000_000;
+
 #[derive(Clone, Copy, PartialEq, Debug)]
 enum Source {
     Compute,
@@ -142,7 +146,17 @@ impl AveTime {
                     fix.ave = match a.text.as_str() {
                         "one" => Ave::One,
                         "running" => Ave::Running,
-                        _ => Ave::Window(positive(args, "window length M")? as usize),
+                        _ => {
+                            let w = args.peek().cloned();
+                            let m = positive(args, "window length M")? as usize;
+                            // The window keeps M epochs of every value: refuse what cannot fit.
+                            if m > MAX_WINDOW {
+                                return Err(w.unwrap().err(format!(
+                                    "ave window {m}: more than {MAX_WINDOW} epochs kept in memory"
+                                )));
+                            }
+                            Ave::Window(m)
+                        }
                     };
                 }
                 "start" => fix.start = args.i64("start step")?,
@@ -177,6 +191,12 @@ impl AveTime {
         fix.sum = vec![0.0; n];
         fix.total = vec![0.0; n];
         if let Ave::Window(m) = fix.ave {
+            if m.saturating_mul(n) > MAX_WINDOW * 64 {
+                return Err(Error::new(format!(
+                    "fix {} ave/time: a window of {m} epochs x {n} values does not fit in memory",
+                    fix.id
+                )));
+            }
             fix.window = vec![vec![0.0; n]; m];
         }
         if let Some((kw, name)) = file_words.filter(|_| !sim.check_only) {
