@@ -20,10 +20,11 @@
 //!   ([`virtual_force`], jackknife errors over blocks).
 //!
 //! Errors: [`Blocking`] (Flyvbjerg-Petersen blocking with an automatic plateau, and the
-//! integrated correlation time) for the force terms; [`block_average`] (fixed block count) and
-//! jackknife blocks for the virtual route.
+//! integrated correlation time) for the force terms; jackknife blocks ([`virtual_force`]) for
+//! the virtual route; [`block_average`] (fixed block count) is kept for the tests.
 //!
-//! To add an estimator, give it a column in [`Sample`] and it gets blocking errors for free.
+//! To add an estimator, give it a column in [`Sample`] and a `Blocking::of` of its series in
+//! `System::run`.
 
 /// One sample of the three fluctuating parts [kT/nm].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

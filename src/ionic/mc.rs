@@ -243,7 +243,8 @@ pub struct RunSettings {
     pub delta: f64,
     /// Probabilities of the move types.
     pub mix: MoveMix,
-    /// Samples per sweep (one every N/k trial moves); block averaging absorbs the correlation.
+    /// Samples per sweep (one every N/k trial moves); the blocking analysis absorbs the
+    /// correlation.
     pub samples_per_sweep: usize,
     pub seed: u64,
 }
@@ -719,14 +720,9 @@ impl System {
     }
 
     /// One trial move with the move type drawn from `cum` ([`MoveMix::cumulative`]); counts it
-    /// in `stats`. Returns the kind, whether the ion was near a macro-ion, and acceptance.
+    /// in `stats`, overall and for ions near a macro-ion.
     #[inline]
-    fn try_mixed(
-        &mut self,
-        cum: &[f64; 4],
-        steps: &Steps,
-        stats: &mut MoveStats,
-    ) -> (MoveKind, bool, bool) {
+    fn try_mixed(&mut self, cum: &[f64; 4], steps: &Steps, stats: &mut MoveStats) {
         let i = 2 + self.rng.below(self.pos.len() - 2);
         let u = self.rng.uniform();
         let kind = MoveKind::ALL[cum.iter().position(|&c| u < c).unwrap_or(3)];
@@ -742,7 +738,6 @@ impl System {
             stats.near_tried[k] += 1;
             stats.near_accepted[k] += ok as u64;
         }
-        (kind, near, ok)
     }
 
     /// Whether a position is within [`NEAR`] of a macro-ion's contact surface.

@@ -108,6 +108,8 @@ impl FetchMinNonzero for std::sync::atomic::AtomicUsize {
 /// A raw pointer shared by parallel tasks that write disjoint elements.
 #[derive(Clone, Copy)]
 struct SyncPtr<T>(*mut T);
+// SAFETY: only used to write disjoint elements (one slot, pair force or history per pair) from
+// parallel tasks, each element by exactly one task; see each use.
 unsafe impl<T> Send for SyncPtr<T> {}
 unsafe impl<T> Sync for SyncPtr<T> {}
 impl<T> SyncPtr<T> {
@@ -117,7 +119,8 @@ impl<T> SyncPtr<T> {
     }
 }
 
-/// The per-atom arrays pass 1 reads (f and torque are written through [`SyncPtr`]).
+/// The per-atom arrays pass 1 reads (f and torque are written per force chunk through
+/// `par_chunks_mut`).
 struct AtomsView<'a> {
     x: &'a [Vec3],
     v: &'a [Vec3],

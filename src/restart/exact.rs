@@ -309,7 +309,12 @@ fn why_not(sim: &Simulation, from_file: bool) -> Option<String> {
         });
     };
     if from_file != c.file.is_some() {
-        return Some("there is no previous run whose last step it could continue".into());
+        return Some(if from_file {
+            "the step state is that of the last run in this process, not of the restart file".into()
+        } else {
+            "the step state comes from a restart file, and this is not the first run after              its read_restart"
+                .into()
+        });
     }
     let now = state_parts(sim);
     let changed = PARTS
