@@ -5,23 +5,6 @@
 
 mod common;
 use common::*;
-use std::process::Command;
-
-fn pack(dir: &std::path::Path, args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
-        .arg("pack")
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
 fn interior_ratio(stdout: &str) -> f64 {
     let line = stdout
         .lines()

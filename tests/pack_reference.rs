@@ -8,11 +8,17 @@ use common::*;
 use std::process::Command;
 
 fn make_specimen(dir: &std::path::Path) {
-    let out = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
-        .args([
-            "pack", "--method", "random", "--ratio", "0.62", "--box", "30", "30", "20",
-        ])
-        .args([
+    pack(
+        dir,
+        &[
+            "--method",
+            "random",
+            "--ratio",
+            "0.62",
+            "--box",
+            "30",
+            "30",
+            "20",
             "--boundary",
             "p",
             "p",
@@ -22,14 +28,7 @@ fn make_specimen(dir: &std::path::Path) {
             "--out",
             "pack.data",
             "--no-tables",
-        ])
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+        ],
     );
 }
 

@@ -10,18 +10,21 @@ use std::process::Command;
 #[test]
 fn relax_deck_reaches_rest_in_csh_dem_and_lmp() {
     let dir = out_dir("pack_relax");
-    let out = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
-        .args([
-            "pack", "--ratio", "0.64", "--box", "40", "40", "25", "--seed", "2",
-        ])
-        .args(["--out", "specimen.data", "--no-tables"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    pack(
+        &dir,
+        &[
+            "--ratio",
+            "0.64",
+            "--box",
+            "40",
+            "40",
+            "25",
+            "--seed",
+            "2",
+            "--out",
+            "specimen.data",
+            "--no-tables",
+        ],
     );
     let deck = root().join("inputs").join("in.relax");
     let n = csh_dem::output::data::read(dir.join("specimen.data").to_str().unwrap())

@@ -188,16 +188,7 @@ pub fn state_parts(sim: &Simulation) -> Vec<u64> {
         hash(&|e| e.i64(sim.step)),
         hash(&|e| e.f64(sim.dt)),
         hash(&|e| e.bool(sim.lost_ok)),
-        hash(&|e| {
-            let s = &sim.neighbor;
-            e.f64(s.skin);
-            e.i64(s.every);
-            e.i64(s.delay);
-            e.bool(s.check);
-            e.i64(s.sort_every);
-            e.f64(s.sort_binsize);
-            e.i64(sim.list.next_sort);
-        }),
+        hash(&|e| super::state::encode_neighbor(e, sim, false)),
         hash(&|e| super::state::encode_domain(e, &sim.domain)),
         hash(&|e| {
             for k in 0..32u32 {

@@ -30,19 +30,7 @@ pub fn capture(sim: &Simulation, within_run: bool) -> Result<Vec<u8>> {
         e.str(sim.atom_style.as_deref().unwrap_or(""));
     });
     e.section("domain", |e| encode_domain(e, &sim.domain));
-    e.section("neighbor", |e| {
-        let n = &sim.neighbor;
-        e.f64(n.skin);
-        e.i64(n.every);
-        e.i64(n.delay);
-        e.bool(n.check);
-        e.bool(n.skin_set);
-        e.i64(n.sort_every);
-        e.f64(n.sort_binsize);
-        // when the next spatial sort is due: a sort the uninterrupted run would not do reorders
-        // the pair sums
-        e.i64(sim.list.next_sort);
-    });
+    e.section("neighbor", |e| encode_neighbor(e, sim, true));
     e.section("groups", |e| {
         for k in 0..32u32 {
             let name = sim
@@ -119,6 +107,24 @@ pub fn capture(sim: &Simulation, within_run: bool) -> Result<Vec<u8>> {
         });
     }
     Ok(e.buf)
+}
+
+/// The neighbor settings; without `skin_set` (whether the deck gave `neighbor`) they are what a
+/// continued run must share (`exact::state_parts` hashes them).
+pub(super) fn encode_neighbor(e: &mut Encoder, sim: &Simulation, skin_set: bool) {
+    let n = &sim.neighbor;
+    e.f64(n.skin);
+    e.i64(n.every);
+    e.i64(n.delay);
+    e.bool(n.check);
+    if skin_set {
+        e.bool(n.skin_set);
+    }
+    e.i64(n.sort_every);
+    e.f64(n.sort_binsize);
+    // when the next spatial sort is due: a sort the uninterrupted run would not do reorders
+    // the pair sums
+    e.i64(sim.list.next_sort);
 }
 
 pub(super) fn encode_domain(e: &mut Encoder, d: &Domain) {

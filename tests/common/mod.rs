@@ -96,6 +96,22 @@ fn run_command(mut cmd: Command, what: &str, dir: &Path, log: PathBuf) -> Run {
     }
 }
 
+/// `csh-dem pack ARGS` in `dir`; panics with its stderr if it fails; returns its stdout.
+pub fn pack(dir: &Path, args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
+        .arg("pack")
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 /// Runs `lmp -in deck` in `dir` with `-var` pairs, on `np` MPI ranks (1 = no mpirun).
 /// Output files named by the deck's variables land in `dir`; the log is `dir/<tag>.log`.
 pub fn lmp(deck: &Path, vars: &[(&str, &str)], dir: &Path, np: usize, tag: &str) -> Run {
