@@ -318,12 +318,7 @@ pub fn markdown(r: &Results, figures: &[PathBuf]) -> String {
                 "- `{}` ({}): {}",
                 f.id,
                 status_name(f.status),
-                f.error
-                    .as_deref()
-                    .unwrap_or("")
-                    .lines()
-                    .next()
-                    .unwrap_or("")
+                f.error_headline()
             );
         }
     }

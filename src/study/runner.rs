@@ -69,6 +69,18 @@ pub struct Record {
     pub analysis: Option<serde_json::Value>,
 }
 
+impl Record {
+    /// The first line of the run's error ("" when it has none): what one-line summaries show.
+    pub fn error_headline(&self) -> &str {
+        self.error
+            .as_deref()
+            .unwrap_or("")
+            .lines()
+            .next()
+            .unwrap_or("")
+    }
+}
+
 /// How to run a study.
 #[derive(Clone, Debug)]
 pub struct RunOptions {
@@ -322,15 +334,7 @@ pub fn run_all(study: &Study, plan: &[Run], o: &RunOptions) -> Result<Vec<Record
                         analysis::g(m.hardness),
                         m.popins
                     ),
-                    _ => format!(
-                        "FAILED: {}",
-                        rec.error
-                            .as_deref()
-                            .unwrap_or("")
-                            .lines()
-                            .next()
-                            .unwrap_or("")
-                    ),
+                    _ => format!("FAILED: {}", rec.error_headline()),
                 };
                 println!(
                     "[{}/{}] {} ({:.1} s): {what}",

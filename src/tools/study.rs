@@ -88,16 +88,7 @@ pub fn main(args: &[String]) -> Result<()> {
         println!("  {} figures", s.outputs.len() - 2);
     }
     for f in failed {
-        println!(
-            "  failed: {} ({})",
-            f.id,
-            f.error
-                .as_deref()
-                .unwrap_or("")
-                .lines()
-                .next()
-                .unwrap_or("")
-        );
+        println!("  failed: {} ({})", f.id, f.error_headline());
     }
     Ok(())
 }
