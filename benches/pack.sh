@@ -11,12 +11,8 @@
 # Usage: benches/pack.sh [cases...]   (default: 1e4 1e5 full)
 # Needs GNU /usr/bin/time. Prints a Markdown table: spheres, wall and CPU (user+sys) seconds,
 # peak resident memory, interior ratio, FIRE steps, and the data file size.
-set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-bin="$root/target/release/csh-dem"
-[ -x "$bin" ] || (cd "$root" && cargo build --release)
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
+# shellcheck source=benches/gnu_time.sh
+. "$(dirname "$0")/gnu_time.sh"
 cases=("$@"); [ ${#cases[@]} -gt 0 ] || cases=(1e4 1e5 full)
 echo "# $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "| case | options | spheres | wall s | CPU s | peak MiB | data MiB | interior ratio | FIRE steps |"
@@ -36,15 +32,11 @@ for c in "${cases[@]}"; do
   /usr/bin/time -v "$bin" pack $opt --boundary p p f --seed 1 --out "$out/$c.data" \
       >"$out/$c.out" 2>"$out/$c.time"
   n=$(sed -n 's/^pack: \([0-9]*\) spheres.*/\1/p' "$out/$c.out")
-  wall=$(sed -n 's/.*Elapsed (wall clock) time (h:mm:ss or m:ss): //p' "$out/$c.time" \
-         | awk -F: '{ if (NF==3) print $1*3600+$2*60+$3; else print $1*60+$2 }')
-  user=$(sed -n 's/.*User time (seconds): //p' "$out/$c.time")
-  sys=$(sed -n 's/.*System time (seconds): //p' "$out/$c.time")
-  rss=$(sed -n 's/.*Maximum resident set size (kbytes): //p' "$out/$c.time")
+  gnu_time "$out/$c.time"
   phi=$(sed -n 's/.*exact sphere-box volumes): \([0-9.]*\).*/\1/p' "$out/$c.out")
   steps=$(sed -n 's/^pack: \([0-9]*\) FIRE steps.*/\1/p' "$out/$c.out")
   size=$(du -m "$out/$c.data" | cut -f1)
   printf "| %s | \`%s\` | %s | %.1f | %.1f | %.1f | %s | %s | %s |\n" "$c" "$opt" "$n" "$wall" \
-    "$(echo "$user + $sys" | bc -l)" "$(echo "$rss/1024" | bc -l)" "$size" "$phi" "${steps:--}"
+    "$cpu" "$rss_mib" "$size" "$phi" "${steps:--}"
   rm -f "$out/$c.data"
 done
