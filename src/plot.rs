@@ -25,6 +25,8 @@ pub struct Series {
     pub scatter: bool,
     /// Symmetric vertical error bars, one per point (empty: none).
     pub yerr: Vec<f64>,
+    /// Palette index, to pair series (default: the series' position).
+    pub colour: Option<usize>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -324,7 +326,7 @@ pub fn render_svg(fig: &Figure) -> String {
         }
     }
     for (k, s) in fig.series.iter().enumerate() {
-        let c = PALETTE[k % PALETTE.len()];
+        let c = PALETTE[s.colour.unwrap_or(k) % PALETTE.len()];
         let pts: Vec<(f64, f64)> = s.points.iter().filter_map(|&(x, y)| pt(x, y)).collect();
         if !s.scatter && pts.len() > 1 {
             let mut d = String::new();
@@ -491,7 +493,7 @@ fn legend(
         r##"<rect x="{x0:.2}" y="{y0:.2}" width="{bw:.2}" height="{bh:.2}" fill="white" fill-opacity="0.9" stroke="#999999"/>"##
     );
     for (row, (k, s)) in entries.iter().enumerate() {
-        let c = PALETTE[k % PALETTE.len()];
+        let c = PALETTE[s.colour.unwrap_or(*k) % PALETTE.len()];
         let y = y0 + 16.0 + 22.0 * row as f64;
         if !s.scatter {
             let dash = if s.dashed {

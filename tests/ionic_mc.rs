@@ -12,7 +12,8 @@
 //! * at low coupling (monovalent ions, low sigma) the ion profiles around a lone sphere follow
 //!   the Poisson-Boltzmann cell model of the same volume (`ionic::pb`);
 //! * the force route (direct + electrostatic + contact) and the virtual-displacement
-//!   (free-energy) route give the same mean force between two charged spheres.
+//!   (free-energy) route give the same mean force between two charged spheres, and the
+//!   contact term from the shells extrapolated to contact equals the one from overlap counts.
 
 mod common;
 use common::*;
@@ -144,6 +145,8 @@ fn settings(eq: usize, prod: usize, seed: u64) -> RunSettings {
         production_sweeps: prod,
         blocks: 20,
         accuracy_pn: 0.2,
+        // the short test runs take 4 samples a sweep, as they were validated with
+        samples_per_sweep: 4,
         seed,
         ..RunSettings::default()
     }
@@ -186,7 +189,7 @@ fn lone_macro_ion_feels_no_mean_force() {
     assert_eq!(p.direct, 0.0);
     // the blocking analysis found a plateau: the error is not a lower bound
     assert!(p.plateau.iter().all(|&x| x), "{:?}", p.plateau);
-    // the contact term alone is ~kT/dr per collision: it must be resolved, and vanish
+    // one counted collision is ~kT/dr: the total must be resolved well below that, and vanish
     let kt_dr = m.kt_per_nm_pn() / run.dr;
     assert!(p.total.err < 0.5 * kt_dr, "too noisy: {:?}", p.total);
     assert!(p.total.mean.abs() < 3.0 * p.total.err, "{:?}", p.total);
@@ -418,6 +421,7 @@ fn force_route_and_virtual_displacement_route_agree() {
     let m = low_coupling(false, 0.5);
     let run = RunSettings {
         dr: 0.03,
+        dr_virtual: 0.03,
         ..settings(100, 1500, 7)
     };
     let p = System::new(&m, &run).unwrap().run(&run, &|| {});
@@ -431,6 +435,14 @@ fn force_route_and_virtual_displacement_route_agree() {
         "force route {:?} vs virtual route {:?}",
         p.total,
         p.virtual_route
+    );
+    // the contact term from the shells at contact and from overlap counts (same samples, so
+    // their difference is far better known than each; 3 errors of one is loose)
+    assert!(
+        (p.contact.mean - p.contact_dr().mean).abs() < 3.0 * p.contact.err.max(p.contact_dr().err),
+        "shells at contact {:?} vs overlap counts {:?}",
+        p.contact,
+        p.contact_dr()
     );
     // both resolve the double-layer repulsion
     assert!(p.total.mean > 2.0 * p.total.err, "{:?}", p.total);

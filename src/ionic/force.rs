@@ -6,17 +6,35 @@
 //!
 //! * direct term: the Ewald force of one macro-ion's charge on the other (with images);
 //! * electrostatic term: the Ewald force of all small ions on the macro-ion, averaged;
-//! * contact term (eq 11): F_hs = kT (<N_in> - <N_out>) / dr, where N_in (N_out) counts the ions
-//!   a virtual displacement dr of the macro-ion towards (away from) the other would overlap:
-//!   collisions in front push the spheres apart, those behind pull them together. As dr -> 0
-//!   this is kT times the contact density integrated over the projected area (the contact
-//!   theorem); the bias is O(dr).
+//! * contact term (eq 11): kT times the contact density of the ions integrated over the
+//!   contact surface with the weight cos(theta) (theta from the direction towards the other
+//!   macro-ion; the contact theorem). The condensed Ca2+ layer at 0.57 C/m2 decays over
+//!   ~0.03 nm, so any finite-width estimate of a contact value is biased; two estimators with
+//!   biases of different origin, both resolved in width h over [`SHELL_BINS`] steps up to
+//!   h_max = 2 dr:
+//!   - shells ([`Sample::shell`], the default after extrapolation, [`Sample::contact`]): the
+//!     ions in the shell [h, h + dh) above the contact surface, each shifted radially onto it
+//!     with the Boltzmann factor of the shift (zero on overlap), times the Jacobian
+//!     (R_c / r)^2. By the potential-distribution identity
+//!     rho(x) = <sum_i delta(r_i - y) exp(-dU_i(y -> x))> the electrostatic decay is priced
+//!     exactly; what remains is O(h) and slow: configurations where the ion fits at contact
+//!     but not at height h (another ion or the partner in the sliver between) are never
+//!     sampled. The shells are extrapolated to contact by a least-squares line
+//!     ([`contact_at_contact`]);
+//!   - overlap counts ([`Sample::counts`]): kT (<N_in> - <N_out>) / h, N_in (N_out) = ions a
+//!     virtual displacement h of the macro-ion towards (away from) the other would overlap
+//!     (the report's eq 11, sign fixed): the contact density averaged over a shell of width
+//!     h cos(theta), so biased by the fast electrostatic decay. Kept as the check.
 //!
 //! * second route, virtual displacements (free-energy perturbation): displace a macro-ion by
 //!   +-dr along the line of centres, all ions frozen; with w = exp(-dU/kT), zero on overlap,
-//!   A(r +- dr) - A(r) = -kT ln <w_+->, so F = -dA/dr = kT (ln<w_out> - ln<w_in>) / (2 dr)
-//!   (error O(dr^2)). It prices the electrostatics and the collisions together, through the
-//!   energy rather than the forces, so agreement with the force route checks both
+//!   ln Z(r +- dr) / Z(r) = ln <w_+-> - ln P0_-+: the Boltzmann factor prices the ions the
+//!   sphere would move into, and P0 (the probability that the opposite displacement overlaps
+//!   nothing) prices the volume it uncovers behind, which configurations at r cannot sample
+//!   (ions there are inside the sphere). Without that second term the route gives only half
+//!   the contact force. F = kT (ln Z(r + dr) - ln Z(r - dr)) / (2 dr); error O(dr) from the
+//!   uncovered volume, O(dr^2) for the electrostatics. It prices the electrostatics through
+//!   the energy rather than the forces, so agreement with the force route checks both
 //!   ([`virtual_force`], jackknife errors over blocks).
 //!
 //! Errors: [`Blocking`] (Flyvbjerg-Petersen blocking with an automatic plateau, and the
@@ -26,17 +44,48 @@
 //! To add an estimator, give it a column in [`Sample`] and a `Blocking::of` of its series in
 //! `System::run`.
 
-/// One sample of the three fluctuating parts [kT/nm].
+/// Shell bins of the contact estimators; the bins are dr / 4 wide, up to 2 dr, so bin 3 ends
+/// at dr and bin 7 at 2 dr ([`Sample::contact_dr`], `PointResult::contact_dr`).
+pub const SHELL_BINS: usize = 8;
+
+/// One sample of the fluctuating parts [kT/nm].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Sample {
     pub electrostatic: f64,
+    /// The contact term: the shells extrapolated to contact.
     pub contact: f64,
-    /// The contact term with twice the virtual displacement (bias check: O(dr)).
-    pub contact_2dr: f64,
+    /// The contact term from the ions in shell k ([k, k + 1) h_max / K above contact) shifted
+    /// onto contact.
+    pub shell: [f64; SHELL_BINS],
+    /// The contact term from overlap counts of a displacement (k + 1) h_max / K.
+    pub counts: [f64; SHELL_BINS],
     /// ln of the Boltzmann factors of the outward and inward virtual displacements of each
     /// macro-ion (-inf on overlap).
     pub ln_w_out: [f64; 2],
     pub ln_w_in: [f64; 2],
+}
+
+impl Sample {
+    /// The overlap-count contact term at the virtual displacement dr.
+    pub fn contact_dr(&self) -> f64 {
+        self.counts[SHELL_BINS / 2 - 1]
+    }
+}
+
+/// The contact value of the shell estimates: the least-squares straight line through the
+/// shells at their centres, (k + 1/2) dh, evaluated at h = 0 (linear in the shells, so a
+/// per-sample series for the blocking analysis).
+pub fn contact_at_contact(shell: &[f64; SHELL_BINS]) -> f64 {
+    let k = SHELL_BINS as f64;
+    let mean_x = k / 2.0; // centres 0.5 .. K - 0.5, in bins
+    let sxx: f64 = (0..SHELL_BINS)
+        .map(|b| (b as f64 + 0.5 - mean_x).powi(2))
+        .sum();
+    shell
+        .iter()
+        .enumerate()
+        .map(|(b, g)| g * (1.0 / k - mean_x * (b as f64 + 0.5 - mean_x) / sxx))
+        .sum()
 }
 
 /// Mean and standard error from block averaging.
@@ -228,6 +277,8 @@ fn ln_mean_exp<'a>(x: impl Iterator<Item = &'a f64> + Clone) -> f64 {
 
 /// The virtual-displacement (free-energy) route to the mean force [kT/nm] from the samples'
 /// Boltzmann factors, both macro-ions pooled, with a jackknife error over `blocks` blocks.
+/// ln Z(r + dr) - ln Z(r - dr) = ln<w_out> - ln P0_in - ln<w_in> + ln P0_out, P0 = the
+/// fraction of displacements that overlap nothing (module docs).
 pub fn virtual_force(samples: &[Sample], dr: f64, blocks: usize) -> Estimate {
     let f = |s: &[Sample], skip: std::ops::Range<usize>| -> f64 {
         let keep = |k: &usize| !skip.contains(k);
@@ -239,7 +290,10 @@ pub fn virtual_force(samples: &[Sample], dr: f64, blocks: usize) -> Estimate {
             .filter(keep)
             .flat_map(|k| s[k].ln_w_in)
             .collect();
-        (ln_mean_exp(outs.iter()) - ln_mean_exp(ins.iter())) / (2.0 * dr)
+        let ln_p0 =
+            |w: &[f64]| (w.iter().filter(|x| x.is_finite()).count() as f64 / w.len() as f64).ln();
+        (ln_mean_exp(outs.iter()) - ln_p0(&ins) - ln_mean_exp(ins.iter()) + ln_p0(&outs))
+            / (2.0 * dr)
     };
     let n = samples.len();
     let b = blocks.clamp(1, n.max(1));
@@ -258,12 +312,6 @@ pub fn virtual_force(samples: &[Sample], dr: f64, blocks: usize) -> Estimate {
         mean,
         err: var.sqrt(),
     }
-}
-
-/// The contact-term sample from the two virtual-displacement counts [kT/nm].
-#[inline]
-pub fn contact_force(n_in: usize, n_out: usize, dr: f64) -> f64 {
-    (n_in as f64 - n_out as f64) / dr
 }
 
 #[cfg(test)]
@@ -306,6 +354,41 @@ mod tests {
             })
             .collect();
         assert_eq!(virtual_force(&blocked, dr, 20).mean, f64::INFINITY);
+    }
+
+    #[test]
+    fn shells_extrapolate_a_straight_line_to_contact() {
+        let line: [f64; SHELL_BINS] = std::array::from_fn(|b| 7.0 - 2.0 * (b as f64 + 0.5));
+        assert!((contact_at_contact(&line) - 7.0).abs() < 1e-12);
+        // the weights sum to one: a flat profile is its own contact value
+        assert!((contact_at_contact(&[3.0; SHELL_BINS]) - 3.0).abs() < 1e-12);
+    }
+
+    /// Hard collisions only: inward displacements overlap with probability 0.3, outward ones
+    /// with 0.1. The sphere is pushed out: ln Z(r + dr) / Z(r - dr) = 2 ln(0.9 / 0.7), half of
+    /// it from the Boltzmann factors, half from the uncovered volume (P0 of the opposite move).
+    #[test]
+    fn virtual_route_prices_the_uncovered_volume() {
+        let mut r = crate::xoshiro::Rng::new(6);
+        let dr = 0.02;
+        let w = |p: f64, r: &mut crate::xoshiro::Rng| {
+            if r.uniform() < p {
+                f64::NEG_INFINITY
+            } else {
+                0.0
+            }
+        };
+        let samples: Vec<Sample> = (0..100_000)
+            .map(|_| Sample {
+                ln_w_out: [w(0.1, &mut r), w(0.1, &mut r)],
+                ln_w_in: [w(0.3, &mut r), w(0.3, &mut r)],
+                ..Default::default()
+            })
+            .collect();
+        let e = virtual_force(&samples, dr, 20);
+        let want = (0.9f64 / 0.7).ln() / dr;
+        assert!((e.mean - want).abs() < 4.0 * e.err, "{e:?} vs {want}");
+        assert!(e.err < 0.03 * want, "{e:?}");
     }
 
     /// AR(1) series x_t = phi x_(t-1) + e_t: rho(k) = phi^k, so the integrated correlation

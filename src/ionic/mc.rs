@@ -27,7 +27,7 @@
 //! symmetric proposal in [`System::propose`]; [`System::metropolis`] prices and applies it.
 
 use super::ewald::{min_image, Ewald, EwaldParams, KVectors, Recip};
-use super::force::{contact_force, virtual_force, Blocking, Estimate, Sample};
+use super::force::{contact_at_contact, virtual_force, Blocking, Estimate, Sample, SHELL_BINS};
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::xoshiro::Rng;
@@ -233,8 +233,11 @@ pub struct RunSettings {
     pub equilibration_sweeps: usize,
     pub production_sweeps: usize,
     pub blocks: usize,
-    /// Virtual displacement of the macro-ion for the contact term [nm].
+    /// Virtual displacement of the macro-ion for the counted contact term [nm]; both contact
+    /// estimators are resolved in steps of dr / 4 up to 2 dr.
     pub dr: f64,
+    /// Virtual displacement of the free-energy route [nm] (its bias is O(dr_virtual)).
+    pub dr_virtual: f64,
     /// Target rms Ewald force error (Kolafa-Perram) [pN].
     pub accuracy_pn: f64,
     /// Real-space cutoff [nm] (default L/2).
@@ -256,11 +259,12 @@ impl Default for RunSettings {
             production_sweeps: 1000,
             blocks: 20,
             dr: 0.02,
+            dr_virtual: 0.005,
             accuracy_pn: 0.05,
             rc: None,
             delta: 0.5,
             mix: MoveMix::default(),
-            samples_per_sweep: 4,
+            samples_per_sweep: 1,
             seed: 1,
         }
     }
@@ -528,6 +532,7 @@ pub struct PointResult {
     pub n_k: usize,
     pub direct: f64,
     pub electrostatic: Estimate,
+    /// Contact term: the shells extrapolated to contact (the one in `total`).
     pub contact: Estimate,
     pub total: Estimate,
     /// The same mean force from the second route (free-energy change of virtual macro-ion
@@ -542,11 +547,23 @@ pub struct PointResult {
     /// (blocking analysis), with their uncertainties, and whether each error is on a plateau.
     pub tau: [Estimate; 3],
     pub plateau: [bool; 3],
-    /// Contact term with twice the virtual displacement (2 dr) [pN]: the O(dr) bias check.
-    pub contact_2dr: Estimate,
+    /// The contact term from each shell (dr / 4 wide, up to 2 dr) and from the overlap
+    /// counts of displacements dr / 4 .. 2 dr [pN] (see [`super::force`]).
+    pub shell: [Estimate; SHELL_BINS],
+    pub counts: [Estimate; SHELL_BINS],
     pub samples: usize,
     pub samples_per_sweep: usize,
     pub moves_per_second: f64,
+}
+
+impl PointResult {
+    /// The overlap-count contact term at the virtual displacement dr and at 2 dr [pN].
+    pub fn contact_dr(&self) -> Estimate {
+        self.counts[SHELL_BINS / 2 - 1]
+    }
+    pub fn contact_2dr(&self) -> Estimate {
+        self.counts[SHELL_BINS - 1]
+    }
 }
 
 impl System {
@@ -790,14 +807,7 @@ impl System {
                 c + d * cs + u.cross(d) * sn + u * (u.dot(d) * (1.0 - cs))
             }
         };
-        let mut to = Vec3::new(to.x.rem_euclid(l), to.y.rem_euclid(l), to.z.rem_euclid(l));
-        // rem_euclid can round up to l itself
-        for a in 0..3 {
-            if to[a] >= l {
-                to[a] = 0.0;
-            }
-        }
-        Some(to)
+        Some(wrap(to, l))
     }
 
     /// Hard-sphere test, then Metropolis on the Ewald energy change; applies an accepted move.
@@ -892,7 +902,7 @@ impl System {
 
     /// The fluctuating parts of the mean force in the current configuration [kT/nm], and the
     /// virtual-displacement weights of the second route.
-    pub fn sample(&mut self, dr: f64) -> Sample {
+    pub fn sample(&mut self, dr: f64, dr_virtual: f64) -> Sample {
         let l = self.model.box_l;
         let macros = self.sampled_macros();
         let share = 1.0 / macros.len() as f64;
@@ -913,23 +923,22 @@ impl System {
             }
         }
         // virtual displacements: macro-ion 1 inward is -axis, macro-ion 0 inward is +axis
-        let (mut hs, mut hs2) = (0.0, 0.0);
+        let (mut shell, mut counts) = ([0.0; SHELL_BINS], [0.0; SHELL_BINS]);
         let mut ln_w = [[f64::NEG_INFINITY; 2]; 2];
         for (k, &(m, sign)) in macros.iter().enumerate() {
             let out = self.axis * sign;
-            let r_in = self.pos[m] - out * dr;
-            let r_out = self.pos[m] + out * dr;
-            let n_in = self.overlaps_at(m, r_in);
-            let n_out = self.overlaps_at(m, r_out);
-            hs += share * contact_force(n_in, n_out, dr);
-            let n_in2 = self.overlaps_at(m, self.pos[m] - out * (2.0 * dr));
-            let n_out2 = self.overlaps_at(m, self.pos[m] + out * (2.0 * dr));
-            hs2 += share * contact_force(n_in2, n_out2, 2.0 * dr);
+            let (sh, ct) = self.contact_profile(m, -out, 2.0 * dr);
+            for b in 0..SHELL_BINS {
+                shell[b] += share * sh[b];
+                counts[b] += share * ct[b];
+            }
             // route 2: Boltzmann factors of the whole displacement (overlap = weight 0)
-            if n_out == 0 {
+            let r_out = self.pos[m] + out * dr_virtual;
+            let r_in = self.pos[m] - out * dr_virtual;
+            if self.overlaps_at(m, r_out) == 0 {
                 ln_w[k][0] = -self.macro_trial_energy(m, r_out);
             }
-            if n_in == 0 {
+            if self.overlaps_at(m, r_in) == 0 {
                 ln_w[k][1] = -self.macro_trial_energy(m, r_in);
             }
         }
@@ -938,11 +947,62 @@ impl System {
         }
         Sample {
             electrostatic: el,
-            contact: hs,
-            contact_2dr: hs2,
+            contact: contact_at_contact(&shell),
+            shell,
+            counts,
             ln_w_out: [ln_w[0][0], ln_w[1][0]],
             ln_w_in: [ln_w[0][1], ln_w[1][1]],
         }
+    }
+
+    /// The two contact estimators of macro-ion m [1/nm; times kT: the force along `inward`],
+    /// resolved in [`SHELL_BINS`] steps of h_max / K (see [`super::force`]):
+    /// * shells: the ions in [b, b + 1) h_max / K above the contact surface, each shifted
+    ///   radially onto it with the Boltzmann factor of the shift (0 if it would overlap an ion
+    ///   or the partner), weighted by cos(theta) towards `inward` and the Jacobian (R_c / r)^2,
+    ///   over the shell width;
+    /// * counts: (N_in - N_out) / h of virtual displacements h = (b + 1) h_max / K.
+    ///
+    /// Only ions within h_max of contact can take part in either.
+    fn contact_profile(
+        &mut self,
+        m: usize,
+        inward: Vec3,
+        h_max: f64,
+    ) -> ([f64; SHELL_BINS], [f64; SHELL_BINS]) {
+        let l = self.model.box_l;
+        let rc = self.contact2[m].sqrt();
+        let dh = h_max / SHELL_BINS as f64;
+        let mut shell = [0.0; SHELL_BINS];
+        let mut net = [0i64; SHELL_BINS];
+        for j in 2..self.pos.len() {
+            let d = min_image(self.pos[j] - self.pos[m], l);
+            let r2 = d.norm2();
+            if r2 >= (rc + h_max).powi(2) {
+                continue;
+            }
+            // |d -+ h inward|^2 < rc^2: the displaced sphere would overlap ion j
+            let along = d.dot(inward);
+            for (b, n) in net.iter_mut().enumerate() {
+                let h = (b + 1) as f64 * dh;
+                let base = r2 + h * h - rc * rc;
+                *n += (base < 2.0 * h * along) as i64 - (base < -2.0 * h * along) as i64;
+            }
+            let r = r2.sqrt();
+            let u = d * (1.0 / r);
+            // just outside contact: the overlap tests are strict
+            let to = wrap(self.pos[m] + u * (rc * (1.0 + 1e-12)), l);
+            if overlaps_macro(&self.pos, to, l, self.contact2)
+                || overlaps_ion(&self.cells, &self.pos, j, to, l, self.ion_d2)
+            {
+                continue;
+            }
+            let b = (((r - rc) / dh) as usize).min(SHELL_BINS - 1);
+            let w = (-self.trial_energy(j, to)).exp();
+            shell[b] += u.dot(inward) * w * (rc / r).powi(2) / dh;
+        }
+        let counts = std::array::from_fn(|b| net[b] as f64 / ((b + 1) as f64 * dh));
+        (shell, counts)
     }
 
     /// Equilibrate (tuning the steps), then sample `samples_per_sweep` times per sweep with
@@ -1010,7 +1070,7 @@ impl System {
                 for _ in 0..chunk {
                     self.try_mixed(&cum, &steps, &mut stats);
                 }
-                samples.push(self.sample(run.dr));
+                samples.push(self.sample(run.dr, run.dr_virtual));
             }
             moves += n;
             if sweep % 50 == 49 {
@@ -1024,9 +1084,13 @@ impl System {
         let series = |f: &dyn Fn(&Sample) -> f64| -> Vec<f64> { samples.iter().map(f).collect() };
         let el = Blocking::of(&series(&|x| x.electrostatic));
         let hs = Blocking::of(&series(&|x| x.contact));
-        let hs2 = Blocking::of(&series(&|x| x.contact_2dr));
+        let profile = |f: &dyn Fn(&Sample) -> &[f64; SHELL_BINS]| -> [Estimate; SHELL_BINS] {
+            std::array::from_fn(|b| Blocking::of(&series(&|x| f(x)[b])).estimate().scaled(s))
+        };
+        let shell = profile(&|x| &x.shell);
+        let counts = profile(&|x| &x.counts);
         let tot = Blocking::of(&series(&|x| direct + x.electrostatic + x.contact));
-        let virt = virtual_force(&samples, run.dr, run.blocks);
+        let virt = virtual_force(&samples, run.dr_virtual, run.blocks);
         let sweeps = |b: &Blocking| Estimate {
             mean: b.tau / per as f64,
             err: b.tau_err / per as f64,
@@ -1047,12 +1111,26 @@ impl System {
             stats,
             tau: [sweeps(&el), sweeps(&hs), sweeps(&tot)],
             plateau: [el.plateau, hs.plateau, tot.plateau],
-            contact_2dr: hs2.estimate().scaled(s),
+            shell,
+            counts,
             samples: samples.len(),
             samples_per_sweep: per,
             moves_per_second: moves as f64 / secs.max(1e-9),
         }
     }
+}
+
+/// A position wrapped into the box [0, L)^3.
+#[inline]
+fn wrap(r: Vec3, l: f64) -> Vec3 {
+    let mut to = Vec3::new(r.x.rem_euclid(l), r.y.rem_euclid(l), r.z.rem_euclid(l));
+    // rem_euclid can round up to l itself
+    for a in 0..3 {
+        if to[a] >= l {
+            to[a] = 0.0;
+        }
+    }
+    to
 }
 
 #[inline]
@@ -1281,6 +1359,7 @@ mod tests {
         };
         let run = RunSettings {
             dr: 0.02,
+            dr_virtual: 0.02,
             ..RunSettings::default()
         };
         let mut s = System::new(&m, &run).unwrap();
@@ -1309,7 +1388,7 @@ mod tests {
         let rho = 2000.0 / (l.powi(3) - v_excl);
         let r = m.centre_distance();
         let want = -rho * PI * (rc_ex * rc_ex - r * r / 4.0);
-        let mut hs = Vec::new();
+        let mut samples = Vec::new();
         // every move type (rotations about the spheres included), mostly large for speed
         let steps = Steps {
             small: 0.3,
@@ -1322,20 +1401,34 @@ mod tests {
         let mut stats = MoveStats::default();
         for _ in 0..10_000 {
             s.mixed_moves(2000, &mix, &steps, &mut stats);
-            hs.push(s.sample(run.dr).contact);
+            samples.push(s.sample(run.dr, run.dr_virtual));
         }
-        let e = block_average(&hs, 20);
-        eprintln!(
-            "depletion: contact {} +- {} kT/nm, exact {want}",
-            e.mean, e.err
-        );
-        assert!(
-            (e.mean - want).abs() < 0.05 * want.abs() + 3.0 * e.err,
-            "contact force {} +- {} kT/nm, depletion {want}",
-            e.mean,
-            e.err
-        );
-        assert!(e.err < 0.06 * want.abs(), "too noisy: {}", e.err);
+        // the three estimators of the same force: shells at contact, overlap counts (dr), and
+        // the free-energy route (half of this without its uncovered-volume term)
+        let series = |f: fn(&Sample) -> f64| samples.iter().map(f).collect::<Vec<_>>();
+        for (name, e) in [
+            (
+                "shells at contact",
+                block_average(&series(|x| x.contact), 20),
+            ),
+            (
+                "overlap counts",
+                block_average(&series(|x| x.contact_dr()), 20),
+            ),
+            ("free energy", virtual_force(&samples, run.dr_virtual, 20)),
+        ] {
+            eprintln!(
+                "depletion, {name}: {} +- {} kT/nm, exact {want}",
+                e.mean, e.err
+            );
+            assert!(
+                (e.mean - want).abs() < 0.05 * want.abs() + 3.0 * e.err,
+                "{name}: {} +- {} kT/nm, depletion {want}",
+                e.mean,
+                e.err
+            );
+            assert!(e.err < 0.06 * want.abs(), "{name} too noisy: {}", e.err);
+        }
     }
 
     /// Hard ions (0.4 nm, 384 ions at 1.3 M) around a lone neutral sphere, no charges: the contact
@@ -1366,19 +1459,27 @@ mod tests {
         };
         let mut stats = MoveStats::default();
         s.mixed_moves(100 * n, &MoveMix::default(), &steps, &mut stats);
-        let mut hs = Vec::new();
+        let mut samples = Vec::new();
         for _ in 0..3000 {
             s.mixed_moves(n / 2, &MoveMix::default(), &steps, &mut stats);
-            hs.push(s.sample(run.dr).contact);
+            samples.push(s.sample(run.dr, run.dr_virtual));
         }
-        let b = Blocking::of(&hs);
-        eprintln!(
-            "lone neutral sphere: contact {:.3} +- {:.3} kT/nm, tau {:.1} samples, plateau {}",
-            b.mean, b.err, b.tau, b.plateau
-        );
-        assert!(b.plateau, "{b:?}");
-        assert!(b.mean.abs() < 3.0 * b.err, "{b:?}");
-        assert!(b.err < 0.1 / run.dr, "too noisy: {b:?}");
+        for (name, f) in [
+            (
+                "shells at contact",
+                (|x: &Sample| x.contact) as fn(&Sample) -> f64,
+            ),
+            ("overlap counts", |x: &Sample| x.contact_dr()),
+        ] {
+            let b = Blocking::of(&samples.iter().map(f).collect::<Vec<_>>());
+            eprintln!(
+                "lone neutral sphere, {name}: {:.3} +- {:.3} kT/nm, tau {:.1} samples, plateau {}",
+                b.mean, b.err, b.tau, b.plateau
+            );
+            assert!(b.plateau, "{name}: {b:?}");
+            assert!(b.mean.abs() < 3.0 * b.err, "{name}: {b:?}");
+            assert!(b.err < 0.1 / run.dr, "{name} too noisy: {b:?}");
+        }
     }
 
     #[test]

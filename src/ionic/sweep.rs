@@ -14,7 +14,7 @@
 //! To add an output, write it from the `&[PointResult]` the sweep returns.
 
 use super::ewald::EwaldParams;
-use super::force::Estimate;
+use super::force::{Estimate, SHELL_BINS};
 use super::mc::{Model, MoveKind, MoveStats, PointResult, RunSettings, Steps, System};
 use crate::error::{Error, Result};
 use crate::plot::{write_atomic, Figure, Series};
@@ -71,17 +71,19 @@ impl Sweep {
             ));
         }
         r.mix.validate()?;
-        if !(r.dr > 0.0 && r.accuracy_pn > 0.0 && r.delta > 0.0) {
+        if !(r.dr > 0.0 && r.dr_virtual > 0.0 && r.accuracy_pn > 0.0 && r.delta > 0.0) {
             return Err(Error::new(
-                "ionic-mc: --dr, --accuracy and --delta must be positive",
+                "ionic-mc: --dr, --dr-virtual, --accuracy and --delta must be positive",
             ));
         }
         for (m, _) in self.points() {
             m.validate()?;
-            if m.gap < r.dr {
+            // the counts displace the macro-ion by up to 2 dr towards its partner
+            if m.gap < (2.0 * r.dr).max(r.dr_virtual) {
                 return Err(Error::new(format!(
-                    "ionic-mc: gap {} nm is below the virtual displacement --dr {} nm",
-                    m.gap, r.dr
+                    "ionic-mc: gap {} nm is below twice the virtual displacement --dr {} nm or \
+                     --dr-virtual {} nm",
+                    m.gap, r.dr, r.dr_virtual
                 )));
             }
         }
@@ -155,7 +157,7 @@ pub fn point_seed(seed: u64, sigma: f64, gap: f64) -> u64 {
 
 /// The fingerprint a stored point must carry to be reused: everything that determines it.
 fn fingerprint(m: &Model, r: &RunSettings) -> String {
-    format!("{m:?} {r:?} v3")
+    format!("{m:?} {r:?} v4")
 }
 
 /// One finished point as a small text file: fingerprint line, then `name value` lines.
@@ -170,7 +172,13 @@ pub fn point_text(p: &PointResult, r: &RunSettings) -> String {
     e(&mut s, "contact", p.contact);
     e(&mut s, "total", p.total);
     e(&mut s, "virtual_route", p.virtual_route);
-    e(&mut s, "contact_2dr", p.contact_2dr);
+    for (name, v) in [("shell", &p.shell), ("counts", &p.counts)] {
+        let _ = write!(s, "{name}");
+        for x in v {
+            let _ = write!(s, " {:e} {:e}", x.mean, x.err);
+        }
+        let _ = writeln!(s);
+    }
     for (k, name) in ["tau_electrostatic", "tau_contact", "tau_total"]
         .iter()
         .enumerate()
@@ -237,6 +245,16 @@ pub fn parse_point(text: &str, m: &Model, r: &RunSettings) -> Option<PointResult
             err: num(k, 1)?,
         })
     };
+    let profile = |k: &str| -> Option<[Estimate; SHELL_BINS]> {
+        let mut v = [Estimate::default(); SHELL_BINS];
+        for (b, x) in v.iter_mut().enumerate() {
+            *x = Estimate {
+                mean: num(k, 2 * b)?,
+                err: num(k, 2 * b + 1)?,
+            };
+        }
+        Some(v)
+    };
     Some(PointResult {
         model: m.clone(),
         macro_charge: m.macro_charge(),
@@ -274,7 +292,8 @@ pub fn parse_point(text: &str, m: &Model, r: &RunSettings) -> Option<PointResult
             num("tau_contact", 2)? != 0.0,
             num("tau_total", 2)? != 0.0,
         ],
-        contact_2dr: est("contact_2dr")?,
+        shell: profile("shell")?,
+        counts: profile("counts")?,
         samples: num("samples", 0)? as usize,
         samples_per_sweep: num("samples", 1)? as usize,
         moves_per_second: num("moves_per_second", 0)?,
@@ -339,17 +358,22 @@ pub fn details_text(results: &[PointResult], command: &str) -> String {
         "# errors: blocking analysis (Flyvbjerg-Petersen, Jonsson plateau); tau = integrated correlation time in sweeps; plateau 0 = series too short, error is a lower bound"
     );
     let mut head = String::from(
-        "# sigma[C/m2] gap[nm] Z[e] N_cation N_anion F_direct F_elec err_elec F_contact err_contact F_total err_total F_virtual err_virtual F_contact_2dr err_contact_2dr tau_elec tau_contact tau_total err_tau_total plateau_total sweeps acceptance small[nm] large[nm] angle[rad]",
+        "# sigma[C/m2] gap[nm] Z[e] N_cation N_anion F_direct F_elec err_elec F_contact err_contact F_total err_total F_virtual err_virtual F_contact_dr err_contact_dr F_contact_2dr err_contact_2dr tau_elec tau_contact tau_total err_tau_total plateau_total sweeps acceptance small[nm] large[nm] angle[rad]",
     );
     for k in MoveKind::ALL {
         let _ = write!(head, " acc_{0} acc_{0}_near", k.name());
     }
     let _ = write!(head, " alpha[1/nm] rc[nm] n_max N_k moves_per_s");
+    for name in ["shell", "count"] {
+        for b in 0..SHELL_BINS {
+            let _ = write!(head, " F_{name}{b} err_{name}{b}");
+        }
+    }
     let _ = writeln!(s, "{head}");
     for p in results {
         let _ = write!(
             s,
-            "{} {:.4} {} {} {} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.2} {:.2} {:.2} {:.2} {} {} {:.4} {:.4} {:.4} {:.4}",
+            "{} {:.4} {} {} {} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.3} {:.2} {:.2} {:.2} {:.2} {} {} {:.4} {:.4} {:.4} {:.4}",
             p.model.sigma,
             p.model.gap,
             p.macro_charge,
@@ -364,8 +388,10 @@ pub fn details_text(results: &[PointResult], command: &str) -> String {
             p.total.err,
             p.virtual_route.mean,
             p.virtual_route.err,
-            p.contact_2dr.mean,
-            p.contact_2dr.err,
+            p.contact_dr().mean,
+            p.contact_dr().err,
+            p.contact_2dr().mean,
+            p.contact_2dr().err,
             p.tau[0].mean,
             p.tau[1].mean,
             p.tau[2].mean,
@@ -385,11 +411,15 @@ pub fn details_text(results: &[PointResult], command: &str) -> String {
                 p.stats.near_acceptance(k)
             );
         }
-        let _ = writeln!(
+        let _ = write!(
             s,
             " {:.5} {:.3} {} {} {:.0}",
             p.ewald.alpha, p.ewald.rc, p.ewald.n_max, p.n_k, p.moves_per_second
         );
+        for x in p.shell.iter().chain(&p.counts) {
+            let _ = write!(s, " {:.3} {:.3}", x.mean, x.err);
+        }
+        let _ = writeln!(s);
     }
     s
 }
@@ -413,6 +443,68 @@ pub fn figure(results: &[PointResult], sigmas: &[f64]) -> Figure {
             .into(),
         xlabel: "gap [nm]".into(),
         ylabel: "mean force [pN] (negative = attraction)".into(),
+        series,
+        hlines: vec![(0.0, String::new())],
+        ..Default::default()
+    }
+}
+
+/// The contact term resolved in width for the points of one sigma: the shells (ions within
+/// [k dh, (k + 1) dh) shifted onto contact) at their centres with the least-squares line that
+/// extrapolates them to contact (dashed, ending at `F_contact`), and the overlap counts at the
+/// displacements (k + 1) dh; dh = dr / 4. The two estimators must meet at h = 0.
+pub fn contact_figure(results: &[PointResult], sigma: f64, dr: f64) -> Figure {
+    let dh = 2.0 * dr / SHELL_BINS as f64;
+    let mut series = Vec::new();
+    let pts = results.iter().filter(|r| r.model.sigma == sigma);
+    for (k, p) in pts.enumerate() {
+        let centres: Vec<f64> = (0..SHELL_BINS).map(|b| (b as f64 + 0.5) * dh).collect();
+        let mean_x = centres.iter().sum::<f64>() / SHELL_BINS as f64;
+        let sxx: f64 = centres.iter().map(|x| (x - mean_x).powi(2)).sum();
+        let slope = centres
+            .iter()
+            .zip(&p.shell)
+            .map(|(x, e)| (x - mean_x) * e.mean)
+            .sum::<f64>()
+            / sxx;
+        let g = p.model.gap;
+        series.push(Series {
+            label: format!("{g} nm: shells"),
+            points: centres
+                .iter()
+                .zip(&p.shell)
+                .map(|(&x, e)| (x, e.mean))
+                .collect(),
+            yerr: p.shell.iter().map(|e| e.err).collect(),
+            scatter: true,
+            markers: true,
+            colour: Some(k),
+            ..Default::default()
+        });
+        series.push(Series {
+            points: vec![
+                (0.0, p.contact.mean),
+                (2.0 * dr, p.contact.mean + slope * 2.0 * dr),
+            ],
+            dashed: true,
+            colour: Some(k),
+            ..Default::default()
+        });
+        series.push(Series {
+            label: format!("{g} nm: counts"),
+            points: (0..SHELL_BINS)
+                .map(|b| ((b + 1) as f64 * dh, p.counts[b].mean))
+                .collect(),
+            yerr: p.counts.iter().map(|e| e.err).collect(),
+            markers: true,
+            colour: Some(k),
+            ..Default::default()
+        });
+    }
+    Figure {
+        title: format!("Contact term vs shell width / virtual displacement, sigma = {sigma} C/m2"),
+        xlabel: "h: shell height or displacement [nm]".into(),
+        ylabel: "contact force [pN] (+ = repulsion)".into(),
         series,
         hlines: vec![(0.0, String::new())],
         ..Default::default()
@@ -467,6 +559,14 @@ mod tests {
         // the figure carries one error bar per point
         let svg = crate::plot::render_svg(&figure(&a, &[0.05]));
         assert_eq!(svg.matches("stroke-width=\"1.5\"/>").count(), 2, "{svg}");
+        // the contact figure: per point, the shells, their line and the counts; the line
+        // starts at the extrapolated contact term
+        let fig = contact_figure(&a, 0.05, sw.run.dr);
+        assert_eq!(fig.series.len(), 3 * a.len());
+        for (k, p) in a.iter().enumerate() {
+            assert_eq!(fig.series[3 * k + 1].points[0], (0.0, p.contact.mean));
+            assert_eq!(fig.series[3 * k].yerr.len(), SHELL_BINS);
+        }
     }
 
     /// A split run (`--gaps` subsets) gives the points of the whole run, finished points are

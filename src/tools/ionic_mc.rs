@@ -5,8 +5,8 @@
 
 use crate::error::{Error, Result};
 use crate::ionic::mc::{Model, MoveKind, MoveMix, RunSettings};
-use crate::ionic::sweep::{curve_text, details_text, figure, Sweep};
-use crate::plot::{write_png, write_svg};
+use crate::ionic::sweep::{contact_figure, curve_text, details_text, figure, Sweep};
+use crate::plot::{write_png, write_svg, Figure};
 use crate::screen::Screen;
 use clap::Parser;
 use std::path::PathBuf;
@@ -16,7 +16,8 @@ use std::path::PathBuf;
 #[command(
     about = "Primitive-model Monte Carlo of the ionic-correlation force between two charged spheres",
     after_help = "Writes DIR/PREFIX-sigmaS.txt (gap nm, force nN: input of cohesion-table --ionic), \
-        DIR/PREFIX.tsv (every term, pN) and DIR/PREFIX.svg/.png (Figure 7). Each finished point \
+        DIR/PREFIX.tsv (every term, pN), DIR/PREFIX.svg/.png (Figure 7) and \
+        DIR/PREFIX-contact-sigmaS.svg/.png (the contact term vs shell width). Each finished point \
         is kept in DIR/PREFIX-points/; a rerun reuses them (--fresh to recompute), so a sweep \
         can be split over processes with --gaps and merged by a final run over all gaps."
 )]
@@ -62,8 +63,10 @@ pub struct Args {
     /// Production sweeps per point (one sample each).
     #[arg(long, default_value_t = 1000)]
     pub sweeps: usize,
-    /// Samples of the mean force per sweep (block averaging absorbs their correlation).
-    #[arg(long, default_value_t = 4)]
+    /// Samples of the mean force per sweep. One is enough: the force terms stay correlated
+    /// for ~10 sweeps, and a sample (every ion near contact shifted and priced) costs half a
+    /// sweep at 0.57 C/m2.
+    #[arg(long, default_value_t = 1)]
     pub samples_per_sweep: usize,
     /// Recompute every point, ignoring the stored DIR/PREFIX-points/ files.
     #[arg(long)]
@@ -71,9 +74,13 @@ pub struct Args {
     /// Blocks for the error estimate.
     #[arg(long, default_value_t = 20)]
     pub blocks: usize,
-    /// Virtual displacement of the macro-ion for the contact term [nm].
+    /// Virtual displacement of the macro-ion for the counted contact term [nm]; both contact
+    /// estimators (counts and shells) are resolved in steps of dr / 4 up to 2 dr.
     #[arg(long, default_value_t = 0.02, allow_negative_numbers = true)]
     pub dr: f64,
+    /// Virtual displacement of the macro-ion for the free-energy route [nm] (bias O(dr)).
+    #[arg(long, default_value_t = 0.005, allow_negative_numbers = true)]
+    pub dr_virtual: f64,
     /// Target rms Ewald force error per charge [pN] (Kolafa-Perram estimate).
     #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
     pub accuracy: f64,
@@ -133,6 +140,7 @@ impl Args {
                 production_sweeps: self.sweeps,
                 blocks: self.blocks,
                 dr: self.dr,
+                dr_virtual: self.dr_virtual,
                 accuracy_pn: self.accuracy,
                 rc: self.rc,
                 delta: self.delta,
@@ -205,12 +213,12 @@ pub fn main(argv: &[String]) -> Result<()> {
     let store = (args.output_dir.as_path(), args.prefix.as_str());
     let results = pool.install(|| sweep.run(&screen, Some(store)))?;
     screen.line(&format!(
-        "{:>6} {:>6} {:>5} {:>10} {:>16} {:>16} {:>16} {:>16} {:>9}  acceptance small/large/jump/rotate (near)",
-        "sigma", "gap", "Z", "direct", "electrostatic", "contact", "total [pN]", "virtual route", "tau[sw]"
+        "{:>6} {:>6} {:>5} {:>10} {:>16} {:>16} {:>16} {:>16} {:>16} {:>9}  acceptance small/large/jump/rotate (near)",
+        "sigma", "gap", "Z", "direct", "electrostatic", "contact", "contact(dr)", "total [pN]", "virtual route", "tau[sw]"
     ));
     for p in &results {
         screen.line(&format!(
-            "{:>6} {:>6} {:>5} {:>10.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>8.1}{} {}",
+            "{:>6} {:>6} {:>5} {:>10.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>9.1} +- {:<5.1} {:>8.1}{} {}",
             p.model.sigma,
             p.model.gap,
             p.macro_charge,
@@ -219,6 +227,8 @@ pub fn main(argv: &[String]) -> Result<()> {
             p.electrostatic.err,
             p.contact.mean,
             p.contact.err,
+            p.contact_dr().mean,
+            p.contact_dr().err,
             p.total.mean,
             p.total.err,
             p.virtual_route.mean,
@@ -258,14 +268,23 @@ pub fn main(argv: &[String]) -> Result<()> {
         format!("{}.tsv", args.prefix),
         details_text(&results, &command),
     )?;
-    let fig = figure(&results, &args.sigmas);
-    let svg = args.output_dir.join(format!("{}.svg", args.prefix));
-    write_svg(&fig, &svg)?;
-    screen.line(&format!("wrote {}", svg.display()));
-    if !args.no_png {
-        let png = args.output_dir.join(format!("{}.png", args.prefix));
-        write_png(&fig, &png)?;
-        screen.line(&format!("wrote {}", png.display()));
+    let plot = |fig: &Figure, stem: String| -> Result<()> {
+        let svg = args.output_dir.join(format!("{stem}.svg"));
+        write_svg(fig, &svg)?;
+        screen.line(&format!("wrote {}", svg.display()));
+        if !args.no_png {
+            let png = args.output_dir.join(format!("{stem}.png"));
+            write_png(fig, &png)?;
+            screen.line(&format!("wrote {}", png.display()));
+        }
+        Ok(())
+    };
+    plot(&figure(&results, &args.sigmas), args.prefix.clone())?;
+    for &sigma in &args.sigmas {
+        plot(
+            &contact_figure(&results, sigma, args.dr),
+            format!("{}-contact-sigma{sigma}", args.prefix),
+        )?;
     }
     let mps: f64 = results.iter().map(|p| p.moves_per_second).sum::<f64>() / results.len() as f64;
     screen.line(&format!(
@@ -296,6 +315,8 @@ mod tests {
             vec!["--sweeps", "1"],
             vec!["--sigmas", "0"],
             vec!["--rc", "11"],
+            vec!["--dr-virtual", "0"],
+            vec!["--dr-virtual", "0.5"],
         ] {
             let v: Vec<String> = bad.iter().map(|s| s.to_string()).collect();
             let t0 = std::time::Instant::now();
