@@ -17,9 +17,10 @@
 //!     with the Boltzmann factor of the shift (zero on overlap), times the Jacobian
 //!     (R_c / r)^2. By the potential-distribution identity
 //!     rho(x) = <sum_i delta(r_i - y) exp(-dU_i(y -> x))> the electrostatic decay is priced
-//!     exactly; what remains is O(h) and slow: configurations where the ion fits at contact
-//!     but not at height h (another ion or the partner in the sliver between) are never
-//!     sampled. The shells are extrapolated to contact by a least-squares line
+//!     exactly. What remains is O(h): configurations where the ion fits at contact but not
+//!     at height h (another ion or the partner in the sliver between) are never sampled.
+//!     Nearly linear in h where the gap exceeds an ion diameter, curved at smaller gaps
+//!     (the partner's rim). The shells are extrapolated to contact by a least-squares line
 //!     ([`contact_at_contact`]);
 //!   - overlap counts ([`Sample::counts`]): kT (<N_in> - <N_out>) / h, N_in (N_out) = ions a
 //!     virtual displacement h of the macro-ion towards (away from) the other would overlap
@@ -27,7 +28,7 @@
 //!     h cos(theta), so biased by the fast electrostatic decay. Kept as the check.
 //!
 //! * second route, virtual displacements (free-energy perturbation): displace a macro-ion by
-//!   +-dr along the line of centres, all ions frozen; with w = exp(-dU/kT), zero on overlap,
+//!   +-dr (`RunSettings::dr_virtual`) along the line of centres, all ions frozen; with w = exp(-dU/kT), zero on overlap,
 //!   ln Z(r +- dr) / Z(r) = ln <w_+-> - ln P0_-+: the Boltzmann factor prices the ions the
 //!   sphere would move into, and P0 (the probability that the opposite displacement overlaps
 //!   nothing) prices the volume it uncovers behind, which configurations at r cannot sample
