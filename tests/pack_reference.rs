@@ -5,7 +5,6 @@
 
 mod common;
 use common::*;
-use std::process::Command;
 
 fn make_specimen(dir: &std::path::Path) {
     pack(
@@ -75,25 +74,11 @@ fn lmp_liggghts_and_csh_dem_read_the_packed_data_file() {
     );
     check(&dir.join("ours.dump"), &data, "csh-dem");
 
-    let liggghts = std::env::split_paths(&std::env::var_os("PATH").unwrap())
-        .map(|p| p.join("liggghts"))
-        .find(|p| p.is_file())
-        .expect("reference code `liggghts` is not installed: run `bash scripts/test.sh`");
-    let out = Command::new(liggghts)
-        .args([
-            "-in",
-            deck("pack_liggghts.in").to_str().unwrap(),
-            "-log",
-            "liggghts.log",
-        ])
-        .args(["-var", "out", "liggghts.dump"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stdout)
+    liggghts(
+        &deck("pack_liggghts.in"),
+        &[("out", "liggghts.dump")],
+        &dir,
+        "liggghts",
     );
     check(&dir.join("liggghts.dump"), &data, "liggghts");
 }

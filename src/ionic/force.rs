@@ -69,24 +69,34 @@ pub struct Sample {
 impl Sample {
     /// The overlap-count contact term at the virtual displacement dr.
     pub fn contact_dr(&self) -> f64 {
-        self.counts[SHELL_BINS / 2 - 1]
+        self.counts[COUNT_DR]
     }
 }
 
-/// The contact value of the shell estimates: the least-squares straight line through the
-/// shells at their centres, (k + 1/2) dh, evaluated at h = 0 (linear in the shells, so a
-/// per-sample series for the blocking analysis).
-pub fn contact_at_contact(shell: &[f64; SHELL_BINS]) -> f64 {
-    let k = SHELL_BINS as f64;
-    let mean_x = k / 2.0; // centres 0.5 .. K - 0.5, in bins
-    let sxx: f64 = (0..SHELL_BINS)
-        .map(|b| (b as f64 + 0.5 - mean_x).powi(2))
-        .sum();
-    shell
+/// The counts' bins at the virtual displacements dr and 2 dr.
+pub const COUNT_DR: usize = SHELL_BINS / 2 - 1;
+pub const COUNT_2DR: usize = SHELL_BINS - 1;
+
+/// The least-squares straight line through the shells at their centres, (k + 1/2) dh:
+/// (its value at h = 0, its slope per bin). Both are linear in the shells.
+pub fn shell_line(shell: &[f64; SHELL_BINS]) -> (f64, f64) {
+    let mean_x = SHELL_BINS as f64 / 2.0; // centres 0.5 .. K - 0.5, in bins
+    let dev = |b: usize| b as f64 + 0.5 - mean_x;
+    let sxx: f64 = (0..SHELL_BINS).map(|b| dev(b).powi(2)).sum();
+    let mean = shell.iter().sum::<f64>() / SHELL_BINS as f64;
+    let slope = shell
         .iter()
         .enumerate()
-        .map(|(b, g)| g * (1.0 / k - mean_x * (b as f64 + 0.5 - mean_x) / sxx))
-        .sum()
+        .map(|(b, g)| g * dev(b))
+        .sum::<f64>()
+        / sxx;
+    (mean - slope * mean_x, slope)
+}
+
+/// The contact value of the shell estimates, [`shell_line`] at h = 0 (linear in the shells,
+/// so a per-sample series for the blocking analysis).
+pub fn contact_at_contact(shell: &[f64; SHELL_BINS]) -> f64 {
+    shell_line(shell).0
 }
 
 /// Mean and standard error from block averaging.

@@ -27,7 +27,9 @@
 //! symmetric proposal in [`System::propose`]; [`System::metropolis`] prices and applies it.
 
 use super::ewald::{min_image, Ewald, EwaldParams, KVectors, Recip};
-use super::force::{contact_at_contact, virtual_force, Blocking, Estimate, Sample, SHELL_BINS};
+use super::force::{
+    contact_at_contact, virtual_force, Blocking, Estimate, Sample, COUNT_2DR, COUNT_DR, SHELL_BINS,
+};
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::xoshiro::Rng;
@@ -559,10 +561,10 @@ pub struct PointResult {
 impl PointResult {
     /// The overlap-count contact term at the virtual displacement dr and at 2 dr [pN].
     pub fn contact_dr(&self) -> Estimate {
-        self.counts[SHELL_BINS / 2 - 1]
+        self.counts[COUNT_DR]
     }
     pub fn contact_2dr(&self) -> Estimate {
-        self.counts[SHELL_BINS - 1]
+        self.counts[COUNT_2DR]
     }
 }
 
@@ -1285,11 +1287,7 @@ mod tests {
         for k in 0..400 {
             let i = 2 + k % (s.pos.len() - 2);
             let to = s.pos[i] + Vec3::new(0.2, -0.1, 0.15);
-            let to = Vec3::new(
-                to.x.rem_euclid(m.box_l),
-                to.y.rem_euclid(m.box_l),
-                to.z.rem_euclid(m.box_l),
-            );
+            let to = wrap(to, m.box_l);
             if overlaps_macro(&s.pos, to, m.box_l, s.contact2)
                 || overlaps_ion(&s.cells, &s.pos, i, to, m.box_l, s.ion_d2)
             {

@@ -14,7 +14,7 @@
 //! To add an output, write it from the `&[PointResult]` the sweep returns.
 
 use super::ewald::EwaldParams;
-use super::force::{Estimate, SHELL_BINS};
+use super::force::{shell_line, Estimate, SHELL_BINS};
 use super::mc::{Model, MoveKind, MoveStats, PointResult, RunSettings, Steps, System};
 use crate::error::{Error, Result};
 use crate::plot::{write_atomic, Figure, Series};
@@ -459,14 +459,8 @@ pub fn contact_figure(results: &[PointResult], sigma: f64, dr: f64) -> Figure {
     let pts = results.iter().filter(|r| r.model.sigma == sigma);
     for (k, p) in pts.enumerate() {
         let centres: Vec<f64> = (0..SHELL_BINS).map(|b| (b as f64 + 0.5) * dh).collect();
-        let mean_x = centres.iter().sum::<f64>() / SHELL_BINS as f64;
-        let sxx: f64 = centres.iter().map(|x| (x - mean_x).powi(2)).sum();
-        let slope = centres
-            .iter()
-            .zip(&p.shell)
-            .map(|(x, e)| (x - mean_x) * e.mean)
-            .sum::<f64>()
-            / sxx;
+        let means: [f64; SHELL_BINS] = std::array::from_fn(|b| p.shell[b].mean);
+        let slope = shell_line(&means).1 / dh;
         let g = p.model.gap;
         series.push(Series {
             label: format!("{g} nm: shells"),
