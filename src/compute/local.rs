@@ -15,9 +15,9 @@
 //! `force` and `fx fy fz` are the normal force only (LAMMPS: fpair times r or dx); `eng` is 0.
 //! To extend: a new value is a variant of `PairValue` or `Prop` and a match arm.
 
-use super::local_single::{granular_single, PairState, Single, SINGLE_EXTRA};
+use super::local_single::{granular_single, Single, SINGLE_EXTRA};
 use super::Compute;
-use crate::contact::{jkr_pulloff_overlap, reff, Law, NormalKind};
+use crate::contact::{jkr_pulloff_overlap, reff, Contact, Law, NormalKind};
 use crate::error::{Error, Result};
 use crate::input::words::{unknown, Args};
 use crate::neighbor::PairRange;
@@ -229,7 +229,7 @@ impl PairLocal {
         if a.mask[r.j] & freeze != 0 {
             meff = mi;
         }
-        let st = PairState {
+        let c = Contact {
             dx: a.x[r.i] - (a.x[r.j] + list.shifts[list.image[r.p] as usize]),
             ri: a.radius[r.i],
             rj: a.radius[r.j],
@@ -238,11 +238,13 @@ impl PairLocal {
             vj: a.v[r.j],
             omegai: a.omega[r.i],
             omegaj: a.omega[r.j],
+            dt: sim.dt,
+            history_update: false,
         };
         let nh = list.nhist;
         Ok(granular_single(
             g,
-            &st,
+            &c,
             &list.history[r.p * nh..(r.p + 1) * nh],
         ))
     }

@@ -4,20 +4,13 @@
 //! velocities have been through `final_integrate`, so these numbers differ slightly from the
 //! force that moved the particles; this is what lmp writes, so it is what we write.
 //!
-//! Quirks of the 2021 single() kept on purpose (they change the numbers):
-//! - contact test `rsq <= radsum^2` (the force loop uses `<`); for JKR the test uses
-//!   `radsum + pulloff` where the force loop uses `radsum - pulloff`;
-//! - the twisting torque p9 is reported only when it exceeds the Coulomb-like cap, as
-//!   `-Mtcrit sign(twist rate)`; below the cap single() reports 0;
-//! - without rolling but with twisting, the rolling outputs are reported as 0.
-//!
-//! To extend: the normal force and damping are `contact/granular.rs`'s own (`Normal::force`,
-//! `Damping::prefactor`); a new tangential, rolling or twisting sub-model needs its branch here
-//! as well as there.
+//! The law is the pair style's own (`GranularLaw::single`, contact/granular.rs): single()'s
+//! quirks (contact test `<=`, JKR test with `radsum + pull-off`, no history update, twisting
+//! torque reported only above its cap) are the switches of `Pass::Single` there. This file only
+//! lays the parts out as LAMMPS's `fforce` and `svector`; the C-S-H extensions come with the
+//! law (`contact_gap`, `*/static`; `rolling csh` reports its torque M in p5-p8).
 
-use crate::contact::{jkr_pulloff_overlap, reff, GranularLaw, NormalKind};
-use crate::contact::{Rolling, TangentialKind, Twisting};
-use crate::math::Vec3;
+use crate::contact::{Contact, GranularLaw};
 
 /// LAMMPS single(): `fforce` (normal force / r) and the 12 `svector` extras.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -30,176 +23,145 @@ pub struct Single {
 /// Number of `pN` extras pair granular provides.
 pub const SINGLE_EXTRA: usize = 12;
 
-/// Kinematics of one pair: `dx` = x_i - x_j (nearest image).
-pub struct PairState {
-    pub dx: Vec3,
-    pub ri: f64,
-    pub rj: f64,
-    pub meff: f64,
-    pub vi: Vec3,
-    pub vj: Vec3,
-    pub omegai: Vec3,
-    pub omegaj: Vec3,
-}
-
-const PI: f64 = std::f64::consts::PI;
-
-/// LAMMPS `single()` for a `pair_style granular` pair with history slice `h`.
-pub fn granular_single(g: &GranularLaw, s: &PairState, h: &[f64]) -> Single {
-    let radsum = s.ri + s.rj;
-    let reff = reff(s.ri, s.rj);
-    let rsq = s.dx.x * s.dx.x + s.dx.y * s.dx.y + s.dx.z * s.dx.z;
-    let nm = &g.normal;
-    let touch = if nm.kind == NormalKind::Jkr {
-        let d = radsum + jkr_pulloff_overlap(nm, reff);
-        rsq <= d * d
-    } else {
-        rsq <= radsum * radsum
-    };
-    if !touch {
+/// LAMMPS `single()` for a `pair_style granular` pair `c` (dx = x_i - x_j, nearest image) with
+/// history slice `h`.
+pub fn granular_single(g: &GranularLaw, c: &Contact, h: &[f64]) -> Single {
+    let e = g.single(c, h);
+    if !e.out.touching {
         return Single::default();
     }
-    let r = rsq.sqrt();
-    let rinv = 1.0 / r;
-    let n = Vec3::new(s.dx.x * rinv, s.dx.y * rinv, s.dx.z * rinv);
-    let vr = s.vi - s.vj;
-    let vnnr = vr.x * n.x + vr.y * n.y + vr.z * n.z;
-    let vt = Vec3::new(vr.x - n.x * vnnr, vr.y - n.y * vnnr, vr.z - n.z * vnnr);
-    let wr = Vec3::new(
-        s.ri * s.omegai.x + s.rj * s.omegaj.x,
-        s.ri * s.omegai.y + s.rj * s.omegaj.y,
-        s.ri * s.omegai.z + s.rj * s.omegaj.z,
-    );
-    let delta = radsum - r;
-    let dr = delta * reff;
-
-    // ---- normal
-    let (fne, knfac, a) = nm.force(delta, dr, reff);
-    let damp_prefactor = g.damping.prefactor(s.meff, knfac, a);
-    let fdamp = -damp_prefactor * vnnr;
-    let mut fntot = fne + fdamp;
-    if g.limit_damping && fntot < 0.0 {
-        fntot = 0.0;
-    }
-
-    // ---- tangential, from the stored history
-    let vtr = Vec3::new(
-        vt.x - (n.z * wr.y - n.y * wr.z),
-        vt.y - (n.x * wr.z - n.z * wr.x),
-        vt.z - (n.y * wr.x - n.x * wr.y),
-    );
-    let vrel = (vtr.x * vtr.x + vtr.y * vtr.y + vtr.z * vtr.z).sqrt();
-    let fncrit = match nm.kind {
-        NormalKind::Jkr => (fne + 2.0 * (3.0 * PI * nm.coh * reff)).abs(),
-        NormalKind::Dmt => (fne + 2.0 * (4.0 * PI * nm.coh * reff)).abs(),
-        _ => fntot.abs(),
-    };
-    let tg = &g.tangential;
-    let fscrit = tg.mu * fncrit;
-    let mut k_t = tg.kt;
-    let damp_t = tg.xgammat * damp_prefactor;
-    let (mut fs1, mut fs2, mut fs3, mut fs);
-    if tg.kind.has_history() {
-        if tg.kind != TangentialKind::LinearHistory {
-            k_t *= a;
-        }
-        let shrmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
-        if tg.kind.stores_force() {
-            fs1 = h[0] - damp_t * vtr.x;
-            fs2 = h[1] - damp_t * vtr.y;
-            fs3 = h[2] - damp_t * vtr.z;
-        } else {
-            fs1 = -k_t * h[0] - damp_t * vtr.x;
-            fs2 = -k_t * h[1] - damp_t * vtr.y;
-            fs3 = -k_t * h[2] - damp_t * vtr.z;
-        }
-        fs = (fs1 * fs1 + fs2 * fs2 + fs3 * fs3).sqrt();
-        if fs > fscrit {
-            if shrmag != 0.0 {
-                fs1 *= fscrit / fs;
-                fs2 *= fscrit / fs;
-                fs3 *= fscrit / fs;
-                fs *= fscrit / fs;
-            } else {
-                (fs1, fs2, fs3, fs) = (0.0, 0.0, 0.0, 0.0);
-            }
-        }
-    } else {
-        let fsv = damp_t * vrel;
-        let ft = if vrel != 0.0 {
-            fscrit.min(fsv) / vrel
-        } else {
-            0.0
-        };
-        fs1 = -ft * vtr.x;
-        fs2 = -ft * vtr.y;
-        fs3 = -ft * vtr.z;
-        fs = ft * vrel;
-    }
-
-    // ---- rolling and twisting
-    let relrot = s.omegai - s.omegaj;
-    let (mut fr1, mut fr2, mut fr3, mut fr) = (0.0, 0.0, 0.0, 0.0);
-    if let Rolling::Sds { k, gamma, mu } = g.rolling {
-        let o = g.layout.rolling;
-        let vrl1 = reff * (relrot.y * n.z - relrot.z * n.y);
-        let vrl2 = reff * (relrot.z * n.x - relrot.x * n.z);
-        let vrl3 = reff * (relrot.x * n.y - relrot.y * n.x);
-        let rollmag = (h[o] * h[o] + h[o + 1] * h[o + 1] + h[o + 2] * h[o + 2]).sqrt();
-        fr1 = -k * h[o] - gamma * vrl1;
-        fr2 = -k * h[o + 1] - gamma * vrl2;
-        fr3 = -k * h[o + 2] - gamma * vrl3;
-        let frcrit = mu * fncrit;
-        fr = (fr1 * fr1 + fr2 * fr2 + fr3 * fr3).sqrt();
-        if fr > frcrit {
-            if rollmag != 0.0 {
-                fr1 *= frcrit / fr;
-                fr2 *= frcrit / fr;
-                fr3 *= frcrit / fr;
-                fr *= frcrit / fr;
-            } else {
-                (fr1, fr2, fr3, fr) = (0.0, 0.0, 0.0, 0.0);
-            }
-        }
-    }
-    let magtortwist = match g.twisting {
-        Twisting::None => 0.0,
-        tw => {
-            let magtwist = relrot.x * n.x + relrot.y * n.y + relrot.z * n.z;
-            let (k_tw, damp_tw, mu_tw) = match tw {
-                Twisting::Marshall => (
-                    0.5 * k_t * a * a,
-                    0.5 * damp_t * a * a,
-                    2.0 / 3.0 * a * tg.mu,
-                ),
-                Twisting::Sds { k, gamma, mu } => (k, gamma, mu),
-                Twisting::None => unreachable!("matched above"),
-            };
-            let m = -k_tw * h[g.layout.twisting] - damp_tw * magtwist;
-            let sign = (magtwist > 0.0) as i32 as f64 - (magtwist < 0.0) as i32 as f64;
-            let mtcrit = mu_tw * fncrit;
-            if m.abs() > mtcrit {
-                -mtcrit * sign
-            } else {
-                0.0 // sic: LAMMPS 2021 single()
-            }
-        }
-    };
+    let (fs, fr) = (e.fs, e.fr);
     Single {
-        fforce: fntot * rinv,
+        fforce: e.out.fn_ * (1.0 / e.r),
         extra: [
-            fs1,
-            fs2,
-            fs3,
-            fs,
-            fr1,
-            fr2,
-            fr3,
-            fr,
-            magtortwist,
-            s.dx.x,
-            s.dx.y,
-            s.dx.z,
+            fs.x,
+            fs.y,
+            fs.z,
+            fs.norm(),
+            fr.x,
+            fr.y,
+            fr.z,
+            fr.norm(),
+            e.twist,
+            c.dx.x,
+            c.dx.y,
+            c.dx.z,
         ],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::input::script::run_str;
+    use crate::math::Vec3;
+    use crate::screen::Screen;
+    use crate::sim::Simulation;
+    use std::collections::HashMap;
+
+    /// 27 spheres of two types on a squeezed, jittered cubic lattice (as reference/
+    /// engine_pair_local.in, heavy enough that the contacts hold) under a C-S-H law, sheared
+    /// and spun until contacts stick, slide and roll; then the pair forces of a `run 0` (the
+    /// setup pass: the kinematics and history pair/local reads).
+    fn csh_deck(law: &str) -> Simulation {
+        let text = format!(
+            "units nano\natom_style sphere\natom_modify map array sort 0 0\nnewton off\n\
+             boundary f f f\nregion box block -20 20 -20 20 -20 20\ncreate_box 2 box\n\
+             lattice sc 5.3\nregion cube block 0 2.9 0 2.9 0 2.9\ncreate_atoms 1 region cube\n\
+             set group all diameter 5.0\nset group all density 2.604\n\
+             group odd id 1:27:2\nset group odd type 2\n\
+             variable jx atom x+0.02*sin(1.3*id)\nvariable jy atom y+0.02*cos(2.1*id)\n\
+             variable jz atom z+0.02*sin(0.7*id+0.4)\nset group all x v_jx y v_jy z v_jz\n\
+             variable vx atom 2*sin(0.9*id)\nvariable vy atom 2*cos(1.7*id)\n\
+             variable vz atom 2*sin(2.3*id+1.0)\nvelocity all set v_vx v_vy v_vz\n\
+             variable wx atom 2*cos(1.1*id)\nvariable wy atom 2*sin(0.3*id)\n\
+             variable wz atom 2*cos(2.9*id+0.2)\nset group all omega v_wx v_wy v_wz\n\
+             pair_style granular\npair_coeff * * {law}\nfix 1 all nve/sphere\n\
+             timestep 5e-4\n\
+             compute pl all pair/local fx fy fz p1 p2 p3 p4 p5 p6 p7 p8 p9\n\
+             compute pp all property/local patom1 patom2\nrun 200\n"
+        );
+        let mut sim = Simulation::new(Screen::new(None, false));
+        run_str(&mut sim, "csh.in", &text).unwrap();
+        sim.pair_forces.record_pair_forces();
+        run_str(&mut sim, "run0.in", "run 0\n").unwrap();
+        sim
+    }
+
+    /// compute pair/local reports the force the pair style applied: normal (fx fy fz) plus
+    /// tangential (p1 p2 p3) of every row equals the recorded pair force to 1e-13 of the
+    /// largest one (the two round n fn differently: dx (fn/r) against (dx/r) fn), every
+    /// touching pair has its row, and reporting leaves the history as it was.
+    fn pair_local_is_the_pair_force(law: &str) {
+        let sim = csh_deck(law);
+        let list = &sim.list;
+        let hist = list.history.clone();
+        let col = |id: &str, k| sim.compute(id).unwrap().local(&sim, Some(k)).unwrap();
+        let (t1, t2) = (col("pp", 1), col("pp", 2));
+        let f: Vec<Vec<f64>> = (1..=12).map(|k| col("pl", k)).collect();
+        assert_eq!(list.history, hist, "pair/local wrote the history");
+        let tag = &sim.atoms.tag;
+        let pair_of: HashMap<(i64, i64), usize> = (0..list.npairs())
+            .map(|p| {
+                let (i, j) = (list.first[p] as usize, list.partner[p] as usize);
+                ((tag[i], tag[j]), p)
+            })
+            .collect();
+        let fmax = (0..list.npairs())
+            .map(|p| sim.pair_forces.force(p).norm())
+            .fold(0.0, f64::max);
+        let mut seen = vec![false; list.npairs()];
+        let (mut touching, mut sliding, mut rolling) = (0, 0, 0);
+        let lay = match &sim.pair.as_ref().unwrap().subs[0] {
+            crate::pair::SubStyle::Granular { models } => match &models.get(1, 1).unwrap().law {
+                crate::contact::Law::Granular(g) => g.layout,
+                _ => unreachable!(),
+            },
+            _ => unreachable!(),
+        };
+        for r in 0..t1.len() {
+            let p = pair_of[&(t1[r] as i64, t2[r] as i64)];
+            seen[p] = true;
+            let fp = sim.pair_forces.force(p);
+            let fl = Vec3::new(f[0][r] + f[3][r], f[1][r] + f[4][r], f[2][r] + f[5][r]);
+            assert!(
+                (fl - fp).norm() <= 1e-13 * fmax,
+                "{law}: pair {p}: pair/local {fl:?}, pair style {fp:?}"
+            );
+            if fp != Vec3::ZERO {
+                touching += 1;
+                sliding += usize::from(list.history[p * list.nhist + 3] != 0.0);
+                rolling += usize::from(f[10][r] != 0.0);
+            }
+        }
+        for p in 0..list.npairs() {
+            assert!(
+                seen[p] || sim.pair_forces.force(p) == Vec3::ZERO,
+                "{law}: touching pair {p} has no pair/local row"
+            );
+        }
+        assert_eq!(
+            lay.tangential_len, 4,
+            "a */static law keeps its sliding flag"
+        );
+        // the comparison covers sticking and sliding contacts and the rolling spring
+        assert!(touching >= 10, "{law}: {touching} contacts");
+        assert!(sliding > 0, "{law}: no sliding contact among {touching}");
+        assert!(rolling > 0, "{law}: no rolling torque among {touching}");
+    }
+
+    #[test]
+    fn pair_local_is_the_pair_force_mindlin_static_csh_gap() {
+        pair_local_is_the_pair_force(
+            "hertz/material 57000 0.5 0.25 damping tsuji tangential mindlin/static NULL 1.0 \
+             0.8 0.7 rolling csh 1000 0 0.1 contact_gap 0.45",
+        );
+    }
+
+    #[test]
+    fn pair_local_is_the_pair_force_linear_history_static_csh_gap() {
+        pair_local_is_the_pair_force(
+            "hertz/material 57000 0.5 0.25 damping tsuji tangential linear_history/static \
+             20000 1.0 0.3 0.2 rolling csh 1000 5 0.1 twisting marshall contact_gap 0.45",
+        );
     }
 }

@@ -8,6 +8,11 @@
 //! point half the gap beyond each surface), the `*/static` tangential models add the
 //! static/dynamic sliding state machine on top of LAMMPS's history spring (cap mu_d Fn while
 //! sliding), and `rolling csh` is a capped torsion spring on the rolling angle (cap f_R d Fn).
+//!
+//! One law for every caller: the pair style and the walls evaluate it with `Pass::Force`,
+//! compute pair/local with `Pass::Single` (LAMMPS single(): same formulas on the stored history,
+//! which it does not write). Each category evaluates on the shared read-only `Kinematics` and
+//! its own history slice; the tangential models and both rolling laws are one `Spring`.
 
 use super::models::*;
 use super::{Contact, ContactForce, GranularLaw};
@@ -118,6 +123,303 @@ fn reproject(h: &mut [f64], n: Vec3, stiffness: f64, cap: f64) {
     }
 }
 
+/// What an evaluation may do to the contact history, and which LAMMPS behaviour it reproduces.
+/// A closed enum passed as a constant: the always-inlined law folds every switch away.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Pass {
+    /// The force loop of the pair style and the walls: springs advance (unless
+    /// `Contact::history_update` is false, the setup pass), are capped and rewritten; apart
+    /// contacts lose their history.
+    Force,
+    /// LAMMPS 29Sep2021 `PairGranular::single()`, for compute pair/local: the same law on the
+    /// stored history, which it never writes, with single()'s switches: no advance, no
+    /// `mindlin_rescale` shrink on unloading, a capped spring only scales its force, contact
+    /// is `r <= radsum` (JKR: `radsum + pull-off overlap`, no touch hysteresis), and the
+    /// twisting torque is reported only above its cap.
+    Single,
+}
+
+impl Pass {
+    #[inline(always)]
+    fn writes(self) -> bool {
+        self == Pass::Force
+    }
+}
+
+/// One granular contact evaluated: what the force loop applies, plus the sub-model parts that
+/// compute pair/local reports (LAMMPS single()'s extras).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Evaluated {
+    pub out: ContactForce,
+    /// Centre distance.
+    pub r: f64,
+    /// Tangential force.
+    pub fs: Vec3,
+    /// The rolling spring's output: `sds` its force (before the lever), `csh` the torque.
+    pub fr: Vec3,
+    /// Twisting torque along n (`Pass::Single`: only when above the cap, else 0).
+    pub twist: f64,
+}
+
+/// Read-only kinematics of a touching contact, shared by every sub-model.
+#[derive(Clone, Copy, Debug)]
+struct Kinematics {
+    /// Unit normal from j to i.
+    n: Vec3,
+    /// Centre distance.
+    r: f64,
+    /// Relative velocity of the contact point in the tangent plane.
+    vtr: Vec3,
+    /// Relative spin w_i - w_j.
+    relrot: Vec3,
+    reff: f64,
+    dt: f64,
+    /// The springs advance this evaluation.
+    advance: bool,
+    /// The partner is a wall (rolling csh: d is the distance to the mirror image).
+    wall: bool,
+}
+
+/// How a history spring's vector relates to its elastic force.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stores {
+    /// The displacement s: elastic force -k s.
+    Displacement,
+    /// The elastic force itself (`mindlin*/force`).
+    Force,
+}
+
+/// LAMMPS's capped history spring, the one law of the tangential models and both rolling laws:
+/// stiffness `k`, damping `damp`, and how its 3 history slots relate to the force.
+#[derive(Clone, Copy, Debug)]
+struct Spring {
+    stores: Stores,
+    k: f64,
+    damp: f64,
+}
+
+impl Spring {
+    /// The stored vector `s` is turned into the tangent plane keeping its length and advanced
+    /// by `rate dt`; the trial force is spring plus damping `- damp rate`; when `cap(|trial|)`
+    /// gives a cap, the force is scaled onto it and the spring reset so that spring plus
+    /// damping sit on it (a zero spring gives no force). `reproject_scale` sets when the
+    /// normal part of `s` matters.
+    #[inline(always)]
+    fn force(
+        &self,
+        s: &mut [f64],
+        rate: Vec3,
+        kin: &Kinematics,
+        reproject_scale: f64,
+        pass: Pass,
+        cap: impl FnOnce(f64) -> Option<f64>,
+    ) -> Vec3 {
+        let (k, damp) = (self.k, self.damp);
+        if kin.advance {
+            let stiffness = match self.stores {
+                Stores::Displacement => k,
+                Stores::Force => 1.0,
+            };
+            reproject(s, kin.n, stiffness, reproject_scale);
+            match self.stores {
+                Stores::Displacement => {
+                    s[0] += rate.x * kin.dt;
+                    s[1] += rate.y * kin.dt;
+                    s[2] += rate.z * kin.dt;
+                }
+                Stores::Force => {
+                    s[0] -= k * rate.x * kin.dt;
+                    s[1] -= k * rate.y * kin.dt;
+                    s[2] -= k * rate.z * kin.dt;
+                }
+            }
+        }
+        let hv = Vec3::new(s[0], s[1], s[2]);
+        let mut f = match self.stores {
+            Stores::Displacement => hv * (-k) - rate * damp,
+            Stores::Force => hv - rate * damp,
+        };
+        let fmag = f.norm();
+        if let Some(cap) = cap(fmag) {
+            if hv.norm() != 0.0 {
+                if pass.writes() {
+                    let target = f * (cap / fmag) + rate * damp;
+                    let newh = match self.stores {
+                        Stores::Displacement => target * (-1.0 / k),
+                        Stores::Force => target,
+                    };
+                    s[0] = newh.x;
+                    s[1] = newh.y;
+                    s[2] = newh.z;
+                }
+                f *= cap / fmag;
+            } else {
+                f = Vec3::ZERO;
+            }
+        }
+        f
+    }
+}
+
+impl Tangential {
+    /// Tangential force for contact radius `a`, normal damping prefactor and Fncrit, with its
+    /// history `ht` (`tangential_len` slots). Also returns the stiffness (kt a for Mindlin) and
+    /// the damping coefficient, which `twisting marshall` derives from.
+    #[inline(always)]
+    fn force(
+        &self,
+        kin: &Kinematics,
+        a: f64,
+        damp_prefactor: f64,
+        fncrit: f64,
+        ht: &mut [f64],
+        pass: Pass,
+    ) -> (Vec3, f64, f64) {
+        let fscrit = self.mu * fncrit;
+        let damp_t = self.xgammat * damp_prefactor;
+        let vtr = kin.vtr;
+        if !self.kind.has_history() {
+            // linear_nohistory: viscous friction capped by Coulomb
+            let vrel = vtr.norm();
+            let fsv = damp_t * vrel;
+            let ft = if vrel != 0.0 {
+                fscrit.min(fsv) / vrel
+            } else {
+                0.0
+            };
+            return (vtr * (-ft), self.kt, damp_t);
+        }
+        let mut k_t = self.kt;
+        let (spring_h, slot3) = ht.split_at_mut(3);
+        if self.kind.is_mindlin() {
+            k_t *= a;
+            // on unloading (smaller contact radius) shrink the stored displacement/force
+            if self.kind.rescales() && pass.writes() && a < slot3[0] {
+                let factor = a / slot3[0];
+                spring_h.iter_mut().for_each(|x| *x *= factor);
+            }
+        }
+        let stores = if self.kind.stores_force() {
+            Stores::Force
+        } else {
+            Stores::Displacement
+        };
+        let spring = Spring {
+            stores,
+            k: k_t,
+            damp: damp_t,
+        };
+        let static_dynamic = self.kind.static_dynamic();
+        let fs = spring.force(spring_h, vtr, kin, fscrit, pass, |fsmag| {
+            if !static_dynamic {
+                return (fsmag > fscrit).then_some(fscrit);
+            }
+            // report 2.5.4: start sliding above mu_s Fn, keep sliding while the trial force
+            // stays above mu_d Fn, and slide at mu_d Fn
+            let fdcrit = self.mu_d * fncrit;
+            let slide = if slot3[0] != 0.0 {
+                fsmag > fdcrit
+            } else {
+                fsmag > fscrit
+            };
+            if pass.writes() {
+                slot3[0] = f64::from(u8::from(slide));
+            }
+            slide.then_some(fdcrit)
+        });
+        if self.kind.rescales() && kin.advance {
+            slot3[0] = a;
+        }
+        (fs, k_t, damp_t)
+    }
+}
+
+impl Rolling {
+    /// Rolling torque on i and the spring's output (see [`Evaluated::fr`]), history `hr`.
+    #[inline(always)]
+    fn torque(&self, kin: &Kinematics, fncrit: f64, hr: &mut [f64], pass: Pass) -> (Vec3, Vec3) {
+        let n = kin.n;
+        match *self {
+            Rolling::None => (Vec3::ZERO, Vec3::ZERO),
+            Rolling::Sds { k, gamma, mu } => {
+                let vrl = kin.relrot.cross(n) * kin.reff;
+                let frcrit = mu * fncrit;
+                let spring = Spring {
+                    stores: Stores::Displacement,
+                    k,
+                    damp: gamma,
+                };
+                let fr = spring.force(hr, vrl, kin, frcrit, pass, |frmag| {
+                    (frmag > frcrit).then_some(frcrit)
+                });
+                (n.cross(fr) * kin.reff, fr)
+            }
+            Rolling::Csh { k_m, gamma, f_r } => {
+                // report eq 19-20: the history is the rolling angle theta_r (in the contact
+                // plane, turned with it like the sds displacement), M = -K_M theta - gamma w_r
+                let wrl = kin.relrot - n * kin.relrot.dot(n);
+                // centre distance; a wall counts as the particle's mirror image
+                let d = if kin.wall { 2.0 * kin.r } else { kin.r };
+                let mcrit = f_r * d * fncrit;
+                let spring = Spring {
+                    stores: Stores::Displacement,
+                    k: k_m,
+                    damp: gamma,
+                };
+                let m = spring.force(hr, wrl, kin, mcrit, pass, |mmag| {
+                    (mmag > mcrit).then_some(mcrit)
+                });
+                (m, m)
+            }
+        }
+    }
+}
+
+impl Twisting {
+    /// Twisting torque along n and what single() reports of it, history slot `ht`. `k_t` and
+    /// `damp_t` are the tangential stiffness and damping (`marshall` derives from them).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn torque(
+        &self,
+        kin: &Kinematics,
+        a: f64,
+        k_t: f64,
+        damp_t: f64,
+        mu_t: f64,
+        fncrit: f64,
+        ht: &mut f64,
+        pass: Pass,
+    ) -> (f64, f64) {
+        let (k_tw, damp_tw, mu_tw) = match *self {
+            Twisting::None => return (0.0, 0.0),
+            // Marshall: from the (already a-scaled) tangential stiffness, eq. 32
+            Twisting::Marshall => (
+                0.5 * k_t * a * a,
+                0.5 * damp_t * a * a,
+                2.0 / 3.0 * a * mu_t,
+            ),
+            Twisting::Sds { k, gamma, mu } => (k, gamma, mu),
+        };
+        let magtwist = kin.relrot.dot(kin.n);
+        if kin.advance {
+            *ht += magtwist * kin.dt;
+        }
+        let m = -k_tw * *ht - damp_tw * magtwist;
+        // LAMMPS takes the sign from the twist rate, not from the torque
+        let sign = (magtwist > 0.0) as i32 as f64 - (magtwist < 0.0) as i32 as f64;
+        let mtcrit = mu_tw * fncrit;
+        if m.abs() > mtcrit {
+            if pass.writes() {
+                *ht = (mtcrit * sign - damp_tw * magtwist) / k_tw;
+            }
+            (-mtcrit * sign, -mtcrit * sign)
+        } else {
+            (m, if pass.writes() { m } else { 0.0 }) // sic: LAMMPS 2021 single()
+        }
+    }
+}
+
 impl GranularLaw {
     /// Centre distance below which the pair interacts: ri + rj + g0 (`contact_gap`), plus the
     /// JKR pull-off range.
@@ -133,13 +435,38 @@ impl GranularLaw {
 
     /// Whether the pair is in contact at squared distance r2 (JKR: hysteresis on `touched`).
     #[inline(always)]
-    pub(super) fn touching(&self, r2: f64, radsum: f64, reff: f64, touched: bool) -> bool {
-        if self.normal.kind == NormalKind::Jkr && touched {
-            let d = radsum - jkr_pulloff_overlap(&self.normal, reff);
-            r2 < d * d
-        } else {
-            r2 < radsum * radsum
+    fn touching(&self, r2: f64, radsum: f64, reff: f64, touched: bool, pass: Pass) -> bool {
+        let jkr = self.normal.kind == NormalKind::Jkr;
+        match pass {
+            Pass::Force if jkr && touched => {
+                let d = radsum - jkr_pulloff_overlap(&self.normal, reff);
+                r2 < d * d
+            }
+            Pass::Force => r2 < radsum * radsum,
+            Pass::Single if jkr => {
+                let d = radsum + jkr_pulloff_overlap(&self.normal, reff);
+                r2 <= d * d
+            }
+            Pass::Single => r2 <= radsum * radsum,
         }
+    }
+
+    /// One contact in the force loop: history `h` advanced, capped and rewritten in place.
+    // always inlined: the pair loop then drops the pair/local-only outputs (ft's sqrt)
+    #[inline(always)]
+    pub(crate) fn compute(&self, c: &Contact, h: &mut [f64], wall: bool) -> ContactForce {
+        self.evaluate(c, h, wall, Pass::Force).out
+    }
+
+    /// LAMMPS single() for compute pair/local: the same law on the stored history `h`, which
+    /// stays as it is (see [`Pass::Single`]).
+    pub(crate) fn single(&self, c: &Contact, h: &[f64]) -> Evaluated {
+        let mut scratch = h.to_vec();
+        let c = Contact {
+            history_update: false,
+            ..*c
+        };
+        self.evaluate(&c, &mut scratch, false, Pass::Single)
     }
 
     /// `wall`: fix wall/gran applies the tangential torque with lever ri, pairs with ri - delta/2.
@@ -148,9 +475,8 @@ impl GranularLaw {
     /// spheres of radii ri + g0/2 and rj + g0/2 (wall: ri + g0/2 against a plane moved by g0/2)
     /// for the contact point (levers, contact-point velocity), while R* stays r_i r_j/(r_i + r_j)
     /// of the true radii (report eq 15). g0 = 0 is LAMMPS bit for bit.
-    // always inlined: the pair loop then drops the pair/local-only outputs (ft's sqrt)
     #[inline(always)]
-    pub(crate) fn compute(&self, c: &Contact, h: &mut [f64], wall: bool) -> ContactForce {
+    fn evaluate(&self, c: &Contact, h: &mut [f64], wall: bool, pass: Pass) -> Evaluated {
         let lay = &self.layout;
         let r2 = c.dx.norm2();
         let gap = self.normal.gap;
@@ -158,9 +484,17 @@ impl GranularLaw {
         let (ri_c, rj_c) = (c.ri + 0.5 * gap, c.rj + 0.5 * gap);
         let reff = reff(c.ri, c.rj);
         let touched = lay.jkr_touch.is_some_and(|k| h[k] != 0.0);
-        if !self.touching(r2, radsum, reff, touched) {
-            h.iter_mut().for_each(|x| *x = 0.0);
-            return ContactForce::APART;
+        if !self.touching(r2, radsum, reff, touched, pass) {
+            if pass.writes() {
+                h.iter_mut().for_each(|x| *x = 0.0);
+            }
+            return Evaluated {
+                out: ContactForce::APART,
+                r: 0.0,
+                fs: Vec3::ZERO,
+                fr: Vec3::ZERO,
+                twist: 0.0,
+            };
         }
         let r = r2.sqrt();
         let n = c.dx * (1.0 / r);
@@ -172,10 +506,8 @@ impl GranularLaw {
         // ---- normal
         let nm = &self.normal;
         let (fne, knfac, a) = nm.force(delta, dr, reff);
-        if nm.kind == NormalKind::Jkr {
-            if let Some(k) = lay.jkr_touch {
-                h[k] = 1.0;
-            }
+        if let (Some(k), true) = (lay.jkr_touch, pass.writes()) {
+            h[k] = 1.0;
         }
 
         // ---- damping
@@ -192,184 +524,34 @@ impl GranularLaw {
             _ => fntot.abs(),
         };
 
-        // ---- tangential
+        // ---- tangential, rolling, twisting: each on the same kinematics and its history
         let vt = vr - n * vnnr;
         let wr = c.omegai * ri_c + c.omegaj * rj_c;
-        let vtr = vt - wr.cross(n);
+        let kin = Kinematics {
+            n,
+            r,
+            vtr: vt - wr.cross(n),
+            relrot: c.omegai - c.omegaj,
+            reff,
+            dt: c.dt,
+            advance: c.history_update && pass.writes(),
+            wall,
+        };
         let tg = &self.tangential;
-        let fscrit = tg.mu * fncrit;
-        let mut k_t = tg.kt;
-        let damp_t = tg.xgammat * damp_prefactor;
-        let fs = if tg.kind.has_history() {
-            let ht = &mut h[0..lay.tangential_len];
-            if tg.kind.is_mindlin() {
-                k_t *= a;
-                // on unloading (smaller contact radius) shrink the stored displacement/force
-                if tg.kind.rescales() && a < ht[3] {
-                    let factor = a / ht[3];
-                    ht[0] *= factor;
-                    ht[1] *= factor;
-                    ht[2] *= factor;
-                }
-            }
-            let force_hist = tg.kind.stores_force();
-            if c.history_update {
-                reproject(ht, n, if force_hist { 1.0 } else { k_t }, fscrit);
-                if force_hist {
-                    ht[0] -= k_t * vtr.x * c.dt;
-                    ht[1] -= k_t * vtr.y * c.dt;
-                    ht[2] -= k_t * vtr.z * c.dt;
-                } else {
-                    ht[0] += vtr.x * c.dt;
-                    ht[1] += vtr.y * c.dt;
-                    ht[2] += vtr.z * c.dt;
-                }
-                if tg.kind.rescales() {
-                    ht[3] = a;
-                }
-            }
-            let hv = Vec3::new(ht[0], ht[1], ht[2]);
-            let mut fs = if force_hist {
-                hv - vtr * damp_t
-            } else {
-                hv * (-k_t) - vtr * damp_t
-            };
-            let fsmag = fs.norm();
-            // the force cap if the contact slides this step
-            let cap = if tg.kind.static_dynamic() {
-                // report 2.5.4: start sliding above mu_s Fn, keep sliding while the trial
-                // force stays above mu_d Fn, and slide at mu_d Fn
-                let fdcrit = tg.mu_d * fncrit;
-                let slide = if ht[3] != 0.0 {
-                    fsmag > fdcrit
-                } else {
-                    fsmag > fscrit
-                };
-                ht[3] = f64::from(u8::from(slide));
-                slide.then_some(fdcrit)
-            } else {
-                (fsmag > fscrit).then_some(fscrit)
-            };
-            if let Some(cap) = cap {
-                if hv.norm() != 0.0 {
-                    // slip: set the spring so that spring + damping sits on the Coulomb cone
-                    let target = fs * (cap / fsmag) + vtr * damp_t;
-                    let newh = if force_hist {
-                        target
-                    } else {
-                        target * (-1.0 / k_t)
-                    };
-                    ht[0] = newh.x;
-                    ht[1] = newh.y;
-                    ht[2] = newh.z;
-                    fs *= cap / fsmag;
-                } else {
-                    fs = Vec3::ZERO;
-                }
-            }
-            fs
-        } else {
-            // linear_nohistory: viscous friction capped by Coulomb
-            let vrel = vtr.norm();
-            let fsv = damp_t * vrel;
-            let ft = if vrel != 0.0 {
-                fscrit.min(fsv) / vrel
-            } else {
-                0.0
-            };
-            vtr * (-ft)
-        };
-
-        // ---- rolling and twisting
-        let relrot = c.omegai - c.omegaj;
-        let torroll = match self.rolling {
-            Rolling::None => Vec3::ZERO,
-            Rolling::Sds { k, gamma, mu } => {
+        let ht = &mut h[0..lay.tangential_len];
+        let (fs, k_t, damp_t) = tg.force(&kin, a, damp_prefactor, fncrit, ht, pass);
+        let (torroll, fr) = match self.rolling {
+            Rolling::None => (Vec3::ZERO, Vec3::ZERO),
+            rolling => {
                 let o = lay.rolling;
-                let hr = &mut h[o..o + 3];
-                let vrl = relrot.cross(n) * reff;
-                let frcrit = mu * fncrit;
-                if c.history_update {
-                    reproject(hr, n, k, frcrit);
-                    hr[0] += vrl.x * c.dt;
-                    hr[1] += vrl.y * c.dt;
-                    hr[2] += vrl.z * c.dt;
-                }
-                let hv = Vec3::new(hr[0], hr[1], hr[2]);
-                let mut fr = hv * (-k) - vrl * gamma;
-                let frmag = fr.norm();
-                if frmag > frcrit {
-                    if hv.norm() != 0.0 {
-                        let newh = (fr * (frcrit / frmag) + vrl * gamma) * (-1.0 / k);
-                        hr[0] = newh.x;
-                        hr[1] = newh.y;
-                        hr[2] = newh.z;
-                        fr *= frcrit / frmag;
-                    } else {
-                        fr = Vec3::ZERO;
-                    }
-                }
-                n.cross(fr) * reff
-            }
-            Rolling::Csh { k_m, gamma, f_r } => {
-                // report eq 19-20: the history is the rolling angle theta_r (in the contact
-                // plane, turned with it like the sds displacement), M = -K_M theta - gamma w_r
-                let o = lay.rolling;
-                let hr = &mut h[o..o + 3];
-                let wrl = relrot - n * relrot.dot(n);
-                // centre distance; a wall counts as the particle's mirror image
-                let d = if wall { 2.0 * r } else { r };
-                let mcrit = f_r * d * fncrit;
-                if c.history_update {
-                    reproject(hr, n, k_m, mcrit);
-                    hr[0] += wrl.x * c.dt;
-                    hr[1] += wrl.y * c.dt;
-                    hr[2] += wrl.z * c.dt;
-                }
-                let theta = Vec3::new(hr[0], hr[1], hr[2]);
-                let mut m = theta * (-k_m) - wrl * gamma;
-                let mmag = m.norm();
-                if mmag > mcrit {
-                    if theta.norm() != 0.0 {
-                        let newh = (m * (mcrit / mmag) + wrl * gamma) * (-1.0 / k_m);
-                        hr[0] = newh.x;
-                        hr[1] = newh.y;
-                        hr[2] = newh.z;
-                        m *= mcrit / mmag;
-                    } else {
-                        m = Vec3::ZERO;
-                    }
-                }
-                m
+                rolling.torque(&kin, fncrit, &mut h[o..o + 3], pass)
             }
         };
-        let magtortwist = match self.twisting {
-            Twisting::None => 0.0,
-            tw => {
-                let (k_tw, damp_tw, mu_tw) = match tw {
-                    // Marshall: from the (already a-scaled) tangential stiffness, eq. 32
-                    Twisting::Marshall => (
-                        0.5 * k_t * a * a,
-                        0.5 * damp_t * a * a,
-                        2.0 / 3.0 * a * tg.mu,
-                    ),
-                    Twisting::Sds { k, gamma, mu } => (k, gamma, mu),
-                    Twisting::None => unreachable!(),
-                };
-                let o = lay.twisting;
-                let magtwist = relrot.dot(n);
-                if c.history_update {
-                    h[o] += magtwist * c.dt;
-                }
-                let mut m = -k_tw * h[o] - damp_tw * magtwist;
-                // LAMMPS takes the sign from the twist rate, not from the torque
-                let sign = (magtwist > 0.0) as i32 as f64 - (magtwist < 0.0) as i32 as f64;
-                let mtcrit = mu_tw * fncrit;
-                if m.abs() > mtcrit {
-                    h[o] = (mtcrit * sign - damp_tw * magtwist) / k_tw;
-                    m = -mtcrit * sign;
-                }
-                m
+        let (magtortwist, twist) = match self.twisting {
+            Twisting::None => (0.0, 0.0),
+            twisting => {
+                let ht = &mut h[lay.twisting];
+                twisting.torque(&kin, a, k_t, damp_t, tg.mu, fncrit, ht, pass)
             }
         };
 
@@ -377,14 +559,20 @@ impl GranularLaw {
         let tor = n.cross(fs);
         let tortwist = n * magtortwist;
         let extra = tortwist + torroll;
-        ContactForce {
-            f,
-            torque_i: tor * (-(if wall { ri_c } else { ri_c - 0.5 * delta })) + extra,
-            torque_j: tor * (-(rj_c - 0.5 * delta)) - extra,
-            touching: true,
-            fn_: fntot,
-            ft: fs.norm(),
-            overlap: delta,
+        Evaluated {
+            out: ContactForce {
+                f,
+                torque_i: tor * (-(if wall { ri_c } else { ri_c - 0.5 * delta })) + extra,
+                torque_j: tor * (-(rj_c - 0.5 * delta)) - extra,
+                touching: true,
+                fn_: fntot,
+                ft: fs.norm(),
+                overlap: delta,
+            },
+            r,
+            fs,
+            fr,
+            twist,
         }
     }
 }

@@ -30,8 +30,8 @@
 //! physical mixing (E* and G* from both materials, geometric means of the rest); decks that must
 //! agree with lmp set every I,J pair explicitly with `pair_coeff`.
 //!
-//! To extend: add a sub-model variant in `models.rs`, its keyword in `parse.rs`, its law in
-//! `granular.rs`, and a test named after the law.
+//! To extend: follow the checklist at the top of `models.rs` (one place per job: variant,
+//! words, law), and add a test named after the law.
 
 mod classic;
 mod granular;

@@ -2,8 +2,21 @@
 //! coefficients exactly as LAMMPS 2021 stores them after `pair_coeff` (e.g. the normal stiffness
 //! of `hertz/material` is kept as 4/3 E*, the Tsuji coefficient as its damping prefactor).
 //!
-//! To add a sub-model: add a variant here, parse it in `parse.rs`, evaluate it in `granular.rs`
-//! (every `match` there is exhaustive, so the compiler lists the places to touch).
+//! Each category has one source for each job: its words (`Normal::parse`, `DampingKind::parse`,
+//! `TangentialWords::parse`, `Rolling::parse`, `Twisting::parse` in `parse.rs`) and its law
+//! (`Normal::force`, `Damping::prefactor`, `Tangential::force`, `Rolling::torque`,
+//! `Twisting::torque` in `granular.rs`, on the read-only contact kinematics and its own history
+//! slice; the tangential and rolling springs are `granular::Spring`). The pair style, every
+//! wall and compute pair/local (LAMMPS single(), `granular::Pass::Single`) call that one law.
+//!
+//! Checklist to add a sub-model to a category (every `match` is exhaustive, so the compiler
+//! points at each place):
+//! 1. its variant and coefficients here (and its history slots in `HistoryLayout::new` and
+//!    `ContactModel::history_swap_sign`, mod.rs, if it keeps history);
+//! 2. its words in the category's `parse` and its mixing in `ContactModel::mix` (parse.rs);
+//! 3. its law in the category's evaluation (granular.rs) — nothing else: the pair style, the
+//!    walls and pair/local get it from there;
+//! 4. a test against a closed form or lmp, and a line in docs/contact-law.md.
 
 /// Normal contact law (`hooke`, `hertz`, `hertz/material`, `dmt`, `jkr`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -7,7 +7,7 @@
 use super::models::*;
 use super::{ClassicLaw, ClassicStyle, ContactModel, GranularLaw, Law};
 use crate::error::{Error, Result};
-use crate::input::words::{unknown, Args};
+use crate::input::words::{unknown, Args, Word};
 
 const KEYWORDS: &[&str] = &[
     "hooke",
@@ -36,6 +36,170 @@ fn poisson(args: &mut Args, what: &str) -> Result<f64> {
     Ok(nu)
 }
 
+impl Normal {
+    /// The coefficients after a normal model's name, with the raw damping coefficient (its
+    /// meaning depends on the `damping` model, which may come later in the line).
+    fn parse(kind: NormalKind, args: &mut Args) -> Result<(Normal, f64)> {
+        let (k, e, nu, damp, coh);
+        if kind.is_material() {
+            e = args.positive("E")?;
+            damp = args.non_negative("damping")?;
+            nu = poisson(args, "Poisson's ratio")?;
+            coh = if matches!(kind, NormalKind::Dmt | NormalKind::Jkr) {
+                args.non_negative("cohesion")?
+            } else {
+                0.0
+            };
+            k = 4.0 / 3.0 * mix_stiffness_e(e, e, nu, nu);
+        } else {
+            k = args.non_negative("kn")?;
+            damp = args.non_negative("damping")?;
+            (e, nu, coh) = (0.0, 0.0, 0.0);
+        }
+        let normal = Normal {
+            kind,
+            k,
+            e,
+            nu,
+            coh,
+            gap: 0.0,
+        };
+        Ok((normal, damp))
+    }
+}
+
+impl DampingKind {
+    /// The word after `damping`.
+    fn parse(args: &mut Args) -> Result<DampingKind> {
+        let w = args.word("damping model")?;
+        DampingKind::from_name(w.as_str())
+            .ok_or_else(|| unknown(w, "damping model", DampingKind::NAMES))
+    }
+}
+
+/// The words after `tangential`, before `kt NULL` is resolved from the normal model.
+struct TangentialWords {
+    kind: TangentialKind,
+    /// None: `NULL` (8 G* of the normal model's material).
+    kt: Option<f64>,
+    kt_word: Option<Word>,
+    xgammat: f64,
+    mu: f64,
+    mu_d: f64,
+}
+
+impl TangentialWords {
+    fn parse(args: &mut Args) -> Result<TangentialWords> {
+        let w = args.word("tangential model")?;
+        let kind = TangentialKind::from_name(w.as_str())
+            .ok_or_else(|| unknown(w, "tangential model", TangentialKind::NAMES))?;
+        let mut kt_word = None;
+        let kt = if kind.has_history() {
+            let kw = args.word("kt")?;
+            kt_word = Some(kw.clone());
+            if kw.as_str() == "NULL" {
+                if !kind.is_mindlin() {
+                    return Err(kw.err("kt NULL is allowed only for the mindlin models"));
+                }
+                None
+            } else {
+                let v = crate::input::words::parse_f64(kw.as_str()).ok_or_else(|| {
+                    kw.err(format!("expected a number for 'kt', found '{}'", kw.text))
+                })?;
+                if v < 0.0 {
+                    return Err(kw.err(format!("'kt' must not be negative, got {v}")));
+                }
+                Some(v)
+            }
+        } else {
+            Some(0.0)
+        };
+        let xgammat = args.non_negative("xgammat")?;
+        let (mu, mu_d);
+        if kind.static_dynamic() {
+            mu = args.non_negative("static friction coefficient")?;
+            let w = args.peek().cloned();
+            mu_d = args.non_negative("dynamic friction coefficient")?;
+            if mu_d > mu {
+                return Err(w.unwrap().err(format!(
+                    "dynamic friction coefficient {mu_d} exceeds the static one {mu}"
+                )));
+            }
+        } else {
+            mu = args.non_negative("friction coefficient")?;
+            mu_d = mu;
+        }
+        Ok(TangentialWords {
+            kind,
+            kt,
+            kt_word,
+            xgammat,
+            mu,
+            mu_d,
+        })
+    }
+
+    /// The model, with `kt NULL` = 8 G* of the normal model's material.
+    fn resolve(self, normal: &Normal) -> Result<Tangential> {
+        let kt = match self.kt {
+            Some(v) => v,
+            None if normal.kind.is_material() => {
+                8.0 * mix_stiffness_g(normal.e, normal.e, normal.nu, normal.nu)
+            }
+            None => {
+                return Err(self.kt_word.unwrap().err(
+                    "kt NULL for a Mindlin model requires a normal model with material \
+                     properties (hertz/material, dmt, jkr)",
+                ))
+            }
+        };
+        Ok(Tangential {
+            kind: self.kind,
+            kt,
+            kt_from_material: self.kt.is_none(),
+            xgammat: self.xgammat,
+            mu: self.mu,
+            mu_d: self.mu_d,
+        })
+    }
+}
+
+impl Rolling {
+    /// The words after `rolling`.
+    fn parse(args: &mut Args) -> Result<Rolling> {
+        let w = args.choice("rolling model", &["none", "sds", "csh"])?;
+        Ok(match w.as_str() {
+            "none" => Rolling::None,
+            "csh" => Rolling::Csh {
+                k_m: args.positive("K_M")?,
+                gamma: args.non_negative("gamma_M")?,
+                f_r: args.non_negative("f_R")?,
+            },
+            _ => Rolling::Sds {
+                k: args.non_negative("k_roll")?,
+                gamma: args.non_negative("gamma_roll")?,
+                mu: args.non_negative("mu_roll")?,
+            },
+        })
+    }
+}
+
+impl Twisting {
+    /// The words after `twisting`.
+    fn parse(args: &mut Args) -> Result<Twisting> {
+        let w = args.choice("twisting model", &["none", "marshall", "sds"])?;
+        Ok(match w.as_str() {
+            "none" => Twisting::None,
+            "marshall" => Twisting::Marshall,
+            _ => Twisting::Sds {
+                k: args.non_negative("k_twist")?,
+                gamma: args.non_negative("gamma_twist")?,
+                mu: args.non_negative("mu_twist")?,
+            },
+        })
+    }
+}
+
 impl ContactModel {
     /// Parse the words after `pair_coeff I J` for pair_style granular (also the words after
     /// `fix ID group wall/gran granular`, up to the wall style: stops before `xplane` etc.).
@@ -43,8 +207,7 @@ impl ContactModel {
         let mut normal: Option<(Normal, f64)> = None; // with its raw damping coefficient
         let mut normal_word = None;
         let mut damping = DampingKind::Viscoelastic;
-        let mut tangential: Option<(TangentialKind, Option<f64>, f64, f64, f64)> = None;
-        let mut kt_word = None;
+        let mut tangential: Option<TangentialWords> = None;
         let mut rolling = Rolling::None;
         let mut twisting = Twisting::None;
         let mut cutoff = None;
@@ -62,115 +225,13 @@ impl ContactModel {
             match kw.as_str() {
                 name @ ("hooke" | "hertz" | "hertz/material" | "dmt" | "jkr") => {
                     let kind = NormalKind::from_name(name).unwrap();
-                    let (k, e, nu, damp, coh);
-                    if kind.is_material() {
-                        e = args.positive("E")?;
-                        damp = args.non_negative("damping")?;
-                        nu = poisson(args, "Poisson's ratio")?;
-                        coh = if matches!(kind, NormalKind::Dmt | NormalKind::Jkr) {
-                            args.non_negative("cohesion")?
-                        } else {
-                            0.0
-                        };
-                        k = 4.0 / 3.0 * mix_stiffness_e(e, e, nu, nu);
-                    } else {
-                        k = args.non_negative("kn")?;
-                        damp = args.non_negative("damping")?;
-                        (e, nu, coh) = (0.0, 0.0, 0.0);
-                    }
-                    normal = Some((
-                        Normal {
-                            kind,
-                            k,
-                            e,
-                            nu,
-                            coh,
-                            gap: 0.0,
-                        },
-                        damp,
-                    ));
+                    normal = Some(Normal::parse(kind, args)?);
                     normal_word = Some(kw);
                 }
-                "damping" => {
-                    let w = args.word("damping model")?;
-                    damping = DampingKind::from_name(w.as_str())
-                        .ok_or_else(|| unknown(w, "damping model", DampingKind::NAMES))?;
-                }
-                "tangential" => {
-                    let w = args.word("tangential model")?;
-                    let kind = TangentialKind::from_name(w.as_str())
-                        .ok_or_else(|| unknown(w, "tangential model", TangentialKind::NAMES))?;
-                    let kt = if kind.has_history() {
-                        let kw = args.word("kt")?;
-                        kt_word = Some(kw);
-                        if kw.as_str() == "NULL" {
-                            if !kind.is_mindlin() {
-                                return Err(
-                                    kw.err("kt NULL is allowed only for the mindlin models")
-                                );
-                            }
-                            None
-                        } else {
-                            let v =
-                                crate::input::words::parse_f64(kw.as_str()).ok_or_else(|| {
-                                    kw.err(format!(
-                                        "expected a number for 'kt', found '{}'",
-                                        kw.text
-                                    ))
-                                })?;
-                            if v < 0.0 {
-                                return Err(kw.err(format!("'kt' must not be negative, got {v}")));
-                            }
-                            Some(v)
-                        }
-                    } else {
-                        Some(0.0)
-                    };
-                    let xgammat = args.non_negative("xgammat")?;
-                    let (mu, mu_d);
-                    if kind.static_dynamic() {
-                        mu = args.non_negative("static friction coefficient")?;
-                        let w = args.peek().cloned();
-                        mu_d = args.non_negative("dynamic friction coefficient")?;
-                        if mu_d > mu {
-                            return Err(w.unwrap().err(format!(
-                                "dynamic friction coefficient {mu_d} exceeds the static one {mu}"
-                            )));
-                        }
-                    } else {
-                        mu = args.non_negative("friction coefficient")?;
-                        mu_d = mu;
-                    }
-                    tangential = Some((kind, kt, xgammat, mu, mu_d));
-                }
-                "rolling" => {
-                    let w = args.choice("rolling model", &["none", "sds", "csh"])?;
-                    rolling = match w.as_str() {
-                        "none" => Rolling::None,
-                        "csh" => Rolling::Csh {
-                            k_m: args.positive("K_M")?,
-                            gamma: args.non_negative("gamma_M")?,
-                            f_r: args.non_negative("f_R")?,
-                        },
-                        _ => Rolling::Sds {
-                            k: args.non_negative("k_roll")?,
-                            gamma: args.non_negative("gamma_roll")?,
-                            mu: args.non_negative("mu_roll")?,
-                        },
-                    };
-                }
-                "twisting" => {
-                    let w = args.choice("twisting model", &["none", "marshall", "sds"])?;
-                    twisting = match w.as_str() {
-                        "none" => Twisting::None,
-                        "marshall" => Twisting::Marshall,
-                        _ => Twisting::Sds {
-                            k: args.non_negative("k_twist")?,
-                            gamma: args.non_negative("gamma_twist")?,
-                            mu: args.non_negative("mu_twist")?,
-                        },
-                    };
-                }
+                "damping" => damping = DampingKind::parse(args)?,
+                "tangential" => tangential = Some(TangentialWords::parse(args)?),
+                "rolling" => rolling = Rolling::parse(args)?,
+                "twisting" => twisting = Twisting::parse(args)?,
                 "cutoff" => cutoff = Some(args.positive("cutoff")?),
                 "limit_damping" => limit_damping = true,
                 "contact_gap" => gap = args.non_negative("g0")?,
@@ -182,37 +243,17 @@ impl ContactModel {
             return Err(args.missing("normal model (hooke, hertz, hertz/material, dmt, jkr)"));
         };
         normal.gap = gap;
-        let Some((tkind, kt, xgammat, mu, mu_d)) = tangential else {
+        let Some(tangential) = tangential else {
             return Err(args.missing("tangential model (tangential ...)"));
         };
         let nw = normal_word.unwrap();
-        let kt_from_material = kt.is_none();
-        let kt = match kt {
-            Some(v) => v,
-            None if normal.kind.is_material() => {
-                8.0 * mix_stiffness_g(normal.e, normal.e, normal.nu, normal.nu)
-            }
-            None => {
-                return Err(kt_word.unwrap().err(
-                    "kt NULL for a Mindlin model requires a normal model with material \
-                     properties (hertz/material, dmt, jkr)",
-                ))
-            }
-        };
+        let tangential = tangential.resolve(&normal)?;
         if limit_damping && matches!(normal.kind, NormalKind::Jkr | NormalKind::Dmt) {
             return Err(nw.err("limit_damping cannot be used with the jkr or dmt models"));
         }
         let coeff = match damping {
             DampingKind::Tsuji => tsuji_alpha(raw_damp),
             _ => raw_damp,
-        };
-        let tangential = Tangential {
-            kind: tkind,
-            kt,
-            kt_from_material,
-            xgammat,
-            mu,
-            mu_d,
         };
         let law = GranularLaw::new(
             normal,
