@@ -531,11 +531,6 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         .map_err(|e| Error::new(format!("cannot write '{}': {e}", path.display())))
 }
 
-/// The temporary name [`write_atomic`] uses for `path`.
-pub fn temp_path(path: &Path) -> std::path::PathBuf {
-    crate::output::atomic::temp_path(path)
-}
-
 /// Write the figure as an SVG file.
 pub fn write_svg(fig: &Figure, path: &Path) -> Result<()> {
     write_atomic(path, render_svg(fig).as_bytes())

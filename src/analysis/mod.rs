@@ -461,31 +461,9 @@ pub fn write_outputs(c: &Curve, a: &Analysis, o: &Outputs) -> Result<()> {
     if let Some(p) = &o.csv {
         jobs.push((p, a.csv().into_bytes()));
     }
-    let temps: Vec<PathBuf> = jobs.iter().map(|j| crate::plot::temp_path(j.0)).collect();
-    let cleanup = |upto: usize| {
-        for t in &temps[..upto] {
-            let _ = std::fs::remove_file(t);
-        }
-    };
-    for (k, (path, text)) in jobs.iter().enumerate() {
-        if let Err(e) = std::fs::write(&temps[k], text) {
-            cleanup(k + 1);
-            return Err(Error::new(format!(
-                "cannot write '{}': {e}",
-                path.display()
-            )));
-        }
-    }
-    for (k, (path, _)) in jobs.iter().enumerate() {
-        if let Err(e) = std::fs::rename(&temps[k], path) {
-            cleanup(jobs.len());
-            return Err(Error::new(format!(
-                "cannot write '{}': {e}",
-                path.display()
-            )));
-        }
-    }
-    Ok(())
+    let jobs: Vec<(&Path, &[u8])> = jobs.iter().map(|(p, t)| (p.as_path(), &t[..])).collect();
+    crate::output::atomic::write_files(&jobs)
+        .map_err(|(path, e)| Error::new(format!("cannot write '{}': {e}", path.display())))
 }
 
 #[cfg(test)]

@@ -48,13 +48,16 @@ pub fn temp_path(path: &Path) -> PathBuf {
 /// Write `bytes` to `path` whole or not at all: a temporary file beside it, then a rename.
 /// On error the temporary file is removed and `path` is untouched.
 pub fn write_file(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    write_stream(path, |w| w.write_all(bytes))
+    write_stream(path, false, |w| w.write_all(bytes))
 }
 
 /// [`write_file`] for output too large to hold in memory (a million-sphere data file): `body`
 /// writes through a buffer into the temporary file, renamed to `path` once it succeeded.
+/// `fsync`: the file reaches the disk before the rename and the rename after it (restart files,
+/// which must survive a power cut whole); other outputs can be made again and skip the wait.
 pub fn write_stream(
     path: &Path,
+    fsync: bool,
     body: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
     let tmp = temp_path(path);
@@ -62,13 +65,50 @@ pub fn write_stream(
         .and_then(|f| {
             let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
             body(&mut w)?;
-            w.flush()
+            let f = w.into_inner().map_err(|e| e.into_error())?;
+            if fsync {
+                f.sync_all()?;
+            }
+            Ok(())
         })
         .and_then(|_| std::fs::rename(&tmp, path));
     if r.is_err() {
         let _ = std::fs::remove_file(&tmp);
+    } else if fsync {
+        // the rename reaches the disk with the directory
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        if let Ok(d) = File::open(dir) {
+            let _ = d.sync_all();
+        }
     }
     r
+}
+
+/// Write several files all or none: every one to its temporary first, then the renames; on an
+/// error (returned with the file it concerns) no temporary is left.
+pub fn write_files<'a>(jobs: &[(&'a Path, &[u8])]) -> Result<(), (&'a Path, std::io::Error)> {
+    let temps: Vec<PathBuf> = jobs.iter().map(|j| temp_path(j.0)).collect();
+    let cleanup = || {
+        for t in &temps {
+            let _ = std::fs::remove_file(t);
+        }
+    };
+    for (k, (_, bytes)) in jobs.iter().enumerate() {
+        if let Err(e) = std::fs::write(&temps[k], bytes) {
+            cleanup();
+            return Err((jobs[k].0, e));
+        }
+    }
+    for (k, (path, _)) in jobs.iter().enumerate() {
+        if let Err(e) = std::fs::rename(&temps[k], path) {
+            cleanup();
+            return Err((path, e));
+        }
+    }
+    Ok(())
 }
 
 /// [`write_file`] with the error as the crate's: "`what`: cannot write 'path': reason".
@@ -110,6 +150,38 @@ mod tests {
         let q = dir.path().join("no/such/dir/f.txt");
         let e = write_file_or(&q, b"x", "write_data").unwrap_err();
         assert!(e.msg.starts_with("write_data: cannot write '"), "{}", e.msg);
+    }
+
+    #[test]
+    fn fsync_stream_replaces_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("restart.bin");
+        write_stream(&p, true, |w| w.write_all(b"old")).unwrap();
+        write_stream(&p, true, |w| w.write_all(b"new bytes")).unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"new bytes");
+        assert!(!temp_path(&p).exists());
+        let q = dir.path().join("no/such/dir/r.bin");
+        assert!(write_stream(&q, true, |w| w.write_all(b"x")).is_err());
+    }
+
+    #[test]
+    fn several_files_all_or_none() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.json");
+        let b = dir.path().join("b.csv");
+        write_files(&[(&a, b"1"), (&b, b"2")]).unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), b"1");
+        assert_eq!(std::fs::read(&b).unwrap(), b"2");
+        // the second cannot be written: the first keeps its old text, no temporary is left
+        let bad = dir.path().join("no/such/dir/c.csv");
+        let (which, _) = write_files(&[(&a, b"new"), (&bad, b"3")]).unwrap_err();
+        assert_eq!(which, bad.as_path());
+        assert_eq!(std::fs::read(&a).unwrap(), b"1");
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names.len(), 2, "{names:?}");
     }
 
     #[test]

@@ -11,10 +11,11 @@
 //! (any `dump custom` column name, `c_ID`, `f_ID[i]`, `v_name`, ...) become scalar Float64 arrays.
 //! Data are ASCII, doubles in shortest round-trip form. To add a default array, extend `vectors`.
 
+use super::atomic::write_file_or;
 use super::columns::Column;
 use super::dump::fetch_ref;
 use super::{check_file_name, frame_name, push_shortest, Frame, GroupLookup, Schedule};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::input::words::{unknown, Args, Command, Word};
 use crate::math::Vec3;
 use std::fmt::Write as _;
@@ -125,13 +126,21 @@ impl DumpVtk {
     pub fn write(&mut self, fr: &Frame) -> Result<()> {
         let (frame, pvd) = self.names(fr.step);
         let text = self.format_frame(fr)?;
-        write_atomic(&frame, &text, &self.id)?;
+        write_file_or(
+            Path::new(&frame),
+            text.as_bytes(),
+            &format!("dump {}", self.id),
+        )?;
         let rel = Path::new(&frame)
             .file_name()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or(frame.clone());
         self.frames.push((fr.time, rel));
-        write_atomic(&pvd, &self.collection(), &self.id)?;
+        write_file_or(
+            Path::new(&pvd),
+            self.collection().as_bytes(),
+            &format!("dump {}", self.id),
+        )?;
         self.sched.written(fr.step);
         Ok(())
     }
@@ -251,13 +260,6 @@ fn xml_escape(s: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
-}
-
-/// Write a whole file through [`super::atomic::write_file`]: readers see the old or the new
-/// file, never half.
-pub fn write_atomic(name: &str, text: &str, id: &str) -> Result<()> {
-    super::atomic::write_file(std::path::Path::new(name), text.as_bytes())
-        .map_err(|e| Error::new(format!("dump {id}: cannot write '{name}': {e}")))
 }
 
 /// Words as a `Command` named `dump`, for tests and callers holding bare words.

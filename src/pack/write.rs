@@ -20,7 +20,7 @@ fn stream(
     path: &str,
     body: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
 ) -> Result<()> {
-    crate::output::atomic::write_stream(std::path::Path::new(path), body)
+    crate::output::atomic::write_stream(std::path::Path::new(path), false, body)
         .map_err(|e| crate::error::Error::new(format!("pack: cannot write '{path}': {e}")))
 }
 

@@ -25,7 +25,6 @@ pub use format::{Decoder, Encoder};
 use crate::error::{Error, Result};
 use crate::input::words::Command;
 use crate::sim::Simulation;
-use std::io::Write;
 use std::path::Path;
 
 /// Where an interrupted run writes its last restart when no `restart` command named a file.
@@ -184,36 +183,17 @@ pub fn expand_star(name: &str, step: i64) -> String {
     name.replace('*', &step.to_string())
 }
 
-/// Write `bytes` to `path` atomically: a temporary file in the same directory, fsync, rename
-/// (so a reader, or a crash, sees either the old file or the complete new one).
+/// Write `bytes` to `path` atomically and durably ([`crate::output::atomic::write_stream`] with
+/// fsync): a reader, or a crash, sees either the old file or the complete new one.
 pub fn write_atomic(path: &str, bytes: &[u8]) -> Result<()> {
     let p = Path::new(path);
-    let dir = match p.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let fname = p
-        .file_name()
-        .ok_or_else(|| Error::new(format!("restart file name '{path}' names no file")))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        fname.to_string_lossy(),
-        std::process::id()
-    ));
-    let fail = |what: &str, e: std::io::Error| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::new(format!("cannot {what} restart file '{path}': {e}"))
-    };
-    let mut f = std::fs::File::create(&tmp).map_err(|e| fail("create", e))?;
-    f.write_all(bytes).map_err(|e| fail("write", e))?;
-    f.sync_all().map_err(|e| fail("sync", e))?;
-    drop(f);
-    std::fs::rename(&tmp, p).map_err(|e| fail("rename the temporary file to", e))?;
-    // The rename itself reaches the disk with the directory.
-    if let Ok(d) = std::fs::File::open(dir) {
-        let _ = d.sync_all();
+    if p.file_name().is_none() {
+        return Err(Error::new(format!(
+            "restart file name '{path}' names no file"
+        )));
     }
-    Ok(())
+    crate::output::atomic::write_stream(p, true, |w| w.write_all(bytes))
+        .map_err(|e| Error::new(format!("cannot write restart file '{path}': {e}")))
 }
 
 /// Encode `sim` and write it to `path` (`*` already expanded). `within_run`: at the end of a
