@@ -118,8 +118,8 @@ mod tests {
             },
             _ => unreachable!(),
         };
-        for r in 0..t1.len() {
-            let p = pair_of[&(t1[r] as i64, t2[r] as i64)];
+        for (r, (&id1, &id2)) in t1.iter().zip(&t2).enumerate() {
+            let p = pair_of[&(id1 as i64, id2 as i64)];
             seen[p] = true;
             let fp = sim.pair_forces.force(p);
             let fl = Vec3::new(f[0][r] + f[3][r], f[1][r] + f[4][r], f[2][r] + f[5][r]);
@@ -133,9 +133,9 @@ mod tests {
                 rolling += usize::from(f[10][r] != 0.0);
             }
         }
-        for p in 0..list.npairs() {
+        for (p, &row) in seen.iter().enumerate() {
             assert!(
-                seen[p] || sim.pair_forces.force(p) == Vec3::ZERO,
+                row || sim.pair_forces.force(p) == Vec3::ZERO,
                 "{law}: touching pair {p} has no pair/local row"
             );
         }
