@@ -121,7 +121,7 @@ fn print_help() {
     println!("  -echo STYLE       echo commands to none|screen|log|both (default log)");
     println!("  -screen none|FILE send screen output elsewhere");
     println!("  -nocite           accepted for compatibility");
-    println!("  -check            parse and validate the deck without running it (extension)\n");
+    println!("  -check            parse and validate the deck without running it or writing any file\n                    but the -screen file (extension)\n");
     let list = |title: &str, names: &[&str]| {
         println!("{title}:");
         let mut line = String::from(" ");
@@ -181,7 +181,8 @@ fn run(args: &[String]) -> Result<i32> {
             Screen::new(Some(Box::new(f)), false)
         }
     };
-    if let Some(path) = &o.log {
+    // -check writes no file, the log included
+    if let Some(path) = o.log.as_ref().filter(|_| !o.check) {
         let f = std::fs::File::create(path)
             .map_err(|e| Error::new(format!("cannot open log file '{path}': {e}")))?;
         screen.set_log(Some(f));

@@ -42,6 +42,9 @@ impl Executor for Simulation {
                     self.screen.set_log(None);
                     return Ok(());
                 }
+                if self.check_only {
+                    return Ok(());
+                }
                 let f = std::fs::OpenOptions::new()
                     .create(true)
                     .write(true)

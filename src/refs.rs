@@ -150,6 +150,14 @@ impl Simulation {
     pub fn eval_equal_variable(&self, name: &str) -> Result<f64> {
         self.vars.numeric(name, None, self)
     }
+    /// The value of atom ID `id` in per-atom values (`what[id]` in a formula).
+    fn atom_element(&self, what: &str, values: Vec<f64>, id: usize) -> Result<f64> {
+        let k = self
+            .atoms
+            .index_of(id as i64)
+            .ok_or_else(|| Error::new(format!("{what}[{id}]: no atom with ID {id}")))?;
+        Ok(values[k])
+    }
 }
 
 impl ExprContext for Simulation {
@@ -201,7 +209,11 @@ impl ExprContext for Simulation {
         let v = match index {
             [] => c.scalar(self)?,
             [i] => c.vector(self, *i)?,
-            _ => return Err(Error::new(format!("compute '{id}' has no global array"))),
+            // no compute has a global array: atom I's Jth per-atom value, as LAMMPS reads it
+            [i, j] => {
+                return self.atom_element(&format!("c_{id}"), c.per_atom(self, Some(*j))?, *i)
+            }
+            _ => return Err(Error::new(format!("c_{id}: at most two indices"))),
         };
         Ok(
             if c.extensive() && self.thermo.norm && !self.atoms.is_empty() {
@@ -219,20 +231,18 @@ impl ExprContext for Simulation {
                 Error::new(format!("fix '{id}' cannot be read while it is running"))
             }
         })?;
-        f.value(index)
-            .ok_or_else(|| Error::new(format!("fix '{id}' has no value {:?}", index)))
+        if let Some(v) = f.value(index) {
+            return Ok(v);
+        }
+        match (index, f.per_atom(self, index.get(1).copied())) {
+            ([i, _], Some(col)) => self.atom_element(&format!("f_{id}"), col, *i),
+            _ => Err(Error::new(format!("fix '{id}' has no value {:?}", index))),
+        }
     }
     fn variable_value(&self, name: &str, index: Option<usize>) -> Result<f64> {
         match index {
             None => self.vars.numeric(name, None, self),
-            Some(i) => {
-                let v = self.eval_atom_variable(name)?;
-                let k = self
-                    .atoms
-                    .index_of(i as i64)
-                    .ok_or_else(|| Error::new(format!("v_{name}[{i}]: no atom with ID {i}")))?;
-                Ok(v[k])
-            }
+            Some(i) => self.atom_element(&format!("v_{name}"), self.eval_atom_variable(name)?, i),
         }
     }
     fn natoms(&self) -> usize {

@@ -1,6 +1,7 @@
 //! Deck commands against lmp 29Sep2021: velocity (set/ramp/zero linear/zero angular) and
 //! displace_atoms (move/ramp/random/rotate) leave the same state (dump byte for byte); run N
-//! every M "commands" and consecutive runs print the same thermo rows and lines.
+//! every M "commands" and consecutive runs print the same thermo rows and lines; string
+//! comparisons in `if` and c_ID[I][J] / f_ID[I][J] in formulas print the same (issue 17).
 
 mod common;
 use common::*;
@@ -41,7 +42,7 @@ fn output_lines(log: &std::path::Path) -> Vec<String> {
             in_thermo = false;
         } else if in_thermo && first.parse::<i64>().is_ok() {
             out.push(line.trim_end().to_string());
-        } else if ["P", "chunk", "after"].contains(&first) {
+        } else if ["P", "chunk", "after", "L"].contains(&first) {
             out.push(line.to_string());
         }
     }
@@ -58,4 +59,50 @@ fn run_every_and_consecutive_runs_match_lmp() {
     assert_eq!(a.iter().filter(|l| l.starts_with("chunk")).count(), 3);
     assert_eq!(a.iter().filter(|l| l.starts_with("Step")).count(), 6);
     assert_eq!(b, a, "run every output differs from lmp");
+}
+
+/// The printed branches word for word; c_ID[I][J] in thermo to 1e-12 of each column's largest
+/// magnitude (a torque summed from three contacts in another order can differ in its last bits).
+#[test]
+fn if_string_operands_and_per_atom_array_elements_match_lmp() {
+    let deck = deck("engine_language.in");
+    for (tag, vars, lines) in [
+        ("si", vec![], 4),
+        ("nano", vec![("U", "nano"), ("model", "hooke")], 3),
+    ] {
+        let dir = |code: &str| out_dir(&format!("engine_language_{tag}/{code}"));
+        let l = lmp(&deck, &vars, &dir("lmp"), 1, "lmp");
+        let c = csh_dem(&deck, &vars, &dir("csh-dem"), "csh-dem");
+        let printed = |log: &std::path::Path| -> Vec<String> {
+            output_lines(log)
+                .into_iter()
+                .filter(|l| l.starts_with("L "))
+                .collect()
+        };
+        let a = printed(&l.log);
+        assert_eq!(a.len(), lines, "{tag}: {a:?}");
+        assert_eq!(
+            printed(&c.log),
+            a,
+            "{tag}: printed branches differ from lmp"
+        );
+        let (ta, tb) = (&read_thermo(&l.log)[0], &read_thermo(&c.log)[0]);
+        assert_eq!(ta.rows.len(), 13, "{tag}: 13 thermo rows");
+        assert_eq!(ta.columns, tb.columns);
+        for name in &ta.columns {
+            let (x, y) = (ta.column(name), tb.column(name));
+            assert_eq!(x.len(), y.len(), "{tag}: thermo rows differ");
+            let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(scale > 0.0, "{tag}: {name} is zero throughout");
+            let worst = x
+                .iter()
+                .zip(&y)
+                .fold(0.0f64, |m, (p, q)| m.max((p - q).abs() / scale));
+            println!("{tag} {name}: worst {worst:.2e} of {scale:.4e}");
+            assert!(
+                worst <= 1e-12,
+                "{tag}: {name} differs from lmp by {worst:e}"
+            );
+        }
+    }
 }

@@ -18,6 +18,8 @@
 //!   tangential spring of a separated pair while it stays in the neighbour list
 //!   (surfacesClose runs only with contact_distance_factor > 1), csh-dem's pair style does
 //!   not; from there the block's chaotic dynamics take over (REFERENCE-NOTES).
+//! - mesh_berkovich_reverse: the same indentation reversed between two runs by `unfix` and a
+//!   new fix move/mesh with the opposite velocity.
 
 mod common;
 use common::*;
@@ -154,9 +156,8 @@ fn mesh_pyramid_corner_edge_and_face_contacts_of_a_turning_mesh() {
     );
 }
 
-#[test]
-fn mesh_berkovich_indentation_load_depth() {
-    let dir = out_dir("mesh_berkovich");
+/// The Berkovich STL of `csh-dem berkovich --height 6`, written into `dir`.
+fn berkovich_stl(dir: &Path) -> String {
     let stl = dir.join("tip.stl");
     let st = std::process::Command::new(env!("CARGO_BIN_EXE_csh-dem"))
         .args(["berkovich", "-o"])
@@ -165,7 +166,12 @@ fn mesh_berkovich_indentation_load_depth() {
         .status()
         .expect("csh-dem berkovich runs");
     assert!(st.success(), "csh-dem berkovich failed");
-    let stl = path_str(&stl);
+    path_str(&stl)
+}
+
+#[test]
+fn mesh_berkovich_indentation_load_depth() {
+    let stl = berkovich_stl(&out_dir("mesh_berkovich"));
     let (l, c) = run_both("berkovich", "mesh_berkovich.in", &[("stl", stl.as_str())]);
     let ta = &read_thermo(&l.log)[0];
     let tb = &read_thermo(&c.log)[0];
@@ -202,4 +208,161 @@ fn mesh_berkovich_indentation_load_depth() {
     assert!(elastic <= TOL, "elastic loading differs by {elastic:e}");
     assert!(rms <= 1e-2, "load-depth RMS difference {rms:e}");
     assert!(worst <= 3e-2, "load-depth worst difference {worst:e}");
+}
+
+/// Worst and RMS differences of one column of a reversed indentation, relative to a scale.
+#[derive(Debug)]
+struct Branches {
+    /// Rows of the loading run.
+    loading: f64,
+    /// Rows of the unloading run while the indenter still carries load.
+    unloading: f64,
+    unloading_rms: f64,
+    /// Rows of the unloading run once the indenter has left the block.
+    free: f64,
+}
+
+/// A reversed Berkovich indentation (`load` steps down, unfix, a new move/mesh up for `unload`
+/// steps; `redefine` 1: the fix is redefined with the same ID instead) in both codes: per column (KE, rotational KE, lateral and normal load; the loads
+/// relative to the peak normal load, the energies to their own maxima), every thermo row of
+/// both runs, the second run's setup row included.
+fn reverse_case(
+    tag: &str,
+    load: &str,
+    unload: &str,
+    redefine: &str,
+) -> Vec<(&'static str, Branches)> {
+    let stl = berkovich_stl(&out_dir(&format!("mesh_{tag}")));
+    let vars = [
+        ("stl", stl.as_str()),
+        ("load", load),
+        ("unload", unload),
+        ("redefine", redefine),
+    ];
+    let (l, c) = run_both(tag, "mesh_berkovich_reverse.in", &vars);
+    let (ta, tb) = (read_thermo(&l.log), read_thermo(&c.log));
+    assert_eq!(
+        (ta.len(), tb.len()),
+        (2, 2),
+        "{tag}: two thermo blocks each"
+    );
+    let total = load.parse::<f64>().unwrap() + unload.parse::<f64>().unwrap();
+    assert_eq!(
+        ta[1].column("Step").last(),
+        Some(&total),
+        "{tag}: liggghts stopped early"
+    );
+    assert_eq!(
+        ta[1].column("Atoms").last(),
+        Some(&484.0),
+        "{tag}: liggghts lost atoms"
+    );
+    let col =
+        |t: &[Thermo], name: &str| -> Vec<Vec<f64>> { t.iter().map(|b| b.column(name)).collect() };
+    let fz = col(&ta, "tip[3]");
+    let peak = fz.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(peak > 1000.0, "{tag}: no indentation load (peak {peak})");
+    let mut out = Vec::new();
+    for (lig, dem, load_scale) in [
+        ("KinEng", "KinEng", false),
+        ("rke", "c_rke", false),
+        ("tip[1]", "f_tip[1]", true),
+        ("tip[3]", "f_tip[3]", true),
+    ] {
+        let (a, b) = (col(&ta, lig), col(&tb, dem));
+        let scale = if load_scale {
+            peak
+        } else {
+            a.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()))
+        };
+        let mut br = Branches {
+            loading: 0.0,
+            unloading: 0.0,
+            unloading_rms: 0.0,
+            free: 0.0,
+        };
+        let (mut sum2, mut n) = (0.0, 0);
+        for k in 0..2 {
+            assert_eq!(a[k].len(), b[k].len(), "{tag}: thermo rows differ");
+            for (r, (p, q)) in a[k].iter().zip(&b[k]).enumerate() {
+                let d = (p - q).abs() / scale;
+                let loaded = fz[k][r] != 0.0;
+                match (k, loaded) {
+                    (0, _) => br.loading = br.loading.max(d),
+                    (_, true) => {
+                        br.unloading = br.unloading.max(d);
+                        sum2 += d * d;
+                        n += 1;
+                    }
+                    _ => br.free = br.free.max(d),
+                }
+            }
+        }
+        assert!(n >= 3, "{tag}: the indenter left at once");
+        br.unloading_rms = (sum2 / n as f64).sqrt();
+        println!("{tag} {dem} (of {scale:.4e}): {br:?}");
+        out.push((dem, br));
+    }
+    out
+}
+
+/// Reversing the indenter with `unfix` and a new fix move/mesh while every contact is still
+/// the first one (340 steps down, 340 up). While the indenter carries load, both branches
+/// agree with liggghts to 1e-9 (measured: 7e-12 or better), the second run's setup row
+/// included. Once it has left, the freed block rings; pairs that separated and touch again
+/// differ between the codes (LIGGGHTS keeps the stale tangential spring of a separated pair
+/// while it stays in the neighbour list, REFERENCE-NOTES) and the difference grows
+/// chaotically: KE within 1e-2 of its maximum (measured 2.6e-4, rotational 2.4e-3).
+/// Before the fix the new mover added its velocity to the old node velocities every step
+/// (the mesh never learnt it had a first mover again): KE jumped by 1e4 at the switch.
+/// Redefining the fix with the same ID (no unfix) is the same in liggghts, and in csh-dem.
+#[test]
+fn mesh_berkovich_reversed_by_a_new_move_mesh_while_elastic() {
+    for redefine in ["0", "1"] {
+        let tag = format!("berkovich_reverse_elastic_{redefine}");
+        for (col, b) in reverse_case(&tag, "340", "340", redefine) {
+            assert!(
+                b.loading <= TOL,
+                "{tag} {col}: loading differs by {:e}",
+                b.loading
+            );
+            assert!(
+                b.unloading <= TOL,
+                "{tag} {col}: unloading differs by {:e}",
+                b.unloading
+            );
+            assert!(
+                b.free <= 1e-2,
+                "{tag} {col}: after the indenter left, {:e}",
+                b.free
+            );
+        }
+    }
+}
+
+/// The reversal after 600 steps down (1.5 nm of travel), past step
+/// 358 where the codes part on loading (mesh_berkovich_indentation_load_depth), then 600 up:
+/// the unloading branch within the loading test's tolerances, RMS 1 % and worst 3 % of the
+/// peak load (measured: 1.1e-4 and 2.2e-4); KE and rotational KE within 1e-2 of their maxima
+/// (measured 3e-4 and 1.8e-3), during unloading and after the indenter left.
+#[test]
+fn mesh_berkovich_reversed_from_full_depth() {
+    for (col, b) in reverse_case("berkovich_reverse", "600", "600", "0") {
+        let worst = if col.starts_with("f_") { 3e-2 } else { 1e-2 };
+        assert!(
+            b.unloading_rms <= 1e-2,
+            "{col}: unloading RMS {:e}",
+            b.unloading_rms
+        );
+        assert!(
+            b.unloading <= worst,
+            "{col}: unloading worst {:e}",
+            b.unloading
+        );
+        assert!(
+            b.free <= 1e-2,
+            "{col}: after the indenter left, {:e}",
+            b.free
+        );
+    }
 }

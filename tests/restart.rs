@@ -418,7 +418,7 @@ fn pre_exact_after_a_change_says_why_it_sets_up_normally() {
     );
 }
 
-/// The same restart file in format version 1: without the `step` section.
+/// The same restart file in format version 1: without the `step` and `pair_style` sections.
 fn as_version_1(bytes: &[u8]) -> Vec<u8> {
     let u32_at = |b: &[u8], k: usize| u32::from_le_bytes(b[k..k + 4].try_into().unwrap()) as usize;
     let u64_at = |b: &[u8], k: usize| u64::from_le_bytes(b[k..k + 8].try_into().unwrap()) as usize;
@@ -431,7 +431,7 @@ fn as_version_1(bytes: &[u8]) -> Vec<u8> {
         let n = u32_at(payload, k);
         let name = &payload[k + 4..k + 4 + n];
         let end = k + 4 + n + 8 + u64_at(payload, k + 4 + n);
-        if name != b"step" {
+        if name != b"step" && name != b"pair_style" {
             kept.extend_from_slice(&payload[k..end]);
         }
         k = end;
@@ -551,16 +551,42 @@ fn damaged_restart_files_are_refused_with_the_cause() {
     assert!(e.contains("wrong magic"), "{e}");
 }
 
+/// Pair granular's settings are in the restart file (as LAMMPS writes them): the second half
+/// without pair_style and pair_coeff is still the uninterrupted run, byte for byte.
 #[test]
-fn a_restarted_deck_without_the_pair_style_is_an_error() {
+fn granular_restarted_without_re_giving_the_pair_style_is_the_uninterrupted_run() {
+    let mut case = granular();
+    case.extra.push(("pair", "0".into()));
+    continues_exactly(case, "granular_pair_restored");
+}
+
+/// hybrid/overlay (a table sub-style: its data is a file) stores no settings, as in LAMMPS:
+/// a run after read_restart without the pair style stops and names it.
+#[test]
+fn a_restart_of_a_pair_style_without_stored_settings_needs_the_pair_style() {
     let dir = common::out_dir("restart_no_pair");
-    let f = make_restart(&dir);
+    let case = csh();
+    let mut vars = case.extra.clone();
+    vars.extend([
+        ("part", "1".to_string()),
+        ("N", "20".to_string()),
+        ("M", "0".to_string()),
+    ]);
+    ok(
+        csh_dem(&common::deck(case.deck), &vars, &dir, 1),
+        "write a restart",
+    );
+    let f = dir.join(case.restart);
     let deck = dir.join("in.nopair");
     std::fs::write(&deck, "read_restart ${f}\nfix nve all nve/sphere\nrun 5\n").unwrap();
     let out = csh_dem(&deck, &[("f", f.to_string_lossy().into_owned())], &dir, 1);
     assert!(!out.status.success());
     let e = String::from_utf8_lossy(&out.stderr);
-    assert!(e.contains("re-specify pair_style"), "{e}");
+    assert!(
+        e.contains("pair style hybrid/overlay, which does not store its settings")
+            && e.contains("re-specify pair_style"),
+        "{e}"
+    );
 }
 
 /// Start a long run in `dir`, wait for `ready` to exist, then send `signal`.

@@ -409,3 +409,79 @@ fn corrupt_stl_files_name_the_file_and_line_or_triangle() {
         assert!(e.starts_with("in.mesh:"), "{name}: {e}");
     }
 }
+
+/// A deck that writes every kind of file csh-dem writes (log, print file, fix print, fix
+/// ave/time, dumps, write_data, write_dump, write_restart, restart checkpoints, the log
+/// command): run normally it writes them all; under `-check` (default log file) the
+/// directory holds the deck and nothing else.
+#[test]
+fn check_writes_no_file() {
+    let deck = "\
+units nano
+atom_style sphere
+atom_modify map array
+boundary f f f
+region box block -10 10 -10 10 -10 10
+create_box 1 box
+create_atoms 1 single 0 0 0
+create_atoms 1 single 4.9 0.3 0
+set type 1 diameter 5.0 density 2.604e-3
+pair_style granular
+pair_coeff * * hertz/material 57000 0.5 0.25 tangential linear_nohistory 0 0
+fix 1 all nve/sphere
+timestep 5e-4
+print hello file p.txt
+print again append p2.txt
+fix pr all print 1 \"$(step)\" file fp.txt
+variable s equal step
+variable f equal fx[1]
+fix av all ave/time 1 1 1 v_s v_f file av.txt
+dump d all custom 1 d.dump id x y z
+restart 2 ck.a ck.b
+thermo 1
+run 4
+write_data w.data
+write_dump all custom wd.dump id x y z
+write_restart w.restart
+log other.log
+";
+    let names = |dir: &Path| {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    let dir = out_dir("robustness_check_writes_nothing");
+    std::fs::write(dir.join("in.w"), deck).unwrap();
+    let o = bin()
+        .args(["-in", "in.w", "-check"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(names(&dir), ["in.w"], "-check wrote files");
+    let o = bin()
+        .args(["-in", "in.w"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let written = names(&dir);
+    println!("written by the run: {written:?}; {}", stderr(&o));
+    for f in [
+        "log.csh-dem",
+        "p.txt",
+        "p2.txt",
+        "fp.txt",
+        "av.txt",
+        "d.dump",
+        "w.data",
+        "wd.dump",
+        "w.restart",
+        "ck.a",
+        "other.log",
+    ] {
+        assert!(written.iter().any(|w| w == f), "the run did not write {f}");
+    }
+}

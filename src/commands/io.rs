@@ -65,6 +65,9 @@ pub fn read_data(sim: &mut Simulation, cmd: &Command) -> Result<()> {
 pub fn write_data(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     sim.require_box(&cmd.name)?;
     let path = data::parse_write_data(cmd)?;
+    if sim.check_only {
+        return Ok(());
+    }
     data::write(&path, sim.step, &sim.domain, &sim.atoms).map_err(|e| e.or_at(&cmd.args[0].span))
 }
 
@@ -113,5 +116,5 @@ pub fn write_dump(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     sim.require_box(&cmd.name)?;
     let g = group_lookup(sim);
     let extra = |c: &ColumnRef| extra_column(sim, c);
-    dump::write_dump(cmd, &g, &frame(sim, &extra))
+    dump::write_dump(cmd, &g, &frame(sim, &extra), !sim.check_only)
 }

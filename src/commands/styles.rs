@@ -12,6 +12,7 @@ pub fn pair_style(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     sim.pair = Some(Pair::from_style(cmd, sim.atoms.ntypes)?);
     sim.list.valid = false;
     sim.list.history.clear();
+    sim.restart.pair_commands = vec![crate::restart::pair_settings::words(cmd)];
     Ok(())
 }
 
@@ -20,7 +21,11 @@ pub fn pair_coeff(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         .pair
         .as_mut()
         .ok_or_else(|| cmd.name.err("pair_coeff before pair_style"))?;
-    pair.coeff(cmd)
+    pair.coeff(cmd)?;
+    sim.restart
+        .pair_commands
+        .push(crate::restart::pair_settings::words(cmd));
+    Ok(())
 }
 
 pub fn fix(sim: &mut Simulation, cmd: &Command) -> Result<()> {
@@ -34,18 +39,21 @@ pub fn fix(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         group_bit: sim.group_bit(group)?,
         style,
     };
-    let f = crate::fix::create(sim, &head, &mut a)?;
-    // Redefining a fix with the same ID replaces it in place, as LAMMPS does.
-    match sim.fix_index(&id.text) {
-        Some(k) => {
-            if sim.fixes[k].as_ref().map(|f| f.style()) != Some(style.text.as_str()) {
-                return Err(id.err(format!(
-                    "fix '{}' exists with another style: unfix it first",
-                    id.text
-                )));
-            }
-            sim.fixes[k] = Some(f);
+    // Redefining a fix with the same ID replaces it in place, as LAMMPS does: the old one is
+    // removed first (as by unfix), then the new one is created.
+    let old = sim.fix_index(&id.text);
+    if let Some(k) = old {
+        if sim.fixes[k].as_ref().map(|f| f.style()) != Some(style.text.as_str()) {
+            return Err(id.err(format!(
+                "fix '{}' exists with another style: unfix it first",
+                id.text
+            )));
         }
+        end_fix(sim, k, id)?;
+    }
+    let f = crate::fix::create(sim, &head, &mut a)?;
+    match old {
+        Some(k) => sim.fixes[k] = Some(f),
         None => sim.fixes.push(Some(f)),
     }
     Ok(())
@@ -58,8 +66,17 @@ pub fn unfix(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let k = sim
         .fix_index(&id.text)
         .ok_or_else(|| id.err(format!("unknown fix '{}'", id.text)))?;
+    end_fix(sim, k, id)?;
     sim.fixes.remove(k);
     Ok(())
+}
+
+/// The fix at `k` is being removed or replaced: let it undo its shared state (`Fix::unfix`).
+fn end_fix(sim: &mut Simulation, k: usize, id: &crate::input::words::Word) -> Result<()> {
+    let mut f = sim.fixes[k].take().expect("fix present");
+    let r = f.unfix(sim).map_err(|e| e.or_at(&id.span));
+    sim.fixes[k] = Some(f);
+    r
 }
 
 pub fn fix_modify(sim: &mut Simulation, cmd: &Command) -> Result<()> {

@@ -40,11 +40,15 @@ pub struct MeshState {
     pub p_ref: Vec3,
     pub force: Vec3,
     pub torque: Vec3,
-    /// The totals of the last completed step (what f_ID shows; LIGGGHTS's f_total_old until
-    /// final_integrate: zero, or the previous run's, during the setup of a run).
-    pub shown: [Vec3; 2],
-    /// Node velocities are set by a mover this step (else zero).
-    pub moving: bool,
+    /// The previous step's totals, what f_ID shows while this step's are being summed (from
+    /// the mesh fix's post_force to its final_integrate; LIGGGHTS f_total_old).
+    pub old: [Vec3; 2],
+    /// `force` and `torque` are complete (LIGGGHTS updatedStresses_). Run setup does not clear
+    /// them: its row shows the last step's totals plus the setup's contacts, as liggghts does.
+    pub summed: bool,
+    /// Number of move/mesh fixes on this mesh (LIGGGHTS registerMove); the first one defined
+    /// clears the node velocities each step, the others add theirs.
+    pub movers: usize,
 }
 
 pub type SharedMesh = Arc<Mutex<MeshState>>;
@@ -210,8 +214,9 @@ impl MeshSurface {
                 p_ref,
                 force: Vec3::ZERO,
                 torque: Vec3::ZERO,
-                shown: [Vec3::ZERO; 2],
-                moving: false,
+                old: [Vec3::ZERO; 2],
+                summed: true,
+                movers: 0,
             })),
         })
     }
@@ -228,12 +233,15 @@ impl Fix for MeshSurface {
             "mesh/surface"
         }
     }
-    fn setup(&mut self, sim: &mut Simulation) -> Result<()> {
-        self.post_force(sim)
+    /// LIGGGHTS clears the totals in pre_force, which run setup does not call.
+    fn setup(&mut self, _sim: &mut Simulation) -> Result<()> {
+        Ok(())
     }
     /// Runs before the walls (it is defined before them): this step's totals start at zero.
     fn post_force(&mut self, _sim: &mut Simulation) -> Result<()> {
         let mut s = self.state.lock().expect("mesh lock");
+        s.old = [s.force, s.torque];
+        s.summed = false;
         s.force = Vec3::ZERO;
         s.torque = Vec3::ZERO;
         Ok(())
@@ -241,7 +249,7 @@ impl Fix for MeshSurface {
     /// The step's totals are complete once the walls ran (LIGGGHTS calc_total_force).
     fn final_integrate(&mut self, _sim: &mut Simulation) -> Result<()> {
         let mut s = self.state.lock().expect("mesh lock");
-        s.shown = [s.force, s.torque];
+        s.summed = true;
         Ok(())
     }
     fn value(&self, index: &[usize]) -> Option<f64> {
@@ -249,9 +257,10 @@ impl Fix for MeshSurface {
             return None;
         }
         let s = self.state.lock().expect("mesh lock");
+        let [force, torque] = if s.summed { [s.force, s.torque] } else { s.old };
         match index {
-            [i @ 1..=3] => Some(s.shown[0][i - 1]),
-            [i @ 4..=6] => Some(s.shown[1][i - 4]),
+            [i @ 1..=3] => Some(force[i - 1]),
+            [i @ 4..=6] => Some(torque[i - 4]),
             [i @ 7..=9] => Some(s.p_ref[i - 7]),
             _ => None,
         }

@@ -71,6 +71,11 @@ pub trait Fix: Send + Any {
     fn global_freq(&self) -> i64 {
         1
     }
+    /// The deck removes this fix (`unfix`; LAMMPS pre_delete): undo what it set up in shared
+    /// state. An error keeps the fix.
+    fn unfix(&mut self, _sim: &mut Simulation) -> Result<()> {
+        Ok(())
+    }
     /// `fix_modify` keywords.
     fn modify(&mut self, args: &mut Args) -> Result<()> {
         let w = args.word("fix_modify keyword")?;

@@ -9,7 +9,10 @@
 //!   axis through the origin, node velocity w axis x (node - origin).
 //!
 //! Several movers on one mesh add their velocities (the first clears them each step). At run
-//! setup the first mover sets the node velocities to zero, as LIGGGHTS does.
+//! setup the first mover sets the node velocities to zero, as LIGGGHTS does. `unfix` of a mover
+//! (LIGGGHTS pre_delete) zeroes the node velocities and unregisters it, so that a mover defined
+//! afterwards is the first again (the usual way to reverse an indenter between runs); the mesh
+//! keeps its position. Superposed movers are unfixed in reverse order of creation.
 //! To add a style: a `Style` variant, its parsing, its step in `initial_integrate`.
 
 use super::mesh_surface::{find_mesh, SharedMesh};
@@ -107,9 +110,8 @@ impl MoveMesh {
         }
         let first = {
             let mut s = mesh.lock().expect("mesh lock");
-            let first = !s.moving;
-            s.moving = true;
-            first
+            s.movers += 1;
+            s.movers == 1
         };
         Ok(MoveMesh {
             id,
@@ -185,6 +187,18 @@ impl Fix for MoveMesh {
             }
             (None, _) => unreachable!("only rotate has no linear velocity"),
         }
+        Ok(())
+    }
+    fn unfix(&mut self, _sim: &mut Simulation) -> Result<()> {
+        let mut s = self.mesh.lock().expect("mesh lock");
+        if self.first && s.movers > 1 {
+            return Err(crate::error::Error::new(
+                "another fix move/mesh moves the same mesh: superposed move/mesh fixes are \
+                 unfixed in reverse order of creation",
+            ));
+        }
+        s.movers -= 1;
+        s.mesh.vel.iter_mut().for_each(|v| *v = [Vec3::ZERO; 3]);
         Ok(())
     }
     fn write_restart(&self, _: &Simulation, _: &mut crate::restart::Encoder) -> Result<bool> {

@@ -277,6 +277,9 @@ impl Runner {
             match kw.text.as_str() {
                 "file" | "append" => {
                     let w = args.word("file name")?;
+                    if exec.check_only() {
+                        continue;
+                    }
                     let f = if kw.text == "file" {
                         std::fs::File::create(&w.text)
                     } else {
@@ -351,8 +354,10 @@ impl Runner {
                 None => true,
                 Some(w) => {
                     let text = substitute_word(exec, w)?;
-                    let e = Expr::parse(&text, &w.span)?;
-                    e.eval(exec.context())? != 0.0
+                    match super::boolean::evaluate(&text) {
+                        Some(v) => v != 0.0,
+                        None => Expr::parse(&text, &w.span)?.eval(exec.context())? != 0.0,
+                    }
                 }
             };
             if !take {

@@ -381,7 +381,8 @@ fn parse_sort(a: &mut Args, ncol: usize) -> Result<Sort> {
 }
 
 /// `write_dump group custom file cols... [modify keyword value ...]`: one frame now.
-pub fn write_dump(cmd: &Command, group: GroupLookup, fr: &Frame) -> Result<()> {
+/// `write_dump`: parse, and write the frame unless `write` is false (`-check`).
+pub fn write_dump(cmd: &Command, group: GroupLookup, fr: &Frame, write: bool) -> Result<()> {
     let mut a = cmd.args();
     let g = a.word("group-ID")?;
     let groupbit = group(g)?;
@@ -393,6 +394,9 @@ pub fn write_dump(cmd: &Command, group: GroupLookup, fr: &Frame) -> Result<()> {
     if let Some(m) = a.next_word() {
         debug_assert_eq!(m.text, "modify");
         d.modify(&mut a)?;
+    }
+    if !write {
+        return Ok(());
     }
     d.write(fr)
 }
@@ -609,7 +613,7 @@ dump c all custom 5 lc.txt id type x\ndump_modify c format float %.10g first yes
             "write_dump all custom {}/ow.txt id type x mass modify sort id format float %.8g",
             p.display()
         ));
-        write_dump(&c, &groups, &fr).unwrap();
+        write_dump(&c, &groups, &fr, true).unwrap();
         same_file(&p.join("ow.txt"), &p.join("lw.txt"));
     }
 

@@ -1,4 +1,4 @@
-//! The csh-dem restart file format (version 2; version 1 is still read), byte level. All integers and floats are
+//! The csh-dem restart file format (version 3; versions 1 and 2 are still read), byte level. All integers and floats are
 //! little-endian; floats are stored as their IEEE-754 bits, so a round trip is exact.
 //!
 //! ```text
@@ -18,8 +18,9 @@ use crate::error::{Error, Result};
 use crate::math::Vec3;
 
 pub const MAGIC: &[u8; 8] = b"CSHDEMRS";
-pub const FORMAT_VERSION: u32 = 2;
-/// The oldest version this csh-dem still reads (version 1 lacks the `step` section).
+pub const FORMAT_VERSION: u32 = 3;
+/// The oldest version this csh-dem still reads (version 1 lacks the `step` section, versions 1
+/// and 2 the `pair_style` section).
 pub const OLDEST_VERSION: u32 = 1;
 
 /// FNV-1a, 64 bit (offset basis 0xcbf29ce484222325, prime 0x100000001b3).

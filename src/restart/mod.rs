@@ -4,7 +4,8 @@
 //! A restart file holds what LAMMPS's holds (units, box, atoms with every per-atom array,
 //! groups, neighbor settings, timestep, step and time origin) plus what csh-dem needs to
 //! continue bit for bit: the contact history of every pair (keyed by atom IDs) and the state
-//! of every fix that has one (keyed by fix ID and style). Pair styles, regions, fixes, computes,
+//! of every fix that has one (keyed by fix ID and style), and the settings of the pair styles
+//! that LAMMPS stores (`pair_settings`). Other pair styles, regions, fixes, computes,
 //! variables and outputs are re-specified by the deck, as in LAMMPS (docs/restart.md).
 //!
 //! Layout: `format` (bytes, header, checksum), `state` (which sections hold what), `exact`
@@ -17,6 +18,7 @@
 
 pub mod exact;
 pub mod format;
+pub mod pair_settings;
 pub mod signal;
 pub mod state;
 
@@ -157,6 +159,9 @@ pub struct Pending {
     pub pairs: Option<PairHistory>,
     /// (fix ID, style, encoded state).
     pub fixes: Vec<(String, String, Vec<u8>)>,
+    /// The pair style the file was written with, when it stores no settings (the deck must
+    /// re-specify it).
+    pub unstored_pair: Option<String>,
 }
 
 /// `restart N file [file2]`.
@@ -177,6 +182,9 @@ pub struct RestartState {
     pub pre: exact::Pre,
     /// What the next run may continue exactly from (`exact`).
     pub continuation: Option<exact::Continuation>,
+    /// The arguments of the pair_style and pair_coeff commands that set up the current pair
+    /// style (`pair_settings`).
+    pub pair_commands: Vec<Vec<String>>,
 }
 
 /// LAMMPS's `*` in a file name: the current step.
@@ -358,6 +366,20 @@ pub fn before_setup(sim: &mut Simulation) -> Result<()> {
     signal::install();
     if !sim.restart.pending.active {
         return Ok(());
+    }
+    if let Some(style) = sim
+        .restart
+        .pending
+        .unstored_pair
+        .as_ref()
+        .filter(|_| sim.pair.is_none())
+    {
+        return Err(Error::new(format!(
+            "the restart file was written with pair style {style}, which does not store its \
+             settings in restart files (as in LAMMPS; only {} do): re-specify pair_style and \
+             pair_coeff after read_restart",
+            pair_settings::STORED.join(", ")
+        )));
     }
     let mut pending = std::mem::take(&mut sim.restart.pending.fixes);
     for k in 0..sim.fixes.len() {

@@ -4,11 +4,13 @@
 //!
 //! Sections, in file order: `sim` (step, time origin, dt, atom style), `domain`, `neighbor`,
 //! `groups`, `atoms`, `pair_history`, `step` (version 2: what an exact continuation needs,
-//! `super::exact::StepState`, or nothing), then one `fix` section per fix with state.
+//! `super::exact::StepState`, or nothing), `pair_style` (version 3: `super::pair_settings`),
+//! then one `fix` section per fix with state.
 //! To store something new: encode it in `capture`, decode it in `restore` in the same order,
 //! and bump `format::FORMAT_VERSION`.
 
 use super::format::{Decoder, Encoder};
+use super::pair_settings::PairSettings;
 use super::{PairHistory, Pending};
 use crate::atoms::Atoms;
 use crate::domain::{Boundary, Domain};
@@ -54,6 +56,8 @@ pub fn capture(sim: &Simulation, within_run: bool) -> Result<Vec<u8>> {
             s.encode(e);
         }
     });
+    let pair = PairSettings::of(sim.pair.as_ref(), &sim.restart.pair_commands);
+    e.section("pair_style", |e| pair.encode(e));
     let pending = &sim.restart.pending.fixes;
     let saved = |id: &str, style: &str| {
         pending
@@ -318,6 +322,19 @@ pub fn restore(
     } else {
         None
     };
+    let pair = if version >= 3 {
+        let mut s = next("pair_style")?;
+        let p = PairSettings::decode(&mut s)?;
+        s.finish()?;
+        p
+    } else {
+        PairSettings::default()
+    };
+    let restored_pair = if pair.stored() {
+        Some(pair.build(atoms.ntypes)?)
+    } else {
+        None
+    };
     let mut fixes = Vec::new();
     while !d.is_empty() {
         let (name, mut s) = d.section()?;
@@ -354,7 +371,10 @@ pub fn restore(
         active: true,
         pairs: Some(pairs),
         fixes,
+        unstored_pair: (!pair.stored() && !pair.style.is_empty()).then(|| pair.style.clone()),
     };
+    sim.pair = restored_pair;
+    sim.restart.pair_commands = pair.commands;
     super::exact::after_read(sim, step_state);
     Ok(())
 }
