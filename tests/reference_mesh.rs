@@ -222,6 +222,23 @@ struct Branches {
     free: f64,
 }
 
+impl Branches {
+    /// Each difference within its tolerance.
+    fn within(&self, what: &str, loading: f64, unloading: f64, rms: f64, free: f64) {
+        for (branch, v, tol) in [
+            ("loading", self.loading, loading),
+            ("unloading", self.unloading, unloading),
+            ("unloading RMS", self.unloading_rms, rms),
+            ("after the indenter left", self.free, free),
+        ] {
+            assert!(
+                v <= tol,
+                "{what}: {branch} differs by {v:e} (tolerance {tol:e})"
+            );
+        }
+    }
+}
+
 /// A reversed Berkovich indentation (`load` steps down, unfix, a new move/mesh up for `unload`
 /// steps; `redefine` 1: the fix is redefined with the same ID instead) in both codes: per column (KE, rotational KE, lateral and normal load; the loads
 /// relative to the peak normal load, the energies to their own maxima), every thermo row of
@@ -321,21 +338,7 @@ fn mesh_berkovich_reversed_by_a_new_move_mesh_while_elastic() {
     for redefine in ["0", "1"] {
         let tag = format!("berkovich_reverse_elastic_{redefine}");
         for (col, b) in reverse_case(&tag, "340", "340", redefine) {
-            assert!(
-                b.loading <= TOL,
-                "{tag} {col}: loading differs by {:e}",
-                b.loading
-            );
-            assert!(
-                b.unloading <= TOL,
-                "{tag} {col}: unloading differs by {:e}",
-                b.unloading
-            );
-            assert!(
-                b.free <= 1e-2,
-                "{tag} {col}: after the indenter left, {:e}",
-                b.free
-            );
+            b.within(&format!("{tag} {col}"), TOL, TOL, TOL, 1e-2);
         }
     }
 }
@@ -349,20 +352,6 @@ fn mesh_berkovich_reversed_by_a_new_move_mesh_while_elastic() {
 fn mesh_berkovich_reversed_from_full_depth() {
     for (col, b) in reverse_case("berkovich_reverse", "600", "600", "0") {
         let worst = if col.starts_with("f_") { 3e-2 } else { 1e-2 };
-        assert!(
-            b.unloading_rms <= 1e-2,
-            "{col}: unloading RMS {:e}",
-            b.unloading_rms
-        );
-        assert!(
-            b.unloading <= worst,
-            "{col}: unloading worst {:e}",
-            b.unloading
-        );
-        assert!(
-            b.free <= 1e-2,
-            "{col}: after the indenter left, {:e}",
-            b.free
-        );
+        b.within(col, worst, worst, 1e-2, 1e-2);
     }
 }
