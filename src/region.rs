@@ -180,6 +180,9 @@ pub struct Region {
     /// `move` variable names per dimension (`NULL` = none).
     pub move_vars: [Option<String>; 3],
     pub rotation: Option<Rotation>,
+    /// Which `region` command made it (a deleted and re-defined ID gets a new one), so that
+    /// fixes holding a copy pick up the new definition at the next run, as LAMMPS's do.
+    pub definition: u64,
     /// Current displacement and angle (set by `set_motion`).
     displacement: Vec3,
     theta: f64,
@@ -290,6 +293,7 @@ impl Region {
             open_faces: [false; 6],
             move_vars: [None, None, None],
             rotation: None,
+            definition: 0,
             displacement: Vec3::ZERO,
             theta: 0.0,
             sin_theta: 0.0,

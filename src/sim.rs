@@ -29,6 +29,8 @@ pub struct Simulation {
     pub atom_style: Option<String>,
     pub groups: Groups,
     pub regions: Vec<crate::region::Region>,
+    /// `region` commands run so far (numbers each definition).
+    pub region_definitions: u64,
     pub lattice: Option<crate::lattice::Lattice>,
     pub pair: Option<Pair>,
     pub neighbor: NeighborSettings,
@@ -80,6 +82,7 @@ impl Simulation {
             atom_style: None,
             groups: Groups::default(),
             regions: Vec::new(),
+            region_definitions: 0,
             lattice: None,
             pair: None,
             neighbor: NeighborSettings {
@@ -323,7 +326,8 @@ impl Simulation {
 
     /// LAMMPS `neighbor->decide()`: every/delay/check.
     fn neighbor_due(&self) -> bool {
-        if !self.list.valid {
+        let forced = self.fixes.iter().flatten().any(|f| f.next_reneighbor() == Some(self.step));
+        if !self.list.valid || forced {
             return true;
         }
         let ago = self.step - self.list.last_build_step;
@@ -381,6 +385,7 @@ impl Simulation {
             pair.init(self.atoms.ntypes)?;
         }
         self.each_fix(|f, s| f.init(s))?;
+        self.thermo.setup_dof = crate::thermo::count_dof(self);
         // `run ... pre exact` and the first run after read_restart: the last step's list,
         // histories and forces (restart/exact.rs); the fixes' setup forces are discarded.
         if crate::restart::exact::begin(self)? {
@@ -439,7 +444,9 @@ impl Simulation {
 
     fn one_step(&mut self) -> Result<()> {
         self.each_fix(|f, s| f.initial_integrate(s))?;
+        self.each_fix(|f, s| f.post_integrate(s))?;
         if self.neighbor_due() {
+            self.each_fix(|f, s| f.pre_exchange(s))?;
             self.remap_and_check()?;
             self.build_neighbors()?;
         }

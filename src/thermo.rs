@@ -22,6 +22,11 @@ pub struct Thermo {
     pub begin: Option<i64>,
     /// `run ... stop S`: the step `ramp()` ends at (lmp endstep); None: the run's last step.
     pub end: Option<i64>,
+    /// `compute_modify thermo_temp dynamic/dof yes`: recount the particles at each evaluation.
+    /// Otherwise (LAMMPS's default) the degrees of freedom are counted at each run's setup,
+    /// `setup_dof`, and kept while particles are poured in or lost.
+    pub temp_dynamic: bool,
+    pub setup_dof: f64,
 }
 
 impl Default for Thermo {
@@ -39,6 +44,8 @@ impl Default for Thermo {
             float_format: "%12.8g".into(),
             norm: false,
             flush: false,
+            temp_dynamic: false,
+            setup_dof: 0.0,
             begin: None,
             end: None,
         }
@@ -180,8 +187,24 @@ pub fn temp_dof(sim: &Simulation, group: u32) -> f64 {
     (dim * n - dim).max(0.0)
 }
 
+/// Degrees of freedom of the thermo temperature (`thermo_temp`), negative with fewer than two
+/// particles as in LAMMPS (its `ke` is then -0).
+pub fn thermo_dof(sim: &Simulation) -> f64 {
+    if sim.thermo.temp_dynamic {
+        count_dof(sim)
+    } else {
+        sim.thermo.setup_dof
+    }
+}
+
+/// dim N - dim over all particles now.
+pub fn count_dof(sim: &Simulation) -> f64 {
+    let dim = sim.domain.dimension as f64;
+    dim * sim.atoms.len() as f64 - dim
+}
+
 pub fn temperature(sim: &Simulation) -> f64 {
-    let dof = temp_dof(sim, 1);
+    let dof = thermo_dof(sim);
     if dof <= 0.0 {
         return 0.0;
     }
@@ -211,7 +234,7 @@ fn pressure_tensor(sim: &Simulation) -> [f64; 6] {
 }
 
 fn scalar_pressure(sim: &Simulation) -> f64 {
-    let dof = temp_dof(sim, 1);
+    let dof = thermo_dof(sim);
     let t = temperature(sim);
     let dim = sim.domain.dimension as f64;
     let vir = if sim.domain.dimension == 3 {
@@ -321,7 +344,7 @@ pub fn keyword(sim: &Simulation, name: &str) -> Option<Result<f64>> {
 
 /// LAMMPS thermo `ke`: 1/2 dof kB T from the thermo temperature (equals the kinetic energy).
 fn kinetic_energy_thermo(sim: &Simulation) -> f64 {
-    0.5 * temp_dof(sim, 1) * sim.units.boltz * temperature(sim)
+    0.5 * thermo_dof(sim) * sim.units.boltz * temperature(sim)
 }
 
 /// `thermo N`.

@@ -32,14 +32,25 @@ fn units_keyword(a: &mut Args) -> Result<bool> {
 
 pub fn region(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let mut a = cmd.args();
+    // `region ID delete`
+    if cmd.args.get(1).is_some_and(|w| w.as_str() == "delete") {
+        let idw = a.word("region ID")?;
+        a.next_word();
+        a.done()?;
+        let k = sim.region_index(idw)?;
+        sim.regions.remove(k);
+        return Ok(());
+    }
     let lat = current_lattice(sim);
-    let region = {
+    let mut region = {
         let lookup = |n: &str| sim.regions.iter().find(|r| r.name == n).cloned();
         Region::parse(&mut a, Some(&lat), Some(&sim.domain), &lookup)?
     };
     if sim.regions.iter().any(|r| r.name == region.name) {
         return Err(cmd.args[0].err(format!("region '{}' already exists", region.name)));
     }
+    sim.region_definitions += 1;
+    region.definition = sim.region_definitions;
     sim.regions.push(region);
     Ok(())
 }
@@ -519,6 +530,9 @@ pub fn group(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     if idw.text == "all" {
         return Err(idw.err("group 'all' cannot be changed"));
     }
+    if style.text == "dynamic" || style.text == "static" {
+        return group_dynamic(sim, idw, style, &mut a);
+    }
     let mut members = vec![false; n];
     match style.text.as_str() {
         "clear" | "empty" => {}
@@ -626,6 +640,8 @@ pub fn group(sim: &mut Simulation, cmd: &Command) -> Result<()> {
                     "variable",
                     "delete",
                     "clear",
+                    "dynamic",
+                    "static",
                     "empty",
                 ],
             ))
@@ -649,6 +665,62 @@ pub fn group(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     }
     sim.screen
         .line(&format!("{count} atoms in group {}", idw.text));
+    Ok(())
+}
+
+/// `group ID dynamic parent [region R] [var V] [every N]` and `group ID static`.
+fn group_dynamic(sim: &mut Simulation, idw: &Word, style: &Word, a: &mut Args) -> Result<()> {
+    use crate::fix::group_dynamic::{fix_id, DynamicGroup};
+    let fid = fix_id(&idw.text);
+    if style.text == "static" {
+        a.done()?;
+        let k = sim
+            .fix_index(&fid)
+            .ok_or_else(|| idw.err(format!("group '{}' is not dynamic", idw.text)))?;
+        sim.fixes.remove(k);
+        return Ok(());
+    }
+    let parent = sim.group_bit(a.word("parent group ID")?)?;
+    let (mut region, mut variable, mut every) = (None, None, 1);
+    while let Some(kw) = a.next_keyword() {
+        match kw.as_str() {
+            "region" => {
+                let rw = a.word("region ID")?;
+                sim.region_index(rw)?;
+                region = Some(rw.text.clone());
+            }
+            "var" => {
+                let vw = a.word("variable name")?;
+                if !sim.is_atom_variable(&vw.text) {
+                    return Err(vw.err(format!("'{}' is not an atom-style variable", vw.text)));
+                }
+                variable = Some(vw.text.clone());
+            }
+            "every" => {
+                let ew = a.peek().cloned();
+                every = a.i64("N")?;
+                if every <= 0 {
+                    return Err(ew.unwrap().err("group dynamic every N must be > 0"));
+                }
+            }
+            "property" => {
+                return Err(kw.err("group dynamic property: csh-dem has no custom per-atom properties"))
+            }
+            _ => return Err(unknown(kw, "group dynamic keyword", &["region", "var", "every"])),
+        }
+    }
+    let bit = sim
+        .groups
+        .find_or_create(&idw.text)
+        .map_err(|e| e.or_at(&idw.span))?;
+    if bit == parent {
+        return Err(idw.err("a dynamic group cannot be its own parent"));
+    }
+    let f = Box::new(DynamicGroup::new(&idw.text, bit, parent, region, variable, every));
+    match sim.fix_index(&fid) {
+        Some(k) => sim.fixes[k] = Some(f),
+        None => sim.fixes.push(Some(f)),
+    }
     Ok(())
 }
 

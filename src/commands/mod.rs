@@ -9,6 +9,8 @@ use crate::sim::Simulation;
 
 mod analyze;
 mod atoms;
+mod balance;
+mod change_box;
 pub use atoms::MAX_TYPES;
 mod io;
 mod setup;
@@ -22,8 +24,11 @@ pub const COMMANDS: &[&str] = &[
     "analyze",
     "atom_modify",
     "atom_style",
+    "balance",
     "boundary",
+    "change_box",
     "comm_modify",
+    "comm_style",
     "communicate",
     "compute",
     "compute_modify",
@@ -81,6 +86,8 @@ pub fn execute(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         "atom_modify" => setup::atom_modify(sim, cmd),
         "newton" => setup::newton(sim, cmd),
         "comm_modify" | "communicate" => setup::comm_modify(sim, cmd),
+        "comm_style" => balance::comm_style(sim, cmd),
+        "balance" => balance::balance(sim, cmd),
         "processors" => setup::processors(sim, cmd),
         "timestep" => setup::timestep(sim, cmd),
         "neighbor" => setup::neighbor(sim, cmd),
@@ -90,6 +97,7 @@ pub fn execute(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         "region" => atoms::region(sim, cmd),
         "lattice" => atoms::lattice(sim, cmd),
         "create_box" => atoms::create_box(sim, cmd),
+        "change_box" => change_box::change_box(sim, cmd),
         "create_atoms" => atoms::create_atoms(sim, cmd),
         "read_data" => io::read_data(sim, cmd),
         "write_data" => io::write_data(sim, cmd),

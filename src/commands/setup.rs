@@ -3,7 +3,7 @@
 
 use crate::domain::Boundary;
 use crate::error::Result;
-use crate::input::words::{unknown, Command};
+use crate::input::words::{unknown, Args, Command};
 use crate::sim::Simulation;
 use crate::units::Units;
 
@@ -46,35 +46,33 @@ pub fn dimension(sim: &mut Simulation, cmd: &Command) -> Result<()> {
 pub fn boundary(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     before_box(sim, cmd)?;
     let mut a = cmd.args();
+    sim.domain.boundary = boundary_words(&mut a)?;
+    a.done()
+}
+
+/// The three boundary words `x y z` of `boundary` and `change_box ... boundary`.
+pub fn boundary_words(a: &mut Args) -> Result<[[Boundary; 2]; 3]> {
+    let mut out = [[Boundary::Periodic; 2]; 3];
     for (d, name) in ["x", "y", "z"].iter().enumerate() {
         let w = a.word(&format!("{name} boundary"))?;
+        let bad = || w.err(format!("boundary '{}' must be one or two of p f s m", w.text));
         let chars: Vec<char> = w.text.chars().collect();
         let pair = match chars.as_slice() {
             [c] => [*c, *c],
             [c1, c2] => [*c1, *c2],
-            _ => {
-                return Err(w.err(format!(
-                    "boundary '{}' must be one or two of p f s m",
-                    w.text
-                )))
-            }
+            _ => return Err(bad()),
         };
         match (Boundary::from_char(pair[0]), Boundary::from_char(pair[1])) {
             (Some(lo), Some(hi)) => {
                 if (lo == Boundary::Periodic) != (hi == Boundary::Periodic) {
                     return Err(w.err("both sides of a periodic dimension must be p"));
                 }
-                sim.domain.boundary[d] = [lo, hi];
+                out[d] = [lo, hi];
             }
-            _ => {
-                return Err(w.err(format!(
-                    "boundary '{}' must be one or two of p f s m",
-                    w.text
-                )))
-            }
+            _ => return Err(bad()),
         }
     }
-    a.done()
+    Ok(out)
 }
 
 pub fn atom_style(sim: &mut Simulation, cmd: &Command) -> Result<()> {

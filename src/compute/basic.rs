@@ -27,7 +27,8 @@ impl Basic {
     fn rot_energy2(&self, sim: &Simulation) -> f64 {
         self.members(sim)
             .map(|i| sim.atoms.inertia(i) * sim.atoms.omega[i].norm2())
-            .sum()
+            // from +0 as LAMMPS's loop (Rust's sum starts at -0: "-0" on an empty group)
+            .fold(0.0, |s, e| s + e)
     }
     fn count(&self, sim: &Simulation) -> f64 {
         self.members(sim).count() as f64

@@ -12,6 +12,8 @@ pub struct Gravity {
     group: u32,
     /// Acceleration vector (magnitude times unit direction).
     g: Vec3,
+    magnitude: f64,
+    unit: Vec3,
 }
 
 impl Gravity {
@@ -54,7 +56,17 @@ impl Gravity {
             id,
             group,
             g: dir * (mag / len),
+            magnitude: mag,
+            unit: dir * (1.0 / len),
         })
+    }
+    /// The magnitude as given (fix pour schedules its insertions with it).
+    pub fn magnitude(&self) -> f64 {
+        self.magnitude
+    }
+    /// The unit direction.
+    pub fn direction(&self) -> Vec3 {
+        self.unit
     }
 }
 

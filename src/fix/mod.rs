@@ -13,14 +13,18 @@ use std::any::Any;
 pub mod addforce;
 pub mod ave_time;
 pub mod aveforce;
+pub mod balance;
 pub mod crack_detect;
+pub mod enforce2d;
 pub mod fix_print;
 pub mod freeze;
 pub mod gravity;
+pub mod group_dynamic;
 pub mod mesh_surface;
 pub mod move_fix;
 pub mod move_mesh;
 pub mod nve_sphere;
+pub mod pour;
 pub mod setforce;
 pub mod value;
 pub mod viscous;
@@ -40,7 +44,20 @@ pub trait Fix: Send + Any {
     fn setup(&mut self, sim: &mut Simulation) -> Result<()> {
         self.post_force(sim)
     }
+    /// The step on which this fix needs the neighbor list rebuilt whatever the skin check
+    /// says (LAMMPS force_reneighbor and next_reneighbor).
+    fn next_reneighbor(&self) -> Option<i64> {
+        None
+    }
+    /// On a step with a neighbor rebuild, before particles are wrapped and binned (LAMMPS
+    /// pre_exchange): where particles are inserted.
+    fn pre_exchange(&mut self, _sim: &mut Simulation) -> Result<()> {
+        Ok(())
+    }
     fn initial_integrate(&mut self, _sim: &mut Simulation) -> Result<()> {
+        Ok(())
+    }
+    fn post_integrate(&mut self, _sim: &mut Simulation) -> Result<()> {
         Ok(())
     }
     fn post_force(&mut self, _sim: &mut Simulation) -> Result<()> {
@@ -114,6 +131,9 @@ pub const STYLES: &[&str] = &[
     "mesh/surface/stress",
     "move/mesh",
     "crack/detect",
+    "balance",
+    "pour",
+    "enforce2d",
 ];
 
 /// Common head of every fix command: `fix ID group style ...`.
@@ -157,6 +177,9 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
         }
         "move/mesh" => Box::new(move_mesh::MoveMesh::parse(id, sim, args)?),
         "crack/detect" => Box::new(crack_detect::CrackDetect::parse(id, bit, sim, args)?),
+        "balance" => Box::new(balance::Balance::parse(id, args)?),
+        "pour" => Box::new(pour::Pour::parse(id, bit, sim, args)?),
+        "enforce2d" => Box::new(enforce2d::Enforce2d::parse(id, bit, sim, args)?),
         _ => return Err(unknown(head.style, "fix style", STYLES)),
     })
 }

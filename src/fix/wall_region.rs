@@ -172,6 +172,33 @@ impl Fix for WallGranRegion {
     fn style(&self) -> &str {
         "wall/gran/region"
     }
+    fn init(&mut self, sim: &mut Simulation) -> Result<()> {
+        // As LAMMPS's init: the region is looked up again by ID, so a region deleted and
+        // re-defined between runs (e.g. given a rotation) is the one the wall follows.
+        let Some(r) = sim.regions.iter().find(|r| r.name == self.region.name) else {
+            return Err(crate::error::Error::new(format!(
+                "fix {} wall/gran/region: region '{}' no longer exists",
+                self.id, self.region.name
+            )));
+        };
+        if r.definition != self.region.definition {
+            if !r.has_surface() {
+                return Err(crate::error::Error::new(format!(
+                    "fix {} wall/gran/region: the re-defined region '{}' has no surface",
+                    self.id, r.name
+                )));
+            }
+            self.region = r.clone();
+            if self.region.max_contacts() != self.tmax {
+                // other faces: the remembered contacts no longer apply
+                self.tmax = self.region.max_contacts();
+                self.ncontact.clear();
+                self.walls.clear();
+                self.history.clear();
+            }
+        }
+        Ok(())
+    }
     fn setup(&mut self, sim: &mut Simulation) -> Result<()> {
         // only the first run after the fix is defined: later runs of a chunked deck continue
         // an indentation in which a particle may legitimately be overrun

@@ -32,6 +32,9 @@ pub fn compute_modify(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let mut any = false;
     while let Some(kw) = a.next_keyword() {
         match kw.as_str() {
+            "dynamic" | "dynamic/dof" if id.as_str() == "thermo_temp" => {
+                sim.thermo.temp_dynamic = a.yes_no(&kw.text)?;
+            }
             "dynamic" | "dynamic/dof" => {
                 if !a.yes_no(&kw.text)? {
                     return Err(kw.err(

@@ -1,0 +1,166 @@
+//! `change_box group parameter args ... [units lattice|box]`: LAMMPS's operations on an
+//! orthogonal box, applied in the order given. csh-dem boxes are orthogonal, so the tilt
+//! parameters (`xy xz yz`, `triclinic`) and `volume` are refused with a reason.
+
+use crate::domain::Boundary;
+use crate::error::Result;
+use crate::input::words::{unknown, Args, Command, Word};
+use crate::math::Vec3;
+use crate::sim::Simulation;
+
+const PARAMETERS: &[&str] = &[
+    "x", "y", "z", "boundary", "ortho", "remap", "set", "units",
+];
+
+/// One operation, in deck order.
+enum Op<'a> {
+    /// New lower and upper bound of a dimension, in deck units (scaled at apply time).
+    Final(usize, f64, f64),
+    Delta(usize, f64, f64),
+    Scale(usize, f64),
+    Boundary([[Boundary; 2]; 3], &'a Word),
+    /// Map the group's particles from the saved box onto the current one.
+    Remap,
+    /// Save the current box as the one `remap` maps from.
+    Set,
+}
+
+pub fn change_box(sim: &mut Simulation, cmd: &Command) -> Result<()> {
+    sim.require_box(&cmd.name)?;
+    let mut a = cmd.args();
+    let gw = a.word("group ID")?;
+    let group = sim.group_bit(gw)?;
+    let mut ops = Vec::new();
+    let mut box_units = false;
+    while let Some(kw) = a.next_keyword() {
+        let dim = || ["x", "y", "z"].iter().position(|&d| d == kw.as_str());
+        match kw.as_str() {
+            "x" | "y" | "z" => {
+                let d = dim().unwrap();
+                ops.push(dimension_op(&mut a, d)?);
+            }
+            "boundary" => ops.push(Op::Boundary(super::setup::boundary_words(&mut a)?, kw)),
+            // csh-dem's box is always orthogonal: `ortho` changes nothing.
+            "ortho" => {}
+            "remap" => ops.push(Op::Remap),
+            "set" => ops.push(Op::Set),
+            "units" => {
+                box_units = a.choice("units", &["box", "lattice"])?.text == "box";
+            }
+            "xy" | "xz" | "yz" | "triclinic" => {
+                return Err(kw.err(format!(
+                    "change_box {}: csh-dem boxes are orthogonal (no triclinic tilt)",
+                    kw.text
+                )))
+            }
+            "volume" => {
+                return Err(kw.err(
+                    "change_box x|y|z volume is not supported: give the new bounds with final, delta or scale",
+                ))
+            }
+            _ => return Err(unknown(kw, "change_box parameter", PARAMETERS)),
+        }
+    }
+    if ops.is_empty() {
+        return Err(a.missing("change_box parameter"));
+    }
+    let scale = if box_units {
+        Vec3::new(1.0, 1.0, 1.0)
+    } else {
+        sim.lattice.as_ref().map_or(Vec3::new(1.0, 1.0, 1.0), |l| l.spacings())
+    };
+    let mut saved = (sim.domain.lo, sim.domain.hi);
+    for op in &ops {
+        apply(sim, op, scale, group, &mut saved)?;
+    }
+    // LAMMPS re-wraps the particles into the new box at the end.
+    let d = sim.domain.clone();
+    for (x, img) in sim.atoms.x.iter_mut().zip(sim.atoms.image.iter_mut()) {
+        d.remap(x, img);
+    }
+    sim.shrink_wrap();
+    sim.list.valid = false;
+    Ok(())
+}
+
+fn dimension_op<'a>(a: &mut Args<'a>, d: usize) -> Result<Op<'a>> {
+    let style = a.choice("x|y|z style", &["final", "delta", "scale", "volume"])?;
+    Ok(match style.as_str() {
+        "final" => Op::Final(d, a.f64("lo")?, a.f64("hi")?),
+        "delta" => Op::Delta(d, a.f64("dlo")?, a.f64("dhi")?),
+        "scale" => Op::Scale(d, a.positive("factor")?),
+        _ => {
+            return Err(style.err(
+                "change_box x|y|z volume is not supported: give the new bounds with final, delta or scale",
+            ))
+        }
+    })
+}
+
+fn apply(
+    sim: &mut Simulation,
+    op: &Op,
+    scale: Vec3,
+    group: u32,
+    saved: &mut (Vec3, Vec3),
+) -> Result<()> {
+    let dom = &mut sim.domain;
+    match *op {
+        Op::Final(d, lo, hi) => {
+            dom.lo[d] = lo * scale[d];
+            dom.hi[d] = hi * scale[d];
+        }
+        Op::Delta(d, dlo, dhi) => {
+            dom.lo[d] += dlo * scale[d];
+            dom.hi[d] += dhi * scale[d];
+        }
+        Op::Scale(d, f) => {
+            let mid = 0.5 * (dom.lo[d] + dom.hi[d]);
+            let half = 0.5 * f * (dom.hi[d] - dom.lo[d]);
+            dom.lo[d] = mid - half;
+            dom.hi[d] = mid + half;
+        }
+        Op::Boundary(b, w) => {
+            if dom.dimension == 2 && b[2][0] != Boundary::Periodic {
+                return Err(w.err(
+                    "change_box boundary: a 2d simulation must stay periodic in z",
+                ));
+            }
+            // As LAMMPS: a dimension that stops being periodic forgets its image counts.
+            for d in 0..3 {
+                if b[d][0] != Boundary::Periodic {
+                    for img in sim.atoms.image.iter_mut() {
+                        img[d] = 0;
+                    }
+                }
+            }
+            dom.boundary = b;
+            dom.min_lo = dom.lo;
+            dom.min_hi = dom.hi;
+        }
+        Op::Set => *saved = (dom.lo, dom.hi),
+        Op::Remap => {
+            let (olo, ohi) = *saved;
+            let (lo, hi) = (dom.lo, dom.hi);
+            for i in 0..sim.atoms.len() {
+                if sim.atoms.mask[i] & group == 0 {
+                    continue;
+                }
+                let x = &mut sim.atoms.x[i];
+                for d in 0..3 {
+                    let f = (x[d] - olo[d]) / (ohi[d] - olo[d]);
+                    x[d] = lo[d] + f * (hi[d] - lo[d]);
+                }
+            }
+            *saved = (lo, hi);
+        }
+    }
+    let dom = &sim.domain;
+    if (0..3).any(|d| dom.hi[d] <= dom.lo[d]) {
+        return Err(crate::error::Error::new(format!(
+            "change_box: the box would have a non-positive length ({} {} {}) to ({} {} {})",
+            dom.lo.x, dom.lo.y, dom.lo.z, dom.hi.x, dom.hi.y, dom.hi.z
+        )));
+    }
+    Ok(())
+}
