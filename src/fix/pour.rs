@@ -63,9 +63,12 @@ pub struct Pour {
     id_next: bool,
     max_tag: i64,
     random: RanPark,
-    /// Gravity along the fall direction (negative) and the timestep the schedule was made for.
+    /// Gravity along the fall direction (negative).
     grav: f64,
-    dt: f64,
+    /// The timestep of the first run: as LAMMPS, the schedule is made with the timestep at
+    /// the fix's definition, a later `timestep` before the first run is taken as it is, and
+    /// one between runs is an error.
+    dt_run: Option<f64>,
     dimension: usize,
     nfreq: i64,
     nper: usize,
@@ -235,7 +238,7 @@ impl Pour {
             max_tag: sim.atoms.max_tag(),
             random: warmed_up(seed as i32),
             grav,
-            dt: sim.dt,
+            dt_run: None,
             dimension,
             nfreq,
             nper,
@@ -378,7 +381,7 @@ impl Pour {
     fn insert(&mut self, sim: &mut Simulation) {
         let step = sim.step;
         let nnew = self.nper.min(self.ninsert - self.ninserted);
-        let shift = (step - self.nfirst) as f64 * self.dt * self.rate;
+        let shift = (step - self.nfirst) as f64 * sim.dt * self.rate;
         let (lo, hi) = (self.lo + shift, self.hi + shift);
         let mut near: Vec<(Vec3, f64)> = (0..sim.atoms.len())
             .filter(|&i| self.near(sim, i, lo, hi))
@@ -460,12 +463,13 @@ impl Fix for Pour {
         if -g.magnitude() != self.grav {
             return Err(Error::new(format!("fix {} pour: gravity changed since the fix was defined", self.id)));
         }
-        if sim.dt != self.dt {
+        if self.dt_run.is_some_and(|dt| dt != sim.dt) {
             return Err(Error::new(format!(
-                "fix {} pour: the timestep changed since the fix was defined (its insertion schedule depends on it)",
+                "fix {} pour: the timestep changed between runs (as in LAMMPS, it cannot)",
                 self.id
             )));
         }
+        self.dt_run = Some(sim.dt);
         // LAMMPS setup_pre_exchange: every run inserts on its first step while any are left.
         self.next = (self.ninserted < self.ninsert).then_some(sim.step + 1);
         Ok(())

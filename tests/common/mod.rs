@@ -8,6 +8,8 @@
 //! `scripts/test.sh`, which installs them.
 #![allow(dead_code)] // each test binary uses a different subset
 
+pub mod examples;
+
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};

@@ -1,0 +1,143 @@
+//! The reference codes' own example decks, run unchanged from the installed Debian packages
+//! (`lammps-examples`): a wrapper deck `include`s the example verbatim and then writes the
+//! final particles, so the end state (count, mass, bed height) can be compared as well as the
+//! thermo output. A missing package is an error (scripts/test.sh installs it), never a skip.
+
+use super::{csh_dem, lmp, out_dir, parse_dump, read_thermo, Frame, Run, Thermo};
+use std::path::{Path, PathBuf};
+
+/// An example of the `lammps-examples` package, e.g. `pour/in.pour.2d`.
+pub fn lammps_example(rel: &str) -> PathBuf {
+    let p = Path::new("/usr/share/lammps/examples").join(rel);
+    assert!(
+        p.is_file(),
+        "{} is missing: install the Debian package lammps-examples (bash scripts/test.sh does)",
+        p.display()
+    );
+    p
+}
+
+/// Both codes' run of one example: thermo blocks and final particles.
+pub struct Pair {
+    pub lmp: (Vec<Thermo>, Frame),
+    pub csh: (Vec<Thermo>, Frame),
+}
+
+fn final_frame(run: &Run) -> Frame {
+    let text = std::fs::read_to_string(run.file("final.dump")).expect("final.dump");
+    let d = parse_dump(&text).expect("final.dump parses");
+    d.frames.last().expect("a frame").clone()
+}
+
+/// Runs the example unchanged in lmp and csh-dem (in tests/out/<case>/{lmp,csh}) and prints
+/// both wall times.
+pub fn run_both(case: &str, rel: &str) -> Pair {
+    let example = lammps_example(rel);
+    let mut sides = Vec::new();
+    for code in ["lmp", "csh"] {
+        let dir = out_dir(&format!("{case}/{code}"));
+        let wrap = dir.join("in.wrap");
+        std::fs::write(
+            &wrap,
+            format!(
+                "include {}\nwrite_dump all custom final.dump id type radius mass x y z vx vy vz\n",
+                example.display()
+            ),
+        )
+        .unwrap();
+        let run = if code == "lmp" {
+            lmp(&wrap, &[], &dir, 1, "lmp")
+        } else {
+            csh_dem(&wrap, &[], &dir, "csh")
+        };
+        sides.push((read_thermo(&run.log), final_frame(&run)));
+    }
+    let csh = sides.pop().unwrap();
+    let lmp = sides.pop().unwrap();
+    Pair { lmp, csh }
+}
+
+/// The thermo rows of all runs of a log, one row per step (a run's first row repeats the
+/// previous run's last and is dropped).
+pub fn rows(blocks: &[Thermo]) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut out: Vec<Vec<f64>> = Vec::new();
+    for b in blocks {
+        for r in &b.rows {
+            if out.last().is_none_or(|l| l[0] < r[0]) {
+                out.push(r.clone());
+            }
+        }
+    }
+    (blocks[0].columns.clone(), out)
+}
+
+/// The last step up to which every thermo value is the same in both runs (as printed), and
+/// the number of rows compared.
+pub fn identical_until(pair: &Pair) -> (f64, usize) {
+    let (_, l) = rows(&pair.lmp.0);
+    let (_, c) = rows(&pair.csh.0);
+    assert_eq!(l.len(), c.len(), "both runs print the same thermo steps");
+    let mut last = -1.0;
+    for (a, b) in l.iter().zip(&c) {
+        if a != b {
+            break;
+        }
+        last = a[0];
+    }
+    (last, l.len())
+}
+
+/// The largest difference of a thermo column over all steps, as a fraction of the largest
+/// magnitude lmp printed in it.
+pub fn history_error(pair: &Pair, column: &str) -> f64 {
+    let (cols, l) = rows(&pair.lmp.0);
+    let (_, c) = rows(&pair.csh.0);
+    let k = cols.iter().position(|n| n == column).expect("thermo column");
+    let peak = l.iter().map(|r| r[k].abs()).fold(0.0, f64::max);
+    let worst = l
+        .iter()
+        .zip(&c)
+        .map(|(a, b)| (a[k] - b[k]).abs())
+        .fold(0.0, f64::max);
+    worst / peak
+}
+
+/// The poured bed at the end: particle count, total mass, mass-weighted mean height and the
+/// height below which 95 % of the particles' tops lie, along `up` (2 = z, 1 = y in 2d).
+#[derive(Debug)]
+pub struct Bed {
+    pub n: usize,
+    pub mass: f64,
+    pub mean_height: f64,
+    pub top: f64,
+}
+
+pub fn bed(frame: &Frame, columns: &[String], up: usize) -> Bed {
+    let col = |n: &str| columns.iter().position(|c| c == n).unwrap();
+    let (m, r, h) = (col("mass"), col("radius"), col(["x", "y", "z"][up]));
+    let mut tops: Vec<f64> = frame.atoms.values().map(|a| a[h] + a[r]).collect();
+    tops.sort_by(f64::total_cmp);
+    let mass: f64 = frame.atoms.values().map(|a| a[m]).sum();
+    let moment: f64 = frame.atoms.values().map(|a| a[m] * a[h]).sum();
+    Bed {
+        n: frame.atoms.len(),
+        mass,
+        mean_height: moment / mass,
+        top: tops[(0.95 * (tops.len() - 1) as f64) as usize],
+    }
+}
+
+/// The final beds of both runs, printed.
+pub fn beds(pair: &Pair, up: usize) -> (Bed, Bed) {
+    let cols: Vec<String> = ["id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let (l, c) = (bed(&pair.lmp.1, &cols, up), bed(&pair.csh.1, &cols, up));
+    println!("final bed: lmp {l:?}\n           csh {c:?}");
+    (l, c)
+}
+
+pub fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / a.abs()
+}
