@@ -97,6 +97,49 @@ impl Berkovich {
         3.0 * 3f64.sqrt() * t * t * h * h
     }
 
+    /// Area of the blunted indenter's horizontal section at height `h` above its lowest point:
+    /// the exact projected contact area at contact depth h (the area function of the region
+    /// and of the STL). The section is convex; by the three-fold symmetry its support function
+    /// in direction beta from a corner of the sharp section is
+    /// s(beta) = max_t [t a(beta) + sqrt(R^2 - (t - u)^2)], t >= 0, u = h - R, with
+    /// a = 2 tan(theta) cos(beta) the unit triangle's support (|beta| <= 60 deg), and the area is
+    /// 3/2 times the integral of s^2 - s'^2 over the sector (s' = t* a').
+    pub fn blunted_area(&self, h: f64) -> f64 {
+        if h <= 0.0 {
+            return 0.0;
+        }
+        let (r, u, tt) = (self.radius, h - self.radius, self.theta.tan());
+        if r == 0.0 {
+            return self.projected_area(h);
+        }
+        let integrand = |beta: f64| {
+            let (a, da) = (2.0 * tt * beta.cos(), -2.0 * tt * beta.sin());
+            let t = (u + r * a / (1.0 + a * a).sqrt()).max(0.0);
+            let s = t * a + (r * r - (t - u) * (t - u)).max(0.0).sqrt();
+            let ds = t * da;
+            s * s - ds * ds
+        };
+        // Composite Simpson over beta in [-60, 60] deg.
+        let n = 4096;
+        let (lo, step) = (
+            -std::f64::consts::FRAC_PI_3,
+            2.0 * std::f64::consts::FRAC_PI_3 / n as f64,
+        );
+        let sum: f64 = (0..=n)
+            .map(|k| {
+                let w = if k == 0 || k == n {
+                    1.0
+                } else if k % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                w * integrand(lo + step * k as f64)
+            })
+            .sum();
+        1.5 * sum * step / 3.0
+    }
+
     /// Nearest point of the sharp pyramid to x (indenter frame).
     pub fn closest(&self, x: Vec3) -> Closest {
         let d = x - self.apex;
@@ -441,6 +484,44 @@ mod tests {
                 "inward triangle at {c:?}"
             );
         }
+    }
+
+    /// The exact area function against the sections of the STL mesh `csh-dem berkovich`
+    /// writes: a fine mesh to 1e-3 (its chords cut the rounded corners), the default STL
+    /// (8 segments) to 1 %; below the apex sphere's end the section is a disk.
+    #[test]
+    fn blunted_area_matches_the_mesh_sections() {
+        let b = tip();
+        let fine = crate::mesh::stl::Mesh {
+            name: "fine".into(),
+            triangles: b.mesh(30.0, 64, 240),
+        };
+        let coarse = crate::mesh::stl::Mesh {
+            name: "default".into(),
+            triangles: b.mesh(30.0, 8, 24),
+        };
+        for h in [0.5, 1.0, 2.0, 3.0, 5.0, 8.0, 12.0, 20.0] {
+            let a = b.blunted_area(h);
+            let (f, c) = (fine.section_area(h), coarse.section_area(h));
+            assert!(
+                (f / a - 1.0).abs() < 1e-3,
+                "h {h}: exact {a}, fine mesh {f}"
+            );
+            assert!(
+                (c / a - 1.0).abs() < 1e-2,
+                "h {h}: exact {a}, default mesh {c}"
+            );
+        }
+        // The edge cylinders reach down to R (1 - cos 13 deg) = 0.128 nm (edges 77 deg from the axis).
+        let h: f64 = 0.1;
+        let disk = std::f64::consts::PI * (2.0 * 5.0 * h - h * h);
+        assert!((b.blunted_area(h) / disk - 1.0).abs() < 1e-9);
+        // Far above the tip the faces dominate: 24.5 (h + 0.505)^2 less the rounded corners.
+        let far = b.blunted_area(200.0);
+        assert!(
+            (far / (24.5 * 200.5f64.powi(2)) - 1.0).abs() < 1e-3,
+            "{far}"
+        );
     }
 
     /// Sharp pyramid (R = 0): the section at height h is exactly 24.50 h^2.

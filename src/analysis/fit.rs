@@ -6,7 +6,11 @@
 //!    solving b and m by linear regression of ln P on ln(h - h_p), scored by its P-space
 //!    residual; this finds the right basin without a starting guess;
 //! 2. Levenberg-Marquardt on (ln b, m, h_p) from the best trial, with h_p kept below the
-//!    smallest fitted depth.
+//!    smallest fitted depth; and on (ln b, m) with h_p at its lower bound. The lower SSE wins,
+//!    so a minimum that lies beyond the bound ends on it (reported by `at_bound`).
+//!
+//! The lower bound on h_p is a [`HpBound`]: zero by default (a residual depth above the surface
+//! is unphysical, docs/analysis.md), or none (the curve alone decides).
 //!
 //! To fit another law, add a function of the same shape returning its own result struct.
 
@@ -26,6 +30,30 @@ pub struct PowerLaw {
     pub rms: f64,
     /// Levenberg-Marquardt iterations taken.
     pub iterations: usize,
+    /// The lower bound h_p was held to, and whether the fit ended on it.
+    pub h_p_min: f64,
+    pub at_bound: bool,
+}
+
+/// The lower bound on the residual depth h_p.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HpBound {
+    /// h_p >= 0: the residual impression cannot lie above the surface.
+    Zero,
+    /// Only the degeneracy guard (h_p within ten fitted depth spans below the branch).
+    None,
+}
+
+impl HpBound {
+    pub const NAMES: [&'static str; 2] = ["zero", "none"];
+    pub fn from_name(s: &str) -> Option<HpBound> {
+        match s {
+            "zero" => Some(HpBound::Zero),
+            "none" => Some(HpBound::None),
+            _ => None,
+        }
+    }
 }
 
 impl PowerLaw {
@@ -55,6 +83,8 @@ pub enum FitError {
     NoDepthRange,
     NoPositiveLoad,
     NotConverged,
+    /// The lower bound of h_p is not below the smallest fitted depth (given).
+    NoRoomForResidualDepth(f64),
 }
 
 impl std::fmt::Display for FitError {
@@ -70,6 +100,10 @@ impl std::fmt::Display for FitError {
                 "fewer than 3 positive loads in the fit range: the power law cannot start"
             ),
             FitError::NotConverged => write!(f, "the power-law fit did not converge"),
+            FitError::NoRoomForResidualDepth(h) => write!(
+                f,
+                "the smallest fitted depth {h} is not above the bound h_p >= 0: the unloading branch lies above the surface"
+            ),
         }
     }
 }
@@ -131,39 +165,18 @@ fn solve3(mut a: [[f64; 3]; 3], mut r: [f64; 3]) -> Option<[f64; 3]> {
     x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
-/// Fit P = b (h - h_p)^m to the points (h, p).
-pub fn power_law(h: &[f64], p: &[f64]) -> Result<PowerLaw, FitError> {
-    let n = h.len();
-    if n < 4 {
-        return Err(FitError::TooFewPoints(n));
-    }
-    let hlo = h.iter().cloned().fold(f64::INFINITY, f64::min);
-    let hhi = h.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    let span = hhi - hlo;
-    if span <= 0.0 || span <= 1e-14 * hhi.abs() {
-        return Err(FitError::NoDepthRange);
-    }
-    if p.iter().filter(|&&v| v > 0.0).count() < 3 {
-        return Err(FitError::NoPositiveLoad);
-    }
-    // Stage 1: profile over h_p = hlo - span t, t from 1e-6 to 10. The bound keeps a strongly
-    // curved branch from degenerating into an exponential (h_p -> -inf, m -> inf, b -> 0,
-    // S = 0 * inf): the residual depth lies within ten fitted depth spans of the branch.
-    let hp_min = hlo - 10.0 * span;
-    let mut best: Option<(f64, f64, f64, f64)> = None;
-    let steps = 400;
-    for k in 0..=steps {
-        let t = 10f64.powf(-6.0 + 7.0 * k as f64 / steps as f64);
-        let hp = hlo - span * t;
-        if let Some((lnb, m)) = log_regression(h, p, hp) {
-            let s = sse(h, p, lnb, m, hp);
-            if s.is_finite() && best.is_none_or(|b| s < b.3) {
-                best = Some((lnb, m, hp, s));
-            }
-        }
-    }
-    let (mut lnb, mut m, mut hp, mut s) = best.ok_or(FitError::NotConverged)?;
-    // Stage 2: Levenberg-Marquardt with Marquardt's diagonal scaling.
+/// Levenberg-Marquardt (Marquardt's diagonal scaling) on (ln b, m, h_p) from `start`, h_p kept
+/// in [hp_min, hlo); with `free_hp` false h_p stays where it starts. Returns the parameters,
+/// their SSE and the iterations taken.
+fn levenberg_marquardt(
+    h: &[f64],
+    p: &[f64],
+    start: (f64, f64, f64),
+    free_hp: bool,
+    (hp_min, hlo, span): (f64, f64, f64),
+) -> (f64, f64, f64, f64, usize) {
+    let (mut lnb, mut m, mut hp) = start;
+    let mut s = sse(h, p, lnb, m, hp);
     let mut lambda = 1e-3;
     let mut iterations = 0;
     for it in 0..500 {
@@ -181,6 +194,15 @@ pub fn power_law(h: &[f64], p: &[f64]) -> Result<PowerLaw, FitError> {
                     jtj[i][j] += g[i] * g[j];
                 }
             }
+        }
+        if !free_hp {
+            // h_p fixed: its row and column decouple and its step is zero.
+            for i in 0..3 {
+                jtj[2][i] = 0.0;
+                jtj[i][2] = 0.0;
+            }
+            jtj[2][2] = 1.0;
+            jtr[2] = 0.0;
         }
         let mut improved = false;
         while lambda < 1e12 {
@@ -209,6 +231,63 @@ pub fn power_law(h: &[f64], p: &[f64]) -> Result<PowerLaw, FitError> {
             break;
         }
     }
+    (lnb, m, hp, s, iterations)
+}
+
+/// Fit P = b (h - h_p)^m to the points (h, p), h_p bounded below by `bound`.
+pub fn power_law(h: &[f64], p: &[f64], bound: HpBound) -> Result<PowerLaw, FitError> {
+    let n = h.len();
+    if n < 4 {
+        return Err(FitError::TooFewPoints(n));
+    }
+    let hlo = h.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hhi = h.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let span = hhi - hlo;
+    if span <= 0.0 || span <= 1e-14 * hhi.abs() {
+        return Err(FitError::NoDepthRange);
+    }
+    if p.iter().filter(|&&v| v > 0.0).count() < 3 {
+        return Err(FitError::NoPositiveLoad);
+    }
+    // The degeneracy guard keeps a strongly curved branch from turning into an exponential
+    // (h_p -> -inf, m -> inf, b -> 0, S = 0 * inf): h_p lies within ten fitted depth spans of
+    // the branch. The physical bound h_p >= 0 comes on top.
+    let guard = hlo - 10.0 * span;
+    let hp_min = match bound {
+        HpBound::Zero => guard.max(0.0),
+        HpBound::None => guard,
+    };
+    if hp_min >= hlo {
+        return Err(FitError::NoRoomForResidualDepth(hlo));
+    }
+    // Stage 1: profile over h_p = hlo - span t, t from 1e-6 to (hlo - hp_min)/span, and the bound.
+    let tmax = (hlo - hp_min) / span;
+    let mut best: Option<(f64, f64, f64, f64)> = None;
+    let steps = 400;
+    let trials = (0..=steps)
+        .map(|k| {
+            let t = 1e-6 * (tmax / 1e-6).max(1.0).powf(k as f64 / steps as f64);
+            (hlo - span * t).max(hp_min)
+        })
+        .chain(std::iter::once(hp_min));
+    for hp in trials {
+        if let Some((lnb, m)) = log_regression(h, p, hp) {
+            let s = sse(h, p, lnb, m, hp);
+            if s.is_finite() && best.is_none_or(|b| s < b.3) {
+                best = Some((lnb, m, hp, s));
+            }
+        }
+    }
+    let (lnb0, m0, hp0, _) = best.ok_or(FitError::NotConverged)?;
+    // Stage 2: free h_p from the best trial, and h_p on its bound; the better one wins.
+    let limits = (hp_min, hlo, span);
+    let free = levenberg_marquardt(h, p, (lnb0, m0, hp0), true, limits);
+    let on_bound = log_regression(h, p, hp_min)
+        .map(|(lnb, m)| levenberg_marquardt(h, p, (lnb, m, hp_min), false, limits));
+    let (lnb, m, hp, s, iterations) = match on_bound {
+        Some(b) if b.3.is_finite() && b.3 < free.3 => b,
+        _ => free,
+    };
     let b = lnb.exp();
     if !(b.is_finite() && m.is_finite() && hp.is_finite()) {
         return Err(FitError::NotConverged);
@@ -223,6 +302,8 @@ pub fn power_law(h: &[f64], p: &[f64]) -> Result<PowerLaw, FitError> {
         r2: if sst > 0.0 { 1.0 - s / sst } else { f64::NAN },
         rms: (s / n as f64).sqrt(),
         iterations,
+        h_p_min: hp_min,
+        at_bound: hp <= hp_min + 1e-9 * span,
     })
 }
 
@@ -242,12 +323,40 @@ mod tests {
     fn exact_power_law_is_recovered() {
         for &(b, m, hp) in &[(40.0, 1.5, 12.0), (3.0e3, 1.2, 20.0), (0.7, 2.1, -1.0)] {
             let (h, p) = samples(b, m, hp, hp + 2.0, hp + 10.0, 40);
-            let f = power_law(&h, &p).unwrap();
+            let f = power_law(&h, &p, HpBound::None).unwrap();
             assert!((f.m - m).abs() < 1e-8 * m, "m {} vs {m}", f.m);
             assert!((f.b / b - 1.0).abs() < 1e-7, "b {} vs {b}", f.b);
             assert!((f.h_p - hp).abs() < 1e-7, "h_p {} vs {hp}", f.h_p);
             assert!(f.r2 > 1.0 - 1e-14, "r2 {}", f.r2);
         }
+    }
+
+    /// A branch whose law has h_p < 0 ends on the bound h_p = 0, at the best (b, m) there;
+    /// a branch with h_p > 0 does not feel the bound.
+    #[test]
+    fn residual_depth_is_bounded_below_by_zero() {
+        let (h, p) = samples(0.7, 2.1, -3.0, 2.0, 10.0, 40);
+        let f = power_law(&h, &p, HpBound::Zero).unwrap();
+        assert!(f.at_bound && f.h_p == 0.0, "h_p {}", f.h_p);
+        let free = power_law(&h, &p, HpBound::None).unwrap();
+        assert!(
+            (free.h_p + 3.0).abs() < 1e-6 && !free.at_bound,
+            "{}",
+            free.h_p
+        );
+        // The bounded optimum beats the log-log regression at h_p = 0 and every nearby (b, m).
+        let (lnb, m) = log_regression(&h, &p, 0.0).unwrap();
+        let best = sse(&h, &p, f.b.ln(), f.m, 0.0);
+        assert!(best <= sse(&h, &p, lnb, m, 0.0));
+        for (db, dm) in [(1e-4, 0.0), (-1e-4, 0.0), (0.0, 1e-5), (0.0, -1e-5)] {
+            assert!(best <= sse(&h, &p, f.b.ln() + db, f.m + dm, 0.0));
+        }
+        let (h, p) = samples(40.0, 1.5, 3.0, 5.0, 12.0, 40);
+        let f = power_law(&h, &p, HpBound::Zero).unwrap();
+        assert!((f.h_p - 3.0).abs() < 1e-7 && !f.at_bound, "{}", f.h_p);
+        // A branch reaching down to depth 0 leaves no room for h_p.
+        let e = power_law(&[-1.0, 0.0, 1.0, 2.0], &[1.0, 2.0, 3.0, 4.0], HpBound::Zero);
+        assert_eq!(e.unwrap_err(), FitError::NoRoomForResidualDepth(-1.0));
     }
 
     #[test]
@@ -256,7 +365,7 @@ mod tests {
         let (h, p) = samples(40.0, 1.5, 12.0, 14.0, 25.0, 30);
         let hs: Vec<f64> = h.iter().map(|v| v * 1e-9).collect();
         let ps: Vec<f64> = p.iter().map(|v| v * 1e-12).collect();
-        let f = power_law(&hs, &ps).unwrap();
+        let f = power_law(&hs, &ps, HpBound::Zero).unwrap();
         assert!((f.m - 1.5).abs() < 1e-7, "m {}", f.m);
         assert!((f.h_p / 12e-9 - 1.0).abs() < 1e-7, "h_p {}", f.h_p);
     }
@@ -271,6 +380,8 @@ mod tests {
             r2: 1.0,
             rms: 0.0,
             iterations: 0,
+            h_p_min: 0.0,
+            at_bound: false,
         };
         let h = 3.0;
         let fd = (f.load(h + 1e-6) - f.load(h - 1e-6)) / 2e-6;
@@ -281,15 +392,15 @@ mod tests {
     #[test]
     fn bad_inputs() {
         assert_eq!(
-            power_law(&[1.0, 2.0, 3.0], &[1.0, 2.0, 3.0]).unwrap_err(),
+            power_law(&[1.0, 2.0, 3.0], &[1.0, 2.0, 3.0], HpBound::Zero).unwrap_err(),
             FitError::TooFewPoints(3)
         );
         assert_eq!(
-            power_law(&[1.0; 5], &[1.0, 2.0, 3.0, 4.0, 5.0]).unwrap_err(),
+            power_law(&[1.0; 5], &[1.0, 2.0, 3.0, 4.0, 5.0], HpBound::Zero).unwrap_err(),
             FitError::NoDepthRange
         );
         assert_eq!(
-            power_law(&[1.0, 2.0, 3.0, 4.0], &[-1.0, 0.0, 0.0, 1.0]).unwrap_err(),
+            power_law(&[1.0, 2.0, 3.0, 4.0], &[-1.0, 0.0, 0.0, 1.0], HpBound::Zero).unwrap_err(),
             FitError::NoPositiveLoad
         );
     }

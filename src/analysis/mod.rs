@@ -3,8 +3,10 @@
 //!
 //! * [`curve`]: read the file (LAMMPS `fix print`/`fix ave/time` text, plain columns, CSV) and
 //!   cut it at the maximum depth into loading and unloading branches;
-//! * [`fit`]: fit P = b (h - h_p)^m to the upper unloading branch (eq 6);
-//! * [`oliver_pharr`]: S, h_c, A_c, M, H (eq 1-5) with a configurable area function;
+//! * [`fit`]: fit P = b (h - h_p)^m to the upper unloading branch (eq 6), h_p >= 0;
+//! * [`oliver_pharr`]: S, h_c, A_c, M, H (eq 1-5) with a configurable area function, the
+//!   exact blunted Berkovich area as a second one, and the fit sensitivity (three fit ranges);
+//! * [`hull`]: the contact area measured from the indenter's contacts at P_max;
 //! * [`popin`]: load drops and depth bursts on the loading branch;
 //! * [`units`]: the curve's unit style and the conversion of M and H to GPa.
 //!
@@ -15,12 +17,13 @@
 
 pub mod curve;
 pub mod fit;
+pub mod hull;
 pub mod oliver_pharr;
 pub mod popin;
 pub mod units;
 
 pub use curve::{Column, Curve};
-pub use fit::PowerLaw;
+pub use fit::{HpBound, PowerLaw};
 pub use oliver_pharr::{AreaFunction, OliverPharr};
 pub use popin::{Popin, PopinKind, PopinOptions};
 pub use units::CurveUnits;
@@ -48,7 +51,21 @@ pub struct Options {
     /// Factors applied to the depth and load columns as read (sign flips, unit changes).
     pub depth_scale: f64,
     pub load_scale: f64,
+    /// The lower bound on the residual depth h_p of the fit.
+    pub hp_bound: HpBound,
+    /// Tip radius of the blunted Berkovich (faces at 65.27 deg): M and H also with its exact area.
+    pub tip_radius: Option<f64>,
+    /// A dump of the indenter's contacts at P_max ([`hull`]): H also from their hull's area.
+    pub contacts: Option<PathBuf>,
 }
+
+/// The fit ranges of the fit sensitivity (fractions of P_max).
+pub const SENSITIVITY_RANGES: [(f64, f64); 3] = [(0.25, 1.0), (0.5, 1.0), (0.8, 1.0)];
+
+/// The exponents m a power-law unloading can have for an indenter of revolution (Sneddon):
+/// 1 for a flat punch, 1.5 for a paraboloid, 2 for a cone. Outside, the fit is not describing
+/// an elastic unloading by any indenter shape (Oliver and Pharr 1992 observed 1.2-1.6).
+pub const M_RANGE: (f64, f64) = (1.0, 2.0);
 
 /// P_max of eq 3 and 5: the measured load at the start of unloading (Oliver-Pharr), or the
 /// fitted law at h_max (less sensitive to the noise of one sample in a DEM curve).
@@ -83,6 +100,9 @@ impl Default for Options {
             p_max: PmaxSource::Measured,
             depth_scale: 1.0,
             load_scale: 1.0,
+            hp_bound: HpBound::Zero,
+            tip_radius: None,
+            contacts: None,
         }
     }
 }
@@ -118,6 +138,47 @@ pub struct Analysis {
     /// Load noise sigma of the loading branch (see [`popin`]).
     pub load_noise: f64,
     pub popins: Vec<Popin>,
+    /// The lower bound on h_p the fit used.
+    pub hp_bound: HpBound,
+    /// M and H with the other fit ranges of [`SENSITIVITY_RANGES`].
+    pub sensitivity: Vec<RangeResult>,
+    /// M and H with the exact area of the blunted Berkovich (option `tip_radius`).
+    pub exact_area: Option<ExactArea>,
+    /// H from the hull of the contacts at P_max (option `contacts`).
+    pub contact_hull: Option<ContactHull>,
+    /// What makes the result doubtful: m outside [`M_RANGE`], h_p held at its bound.
+    pub warnings: Vec<String>,
+}
+
+/// M and H from one fit range; `error` says why there are none.
+#[derive(Clone, Debug, Serialize)]
+pub struct RangeResult {
+    pub fit_range: (f64, f64),
+    pub fit_points: usize,
+    pub m: f64,
+    pub h_p: f64,
+    pub r2: f64,
+    pub modulus: f64,
+    pub hardness: f64,
+    pub error: Option<String>,
+}
+
+/// The Oliver-Pharr result with the exact area A(h_c) of the blunted Berkovich of radius R.
+#[derive(Clone, Debug, Serialize)]
+pub struct ExactArea {
+    pub tip_radius: f64,
+    pub a_c: f64,
+    pub modulus: f64,
+    pub hardness: f64,
+}
+
+/// The projected contact area as the hull of the contact points at P_max, and H = P_max / A.
+#[derive(Clone, Debug, Serialize)]
+pub struct ContactHull {
+    pub file: String,
+    pub contacts: usize,
+    pub area: f64,
+    pub hardness: f64,
 }
 
 /// Read a curve file with the columns of `o`, its depth and load multiplied by the scale factors.
@@ -144,7 +205,7 @@ pub fn analyze(c: &Curve, o: &Options) -> Result<Analysis> {
     }
     let br = c.branches()?;
     let u0 = *br.unloading.start();
-    let (h_max, p_max) = (c.depth[u0], c.load[u0]);
+    let p_max = c.load[u0];
     if p_max.is_nan() || p_max <= 0.0 {
         return Err(file_error(
             &c.file,
@@ -154,42 +215,82 @@ pub fn analyze(c: &Curve, o: &Options) -> Result<Analysis> {
             ),
         ));
     }
-    // The fitted points: from the start of unloading until the load first falls below
-    // low P_max, those at or below high P_max.
-    let top = hi * p_max * (1.0 + 1e-12);
-    let mut idx = Vec::new();
-    for i in br.unloading.clone() {
-        if c.load[i] < lo * p_max {
-            break;
+    let fitted = unloading_fit(c, &br, p_max, o.fit_range, o)?;
+    let (idx, fit, op) = (fitted.points, fitted.fit, fitted.op);
+    let sensitivity = SENSITIVITY_RANGES
+        .iter()
+        .map(|&r| match unloading_fit(c, &br, p_max, r, o) {
+            Ok(f) => RangeResult {
+                fit_range: r,
+                fit_points: f.fit.n,
+                m: f.fit.m,
+                h_p: f.fit.h_p,
+                r2: f.fit.r2,
+                modulus: o.units.gpa(f.op.m),
+                hardness: o.units.gpa(f.op.h),
+                error: None,
+            },
+            Err(e) => RangeResult {
+                fit_range: r,
+                fit_points: 0,
+                m: f64::NAN,
+                h_p: f64::NAN,
+                r2: f64::NAN,
+                modulus: f64::NAN,
+                hardness: f64::NAN,
+                error: Some(e.msg),
+            },
+        })
+        .collect();
+    let exact_area = o.tip_radius.map(|r| {
+        let tip =
+            crate::berkovich::Berkovich::new(r, crate::berkovich::FACE_ANGLE_DEG.to_radians(), 0.0);
+        let a_c = tip.blunted_area(op.h_c);
+        ExactArea {
+            tip_radius: r,
+            a_c,
+            modulus: o.units.gpa(oliver_pharr::modulus(op.s, a_c)),
+            hardness: o.units.gpa(op.p_max / a_c),
         }
-        if c.load[i] <= top {
-            idx.push(i);
+    });
+    let contact_hull = match &o.contacts {
+        None => None,
+        Some(path) => {
+            let pts = hull::read_contacts(path)?;
+            let area = hull::hull_area(&pts);
+            if area <= 0.0 {
+                return Err(Error::new(format!(
+                    "{}: {} contact points at P_max span no area (the hull needs 3 not on a line)",
+                    path.display(),
+                    pts.len()
+                )));
+            }
+            Some(ContactHull {
+                file: path.display().to_string(),
+                contacts: pts.len(),
+                area,
+                hardness: o.units.gpa(op.p_max / area),
+            })
         }
-    }
-    let range_text = format!(
-        "fit range {:.0}%..{:.0}% of P_max = {}",
-        100.0 * lo,
-        100.0 * hi,
-        g(p_max)
-    );
-    let fh: Vec<f64> = idx.iter().map(|&i| c.depth[i]).collect();
-    let fp: Vec<f64> = idx.iter().map(|&i| c.load[i]).collect();
-    let fit = fit::power_law(&fh, &fp).map_err(|e| {
-        let lines = match (idx.first(), idx.last()) {
-            (Some(&a), Some(&b)) => format!(" (lines {}-{})", c.line[a], c.line[b]),
-            _ => String::new(),
-        };
-        file_error(
-            &c.file,
-            format!("unloading branch, {range_text}{lines}: {e}"),
-        )
-    })?;
-    let p_used = match o.p_max {
-        PmaxSource::Measured => p_max,
-        PmaxSource::Fit => fit.load(h_max),
     };
-    let op = oliver_pharr::compute(h_max, p_used, &fit, &o.area, o.epsilon)
-        .map_err(|e| file_error(&c.file, e.to_string()))?;
+    let mut warnings = Vec::new();
+    if !(M_RANGE.0..=M_RANGE.1).contains(&fit.m) {
+        warnings.push(format!(
+            "the fitted exponent m = {} lies outside {}..{} (flat punch .. cone): no indenter shape unloads elastically so; M and H hinge on the fit range (see the fit sensitivity)",
+            g(fit.m), M_RANGE.0, M_RANGE.1
+        ));
+    }
+    if fit.at_bound {
+        warnings.push(if o.hp_bound == HpBound::Zero && fit.h_p_min == 0.0 {
+            "h_p is held at its bound 0: the unbounded fit puts the residual depth above the surface".to_string()
+        } else {
+            format!(
+                "h_p is held at the guard h_p >= (smallest fitted depth) - 10 (fitted depth span) = {} {}: the branch is closer to an exponential than to a power law",
+                g(fit.h_p_min),
+                o.units.length
+            )
+        });
+    }
     let lr = br.loading.clone();
     let (lh, lp, ll) = (&c.depth[lr.clone()], &c.load[lr.clone()], &c.line[lr]);
     let (pk, peak) =
@@ -220,6 +321,73 @@ pub fn analyze(c: &Curve, o: &Options) -> Result<Analysis> {
         peak_load_depth: c.depth[pk],
         load_noise: popin::load_noise(lp),
         popins: popin::detect(lh, lp, ll, &o.popin),
+        hp_bound: o.hp_bound,
+        sensitivity,
+        exact_area,
+        contact_hull,
+        warnings,
+    })
+}
+
+/// One unloading fit and its Oliver-Pharr result.
+struct UnloadingFit {
+    /// Curve indices of the fitted points.
+    points: Vec<usize>,
+    fit: PowerLaw,
+    op: OliverPharr,
+}
+
+/// Fit the unloading branch over `range` (fractions of `p_max`, the measured load at h_max)
+/// and apply eq 1-5.
+fn unloading_fit(
+    c: &Curve,
+    br: &curve::Branches,
+    p_max: f64,
+    (lo, hi): (f64, f64),
+    o: &Options,
+) -> Result<UnloadingFit> {
+    let u0 = *br.unloading.start();
+    let h_max = c.depth[u0];
+    // The fitted points: from the start of unloading until the load first falls below
+    // low P_max, those at or below high P_max.
+    let top = hi * p_max * (1.0 + 1e-12);
+    let mut idx = Vec::new();
+    for i in br.unloading.clone() {
+        if c.load[i] < lo * p_max {
+            break;
+        }
+        if c.load[i] <= top {
+            idx.push(i);
+        }
+    }
+    let range_text = format!(
+        "fit range {:.0}%..{:.0}% of P_max = {}",
+        100.0 * lo,
+        100.0 * hi,
+        g(p_max)
+    );
+    let fh: Vec<f64> = idx.iter().map(|&i| c.depth[i]).collect();
+    let fp: Vec<f64> = idx.iter().map(|&i| c.load[i]).collect();
+    let fit = fit::power_law(&fh, &fp, o.hp_bound).map_err(|e| {
+        let lines = match (idx.first(), idx.last()) {
+            (Some(&a), Some(&b)) => format!(" (lines {}-{})", c.line[a], c.line[b]),
+            _ => String::new(),
+        };
+        file_error(
+            &c.file,
+            format!("unloading branch, {range_text}{lines}: {e}"),
+        )
+    })?;
+    let p_used = match o.p_max {
+        PmaxSource::Measured => p_max,
+        PmaxSource::Fit => fit.load(h_max),
+    };
+    let op = oliver_pharr::compute(h_max, p_used, &fit, &o.area, o.epsilon)
+        .map_err(|e| file_error(&c.file, format!("{range_text}: {e}")))?;
+    Ok(UnloadingFit {
+        points: idx,
+        fit,
+        op,
     })
 }
 
@@ -268,9 +436,15 @@ impl Analysis {
                 self.loading_points, self.unloading_points
             ),
             format!(
-                "  unloading fit P = b (h - h_p)^m over {:.0}%..{:.0}% of P_max ({} points, lines {}-{}): b = {} {f}/{l}^m, m = {}, h_p = {} {l}",
+                "  unloading fit P = b (h - h_p)^m over {:.0}%..{:.0}% of P_max ({} points, lines {}-{}): b = {} {f}/{l}^m, m = {}, h_p = {} {l} ({})",
                 100.0 * self.fit_range.0, 100.0 * self.fit_range.1, fit.n, self.fit_lines.0,
-                self.fit_lines.1, g(fit.b), g(fit.m), g(fit.h_p)
+                self.fit_lines.1, g(fit.b), g(fit.m), g(fit.h_p),
+                match (self.hp_bound, fit.at_bound, fit.h_p_min == 0.0) {
+                    (_, true, false) => "held at the degeneracy guard",
+                    (HpBound::Zero, true, true) => "held at its bound h_p >= 0",
+                    (HpBound::Zero, false, _) => "bounded h_p >= 0, bound not reached",
+                    (HpBound::None, _, _) => "h_p unbounded",
+                }
             ),
             format!(
                 "  fit quality: R^2 = {:.6}, RMS residual = {} {f} ({:.3}% of P_max)",
@@ -293,12 +467,73 @@ impl Analysis {
                 g(self.epsilon), g(op.h_c), g(op.a_c)
             ),
             format!(
-                "  M = {} {p}, H = {} {p}",
+                "  M = {} {p}, H = {} {p} (m = {}, R^2 = {:.4}, fit {:.0}%..{:.0}% of P_max, area eq 4)",
                 g(self.modulus),
                 g(self.hardness),
+                g(fit.m),
+                fit.r2,
+                100.0 * self.fit_range.0,
+                100.0 * self.fit_range.1,
                 p = self.pressure_unit
             ),
         ];
+        let p = self.pressure_unit;
+        if let Some(e) = &self.exact_area {
+            out.push(format!(
+                "  exact blunted Berkovich area (R = {} {l}): A_c = {} {l}^2 ({:+.1}% on eq 4): M = {} {p}, H = {} {p}",
+                g(e.tip_radius), g(e.a_c), 100.0 * (e.a_c / op.a_c - 1.0), g(e.modulus), g(e.hardness)
+            ));
+        }
+        if let Some(h) = &self.contact_hull {
+            out.push(format!(
+                "  contact hull at P_max ({} contacts, {}): A = {} {l}^2 ({:+.1}% on eq 4): H = {} {p}",
+                h.contacts, h.file, g(h.area), 100.0 * (h.area / op.a_c - 1.0), g(h.hardness)
+            ));
+        }
+        let sens: Vec<String> = self
+            .sensitivity
+            .iter()
+            .map(|r| {
+                let range = format!("{:.0}-{:.0}%", 100.0 * r.fit_range.0, 100.0 * r.fit_range.1);
+                match &r.error {
+                    None => format!(
+                        "{range}: M = {}, H = {} (m = {})",
+                        g(r.modulus),
+                        g(r.hardness),
+                        g(r.m)
+                    ),
+                    Some(_) => format!("{range}: no fit"),
+                }
+            })
+            .collect();
+        let ms: Vec<f64> = self
+            .sensitivity
+            .iter()
+            .map(|r| r.modulus)
+            .filter(|v| v.is_finite())
+            .collect();
+        let spread = |v: &[f64]| {
+            let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, &x| {
+                (a.0.min(x), a.1.max(x))
+            });
+            100.0 * (hi - lo) / self.modulus.abs().max(f64::MIN_POSITIVE)
+        };
+        out.push(format!(
+            "  fit sensitivity ({p}): {}; M spans {:.0}% of M",
+            sens.join("; "),
+            spread(&ms)
+        ));
+        for r in self.sensitivity.iter().filter(|r| r.error.is_some()) {
+            out.push(format!(
+                "    {:.0}-{:.0}%: {}",
+                100.0 * r.fit_range.0,
+                100.0 * r.fit_range.1,
+                r.error.as_deref().unwrap_or_default()
+            ));
+        }
+        for w in &self.warnings {
+            out.push(format!("  warning: {w}"));
+        }
         if self.popins.is_empty() {
             out.push(format!(
                 "  pop-ins: none (load noise {} {f})",
@@ -327,33 +562,60 @@ impl Analysis {
         out
     }
 
-    /// A one-row CSV table with a header (for study drivers).
+    /// A one-row CSV table with a header (for study drivers). The exact-area and hull columns
+    /// are empty when not computed; the sensitivity columns are named by the fit range.
     pub fn csv(&self) -> String {
         let op = &self.oliver_pharr;
-        let head = "file,units,h_max,P_max,S,h_c,A_c,M,H,pressure_unit,b,m,h_p,fit_low,fit_high,fit_points,R2,rms,popins";
+        let e = |v: f64| format!("{v:e}");
+        let opt = |v: Option<f64>| v.map_or(String::new(), e);
         let quoted = format!("\"{}\"", self.file.replace('"', "\"\""));
-        let vals = [
-            quoted,
-            self.units.style.to_string(),
-            format!("{:e}", op.h_max),
-            format!("{:e}", op.p_max),
-            format!("{:e}", op.s),
-            format!("{:e}", op.h_c),
-            format!("{:e}", op.a_c),
-            format!("{:e}", self.modulus),
-            format!("{:e}", self.hardness),
-            self.pressure_unit.to_string(),
-            format!("{:e}", self.fit.b),
-            format!("{:e}", self.fit.m),
-            format!("{:e}", self.fit.h_p),
-            format!("{}", self.fit_range.0),
-            format!("{}", self.fit_range.1),
-            self.fit.n.to_string(),
-            format!("{:e}", self.fit.r2),
-            format!("{:e}", self.fit.rms),
-            self.popins.len().to_string(),
+        let mut cols: Vec<(String, String)> = vec![
+            ("file".into(), quoted),
+            ("units".into(), self.units.style.to_string()),
+            ("h_max".into(), e(op.h_max)),
+            ("P_max".into(), e(op.p_max)),
+            ("S".into(), e(op.s)),
+            ("h_c".into(), e(op.h_c)),
+            ("A_c".into(), e(op.a_c)),
+            ("M".into(), e(self.modulus)),
+            ("H".into(), e(self.hardness)),
+            ("pressure_unit".into(), self.pressure_unit.to_string()),
+            ("b".into(), e(self.fit.b)),
+            ("m".into(), e(self.fit.m)),
+            ("h_p".into(), e(self.fit.h_p)),
+            ("fit_low".into(), format!("{}", self.fit_range.0)),
+            ("fit_high".into(), format!("{}", self.fit_range.1)),
+            ("fit_points".into(), self.fit.n.to_string()),
+            ("R2".into(), e(self.fit.r2)),
+            ("rms".into(), e(self.fit.rms)),
+            ("popins".into(), self.popins.len().to_string()),
+            (
+                "hp_bound".into(),
+                format!("{:?}", self.hp_bound).to_lowercase(),
+            ),
+            ("hp_at_bound".into(), self.fit.at_bound.to_string()),
         ];
-        format!("{head}\n{}\n", vals.join(","))
+        for r in &self.sensitivity {
+            let tag = format!("{:.0}_{:.0}", 100.0 * r.fit_range.0, 100.0 * r.fit_range.1);
+            cols.push((format!("M_{tag}"), e(r.modulus)));
+            cols.push((format!("H_{tag}"), e(r.hardness)));
+            cols.push((format!("m_{tag}"), e(r.m)));
+        }
+        let ex = self.exact_area.as_ref();
+        cols.push(("tip_radius".into(), opt(ex.map(|x| x.tip_radius))));
+        cols.push(("A_c_exact".into(), opt(ex.map(|x| x.a_c))));
+        cols.push(("M_exact".into(), opt(ex.map(|x| x.modulus))));
+        cols.push(("H_exact".into(), opt(ex.map(|x| x.hardness))));
+        let hu = self.contact_hull.as_ref();
+        cols.push((
+            "hull_contacts".into(),
+            hu.map_or(String::new(), |h| h.contacts.to_string()),
+        ));
+        cols.push(("A_hull".into(), opt(hu.map(|h| h.area))));
+        cols.push(("H_hull".into(), opt(hu.map(|h| h.hardness))));
+        cols.push(("warnings".into(), self.warnings.len().to_string()));
+        let (head, vals): (Vec<String>, Vec<String>) = cols.into_iter().unzip();
+        format!("{}\n{}\n", head.join(","), vals.join(","))
     }
 
     /// The whole result as pretty JSON.

@@ -116,9 +116,14 @@ pub fn compute(
         s,
         h_c,
         a_c,
-        m: 0.5 * std::f64::consts::PI.sqrt() * s / a_c.sqrt(),
+        m: modulus(s, a_c),
         h: p_max / a_c,
     })
+}
+
+/// Eq 1: M = (sqrt(pi)/2) S / sqrt(A).
+pub fn modulus(s: f64, a: f64) -> f64 {
+    0.5 * std::f64::consts::PI.sqrt() * s / a.sqrt()
 }
 
 #[cfg(test)]
@@ -150,6 +155,8 @@ mod tests {
             r2: 1.0,
             rms: 0.0,
             iterations: 0,
+            h_p_min: 0.0,
+            at_bound: false,
         };
         let (hmax, pmax) = (25.0, 10.0 * 27.0);
         let r = compute(hmax, pmax, &fit, &AreaFunction::default(), 0.75).unwrap();
@@ -172,6 +179,8 @@ mod tests {
             r2: 1.0,
             rms: 0.0,
             iterations: 0,
+            h_p_min: 0.0,
+            at_bound: false,
         };
         // S = 1, P_max = 100 at h_max = 10: h_c = 10 - 75 < 0.
         let e = compute(10.0, 100.0, &fit, &AreaFunction::default(), 0.75).unwrap_err();

@@ -13,11 +13,13 @@ use std::path::PathBuf;
 const KEYWORDS: &[&str] = &[
     "area",
     "burst",
+    "contacts",
     "csv",
     "depth",
     "drop_noise",
     "drop_rel",
     "epsilon",
+    "hp_bound",
     "json",
     "load",
     "plot",
@@ -26,16 +28,48 @@ const KEYWORDS: &[&str] = &[
     "range",
     "scale_depth",
     "scale_load",
+    "tip",
 ];
 
-/// The variables set, `PREFIX_NAME`, in the order of [`values`].
-const NAMES: [&str; 13] = [
-    "M", "H", "S", "hmax", "Pmax", "hc", "Ac", "b", "m", "hp", "R2", "rms", "popins",
+/// The variables always set, `PREFIX_NAME`, in the order of [`values`]; then M_LO and H_LO
+/// for each fit range of the sensitivity (LO its lower end in percent), then M_exact, H_exact,
+/// Ac_exact with `tip`, and H_hull, Ac_hull with `contacts`.
+const NAMES: [&str; 14] = [
+    "M",
+    "H",
+    "S",
+    "hmax",
+    "Pmax",
+    "hc",
+    "Ac",
+    "b",
+    "m",
+    "hp",
+    "hp_at_bound",
+    "R2",
+    "rms",
+    "popins",
 ];
 
-fn values(a: &analysis::Analysis) -> [f64; 13] {
+fn names(o: &Options) -> Vec<String> {
+    let mut n: Vec<String> = NAMES.iter().map(|s| s.to_string()).collect();
+    for (lo, _) in analysis::SENSITIVITY_RANGES {
+        let pct = (100.0 * lo).round();
+        n.push(format!("M_{pct}"));
+        n.push(format!("H_{pct}"));
+    }
+    if o.tip_radius.is_some() {
+        n.extend(["M_exact", "H_exact", "Ac_exact"].map(String::from));
+    }
+    if o.contacts.is_some() {
+        n.extend(["H_hull", "Ac_hull"].map(String::from));
+    }
+    n
+}
+
+fn values(a: &analysis::Analysis) -> Vec<f64> {
     let op = &a.oliver_pharr;
-    [
+    let mut v = vec![
         a.modulus,
         a.hardness,
         op.s,
@@ -46,10 +80,21 @@ fn values(a: &analysis::Analysis) -> [f64; 13] {
         a.fit.b,
         a.fit.m,
         a.fit.h_p,
+        if a.fit.at_bound { 1.0 } else { 0.0 },
         a.fit.r2,
         a.fit.rms,
         a.popins.len() as f64,
-    ]
+    ];
+    for r in &a.sensitivity {
+        v.extend([r.modulus, r.hardness]);
+    }
+    if let Some(e) = &a.exact_area {
+        v.extend([e.modulus, e.hardness, e.a_c]);
+    }
+    if let Some(h) = &a.contact_hull {
+        v.extend([h.hardness, h.area]);
+    }
+    v
 }
 
 pub fn analyze(sim: &mut Simulation, cmd: &Command) -> Result<()> {
@@ -108,6 +153,12 @@ pub fn analyze(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             "scale_depth" => o.depth_scale = args.f64("depth scale")?,
             "scale_load" => o.load_scale = args.f64("load scale")?,
             "prefix" => prefix = args.str("variable prefix")?.to_string(),
+            "hp_bound" => {
+                let w = args.choice("h_p bound", &analysis::HpBound::NAMES)?;
+                o.hp_bound = analysis::HpBound::from_name(&w.text).unwrap_or(o.hp_bound);
+            }
+            "tip" => o.tip_radius = Some(args.non_negative("tip radius")?),
+            "contacts" => o.contacts = Some(PathBuf::from(args.str("contacts dump file")?)),
             _ => return Err(unknown(kw, "analyze keyword", KEYWORDS)),
         }
     }
@@ -120,7 +171,7 @@ pub fn analyze(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     }
     if sim.check_only {
         // The curve does not exist before the run: define the variables so later commands check.
-        for k in NAMES {
+        for k in names(&o) {
             sim.vars.set_internal(&format!("{prefix}_{k}"), 0.0);
         }
         return Ok(());
@@ -138,7 +189,7 @@ pub fn analyze(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     for p in [&outs.plot, &outs.json, &outs.csv].into_iter().flatten() {
         sim.screen.line(&format!("  written: {}", p.display()));
     }
-    for (k, v) in NAMES.iter().zip(values(&a)) {
+    for (k, v) in names(&o).iter().zip(values(&a)) {
         sim.vars.set_internal(&format!("{prefix}_{k}"), v);
     }
     Ok(())

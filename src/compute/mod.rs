@@ -13,6 +13,7 @@ pub mod local_single;
 pub mod pair_search;
 pub mod reduce;
 pub mod stress_atom;
+pub mod surface;
 
 pub trait Compute: Send + Sync {
     fn id(&self) -> &str;
@@ -74,6 +75,7 @@ pub const STYLES: &[&str] = &[
     "cluster/atom",
     "cluster/stats",
     "contact/broken",
+    "surface/height",
 ];
 
 /// `compute ID group style args...`.
@@ -100,6 +102,7 @@ pub fn create(
         "cluster/atom" => Box::new(cluster::ClusterAtom::parse(id, group, args)?),
         "cluster/stats" => Box::new(cluster::ClusterStats::parse(id, group, args)?),
         "contact/broken" => Box::new(cluster::ContactBroken::parse(id, group, args)?),
+        "surface/height" => Box::new(surface::SurfaceHeight::parse(id, group, args)?),
         _ => return Err(unknown(style, "compute style", STYLES)),
     })
 }

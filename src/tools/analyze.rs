@@ -47,6 +47,16 @@ pub struct Args {
     /// P_max of eq 3 and 5: the measured load at the start of unloading, or the fitted law at h_max.
     #[arg(long, default_value = "measured", value_parser = ["measured", "fit"])]
     pub pmax: String,
+    /// Lower bound on the residual depth h_p of the unloading fit: zero (h_p >= 0) or none.
+    #[arg(long, default_value = "zero", value_parser = ["zero", "none"])]
+    pub hp_bound: String,
+    /// Tip radius of the blunted Berkovich: also report M and H with its exact area function.
+    #[arg(long, value_name = "R")]
+    pub tip_radius: Option<f64>,
+    /// Dump of the indenter's contacts at P_max (columns f_ID[1] f_ID[6] f_ID[7]): also report
+    /// H from the area of their convex hull.
+    #[arg(long, value_name = "FILE")]
+    pub contacts: Option<PathBuf>,
     /// Multiply the depth column by this (e.g. -1 for a depth recorded as negative).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub depth_scale: f64,
@@ -81,6 +91,13 @@ pub fn options(a: &Args) -> Result<Options> {
             CurveUnits::NAMES.join(", ")
         ))
     })?;
+    if let Some(r) = a.tip_radius {
+        if !(r >= 0.0 && r.is_finite()) {
+            return Err(Error::new(format!(
+                "csh-dem analyze: --tip-radius must be >= 0, not {r}"
+            )));
+        }
+    }
     Ok(Options {
         depth: column(&a.depth, "depth"),
         load: column(&a.load, "load"),
@@ -98,6 +115,9 @@ pub fn options(a: &Args) -> Result<Options> {
         p_max: analysis::PmaxSource::from_name(&a.pmax).unwrap_or(analysis::PmaxSource::Measured),
         depth_scale: a.depth_scale,
         load_scale: a.load_scale,
+        hp_bound: analysis::HpBound::from_name(&a.hp_bound).unwrap_or(analysis::HpBound::Zero),
+        tip_radius: a.tip_radius,
+        contacts: a.contacts.clone(),
     })
 }
 
@@ -178,6 +198,8 @@ mod tests {
         assert_eq!(o.epsilon, 0.75);
         assert_eq!(o.units.style, "nano");
         assert_eq!(o.depth, Column::Containing("depth"));
+        assert_eq!(o.hp_bound, analysis::HpBound::Zero);
+        assert!(o.tip_radius.is_none() && o.contacts.is_none());
         let out = outputs(&a).unwrap();
         assert_eq!(out.plot, Some(PathBuf::from("c.svg")));
         assert!(out.json.is_none() && out.csv.is_none());
@@ -206,6 +228,12 @@ mod tests {
             "fit",
             "--load-scale",
             "-1",
+            "--hp-bound",
+            "none",
+            "--tip-radius",
+            "5",
+            "--contacts",
+            "c.dump",
         ]);
         let o = options(&a).unwrap();
         assert_eq!(o.depth, Column::Index(2));
@@ -215,6 +243,9 @@ mod tests {
         assert_eq!(o.units.style, "si");
         assert_eq!(o.p_max, analysis::PmaxSource::Fit);
         assert_eq!((o.depth_scale, o.load_scale), (1.0, -1.0));
+        assert_eq!(o.hp_bound, analysis::HpBound::None);
+        assert_eq!(o.tip_radius, Some(5.0));
+        assert_eq!(o.contacts, Some(PathBuf::from("c.dump")));
         let out = outputs(&a).unwrap();
         assert!(out.plot.is_none());
         assert_eq!(out.json, Some(PathBuf::from("r.json")));
