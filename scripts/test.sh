@@ -33,6 +33,11 @@ if ! "$VENV/bin/python" -c 'import ovito' >/dev/null 2>&1; then
     python3 -m venv "$VENV"
     "$VENV/bin/pip" install --quiet --disable-pip-version-check ovito
 fi
+# VTK itself opens the .vtp/.pvd frames (tests/vtk_check.py)
+if ! "$VENV/bin/python" -c 'import vtk' >/dev/null 2>&1; then
+    echo "test.sh: adding vtk to $VENV"
+    "$VENV/bin/pip" install --quiet --disable-pip-version-check vtk
+fi
 export CSH_DEM_OVITO_PYTHON="$PWD/$VENV/bin/python"
 
 # Open MPI refuses root unless told; CI runs as root. Tests run lmp on 1 and 2 ranks.

@@ -1,5 +1,5 @@
 //! Command line: `lmp`-style flags for the deck runner (-in, -var, -log, -echo, -screen,
-//! -nocite, -h) plus `-check`, and the tool subcommands.
+//! -nocite, -sf omp, -pk omp N, -nb, -skiprun, -h) plus `-check`, and the tool subcommands.
 
 use crate::error::{Error, Result};
 use crate::input::script;
@@ -14,11 +14,17 @@ struct Options {
     echo: String,
     screen: Option<String>,
     check: bool,
+    /// `-sf omp` / `-pk omp N` were given: report the thread count.
+    omp: bool,
+    /// `-pk omp N`: N threads (0: OMP_NUM_THREADS, as lmp).
+    threads: Option<usize>,
+    skiprun: bool,
 }
 
 const USAGE: &str =
     "usage: csh-dem [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-echo none|screen|log|both]
-               [-screen none|FILE] [-nocite] [-check] [-h]
+               [-screen none|FILE] [-nocite] [-sf omp] [-pk omp N] [-nb] [-skiprun]
+               [-check] [-h]
        csh-dem SUBCOMMAND --help";
 
 fn parse(args: &[String]) -> Result<Option<Options>> {
@@ -29,6 +35,9 @@ fn parse(args: &[String]) -> Result<Option<Options>> {
         echo: "log".into(),
         screen: None,
         check: false,
+        omp: false,
+        threads: None,
+        skiprun: false,
     };
     let mut k = 0;
     let need = |k: usize, flag: &str| -> Result<String> {
@@ -83,6 +92,59 @@ fn parse(args: &[String]) -> Result<Option<Options>> {
                 k += 2;
             }
             "-nocite" | "-nc" => k += 1,
+            // Screen and log lines are written and flushed one at a time already.
+            "-nonbuf" | "-nb" => k += 1,
+            "-skiprun" | "-sr" => {
+                o.skiprun = true;
+                k += 1;
+            }
+            "-suffix" | "-sf" => {
+                let v = need(k, a)?;
+                if v != "omp" {
+                    return Err(Error::new(format!(
+                        "command line: -sf {v}: csh-dem has no {v} styles; every style is \
+                         threaded without a suffix (-sf omp is accepted; threads: -pk omp N)"
+                    )));
+                }
+                o.omp = true;
+                k += 2;
+            }
+            "-package" | "-pk" => {
+                let style = need(k, a)?;
+                if style != "omp" {
+                    return Err(Error::new(format!(
+                        "command line: -pk {style}: csh-dem has only the omp package settings \
+                         (-pk omp N sets the thread count)"
+                    )));
+                }
+                let n = need(k + 1, "-pk omp")?;
+                let n = n.parse::<usize>().map_err(|_| {
+                    Error::new(format!(
+                        "command line: -pk omp takes a thread count >= 0, not '{n}'"
+                    ))
+                })?;
+                o.omp = true;
+                o.threads = Some(n);
+                k += 3;
+                // lmp's package omp keywords; csh-dem builds its own lists either way
+                while args.get(k).is_some_and(|w| w == "neigh") {
+                    let v = need(k, "neigh")?;
+                    if !["yes", "no"].contains(&v.as_str()) {
+                        return Err(Error::new(format!(
+                            "command line: -pk omp neigh takes yes or no, not '{v}'"
+                        )));
+                    }
+                    k += 2;
+                }
+            }
+            "-kokkos" | "-k" | "-partition" | "-p" | "-plog" | "-pscreen" | "-mpicolor"
+            | "-reorder" | "-ro" | "-restart2data" | "-r2data" | "-restart2dump" | "-r2dump"
+            | "-cite" | "-mdi" => {
+                return Err(Error::new(format!(
+                    "command line: lmp's '{a}' is not in csh-dem: {}\n{USAGE}",
+                    lmp_only(a)
+                )))
+            }
             "-check" => {
                 o.check = true;
                 k += 1;
@@ -108,6 +170,22 @@ fn parse(args: &[String]) -> Result<Option<Options>> {
     Ok(Some(o))
 }
 
+/// Why an lmp flag csh-dem does not take has no counterpart.
+fn lmp_only(flag: &str) -> &'static str {
+    match flag {
+        "-kokkos" | "-k" => "no Kokkos build; the styles are threaded (-pk omp N sets the threads)",
+        "-partition" | "-p" | "-plog" | "-pscreen" | "-mpicolor" | "-reorder" | "-ro" => {
+            "one process, no MPI partitions (threads: -pk omp N)"
+        }
+        "-restart2data" | "-r2data" | "-restart2dump" | "-r2dump" => {
+            "csh-dem's restart files are its own format; convert in a deck with read_restart and \
+             write_data or write_dump"
+        }
+        "-cite" => "no citation file is written (-nocite is accepted)",
+        _ => "no MDI coupling",
+    }
+}
+
 fn print_help() {
     println!(
         "csh-dem {}: discrete element engine for C-S-H nanoindentation",
@@ -121,6 +199,10 @@ fn print_help() {
     println!("  -echo STYLE       echo commands to none|screen|log|both (default log)");
     println!("  -screen none|FILE send screen output elsewhere");
     println!("  -nocite           accepted for compatibility");
+    println!("  -sf omp           accepted: every style is threaded, no suffix is needed");
+    println!("  -pk omp N         N threads (0: OMP_NUM_THREADS; default RAYON_NUM_THREADS or all cores)");
+    println!("  -nb               accepted: screen and log lines are written unbuffered already");
+    println!("  -skiprun          skip every run command (lmp's: the deck is processed, runs do nothing)");
     println!("  -check            parse and validate the deck without running it (extension)\n");
     let list = |title: &str, names: &[&str]| {
         println!("{title}:");
@@ -172,6 +254,7 @@ fn run(args: &[String]) -> Result<i32> {
     let Some(o) = parse(args)? else {
         return Ok(0);
     };
+    set_threads(&o)?;
     let screen = match o.screen.as_deref() {
         None => Screen::stdout(),
         Some("none") => Screen::new(None, false),
@@ -188,8 +271,18 @@ fn run(args: &[String]) -> Result<i32> {
     }
     let mut sim = Simulation::new(screen);
     sim.check_only = o.check;
+    sim.skip_runs = o.skiprun;
     sim.screen
         .line(&format!("csh-dem {}", env!("CARGO_PKG_VERSION")));
+    if o.omp {
+        sim.screen.line(&format!(
+            "  using {} thread(s) (-pk omp; csh-dem's styles need no suffix)",
+            rayon::current_num_threads()
+        ));
+    }
+    if o.skiprun {
+        sim.screen.line("  -skiprun: run commands do nothing");
+    }
     crate::driver::set_echo(&mut sim, &o.echo)?;
     for (name, vals) in &o.vars {
         sim.vars.define_index(name, vals);
@@ -213,6 +306,32 @@ fn run(args: &[String]) -> Result<i32> {
     if o.check {
         sim.screen
             .to_screen("check: the deck parsed and validated without errors");
+    } else {
+        sim.screen.line(&format!(
+            "Total wall time: {}",
+            crate::screen::hms(sim.start.elapsed().as_secs_f64())
+        ));
     }
     Ok(0)
+}
+
+/// `-pk omp N`: the global thread pool gets N threads (N = 0: OMP_NUM_THREADS when set, as lmp's
+/// `package omp 0`). Without it rayon's default holds (RAYON_NUM_THREADS, else every core).
+fn set_threads(o: &Options) -> Result<()> {
+    let n = match o.threads {
+        None => return Ok(()),
+        Some(0) => match std::env::var("OMP_NUM_THREADS") {
+            Ok(v) => v.trim().parse::<usize>().map_err(|_| {
+                Error::new(format!(
+                    "-pk omp 0: OMP_NUM_THREADS='{v}' is not a thread count"
+                ))
+            })?,
+            Err(_) => return Ok(()),
+        },
+        Some(n) => n,
+    };
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build_global()
+        .map_err(|e| Error::new(format!("-pk omp {n}: cannot start the threads: {e}")))
 }

@@ -46,6 +46,61 @@ pub struct Figure {
     pub ylog: bool,
 }
 
+/// Three significant digits, as a reader takes a measured value in (M = 9.98 GPa, H = 0.222 GPa).
+pub fn sig3(v: f64) -> String {
+    crate::printf::format_number("%.3g", v).unwrap_or_else(|_| v.to_string())
+}
+
+/// SI prefixes a force unit can take, smallest first, with their power of ten.
+const PREFIXES: [(&str, i32); 8] = [
+    ("p", -12),
+    ("n", -9),
+    ("u", -6),
+    ("m", -3),
+    ("", 0),
+    ("k", 3),
+    ("M", 6),
+    ("G", 9),
+];
+
+/// The prefixed unit of `unit` (a prefix + `N`, e.g. pN) in which values up to `max` read with at
+/// most three digits before the point (300000 pN -> 300 nN), and the factor to multiply values
+/// by. Units without an SI prefix form (dyne, lj's) stay as they are.
+pub fn readable_force(max: f64, unit: &str) -> (f64, String) {
+    let Some(base) = unit
+        .strip_suffix('N')
+        .and_then(|p| PREFIXES.iter().find(|(q, _)| *q == p))
+    else {
+        return (1.0, unit.to_string());
+    };
+    let e = if max > 0.0 && max.is_finite() {
+        (max.log10() + base.1 as f64).floor() as i32
+    } else {
+        base.1
+    };
+    let (name, pow) = PREFIXES
+        .iter()
+        .rev()
+        .find(|(_, p)| *p <= e)
+        .unwrap_or(&PREFIXES[0]);
+    (10f64.powi(base.1 - pow), format!("{name}N"))
+}
+
+impl Figure {
+    /// Multiply every y (points, error bars, horizontal lines, bands) by `k`.
+    pub fn scale_y(&mut self, k: f64) {
+        for s in &mut self.series {
+            s.points.iter_mut().for_each(|p| p.1 *= k);
+            s.yerr.iter_mut().for_each(|e| *e *= k);
+        }
+        self.hlines.iter_mut().for_each(|h| h.0 *= k);
+        self.bands.iter_mut().for_each(|b| {
+            b.0 *= k;
+            b.1 *= k;
+        });
+    }
+}
+
 const W: f64 = 800.0;
 const H: f64 = 560.0;
 const LEFT: f64 = 95.0;
@@ -681,6 +736,31 @@ mod tests {
         let p = dir.path().join("f.png");
         write_atomic(&p, &render_for(&fig(), &p).unwrap()).unwrap();
         assert_eq!(&std::fs::read(&p).unwrap()[..4], b"\x89PNG");
+    }
+
+    #[test]
+    fn force_units_keep_the_axis_under_four_digits() {
+        let close = |(k, u): (f64, String), k0: f64, u0: &str| {
+            assert!(
+                (k / k0 - 1.0).abs() < 1e-12 && u == u0,
+                "{k} {u}, expected {k0} {u0}"
+            )
+        };
+        close(readable_force(300000.0, "pN"), 1e-3, "nN");
+        close(readable_force(999.0, "pN"), 1.0, "pN");
+        close(readable_force(1000.0, "pN"), 1e-3, "nN");
+        close(readable_force(2.5e-7, "N"), 1e9, "nN");
+        close(readable_force(45.0, "N"), 1.0, "N");
+        close(readable_force(3.0e13, "nN"), 1e-12, "kN");
+        close(readable_force(0.0, "pN"), 1.0, "pN");
+        close(readable_force(5e4, "dyne"), 1.0, "dyne");
+        assert_eq!(sig3(9.98321), "9.98");
+        assert_eq!(sig3(0.0499164), "0.0499");
+        assert_eq!(sig3(5.1893), "5.19");
+        let mut f = fig();
+        f.scale_y(0.5);
+        assert_eq!(f.series[0].points[10], (10.0, 50.0));
+        assert_eq!((f.hlines[0].0, f.bands[0].1), (15.0, 40.0));
     }
 
     #[test]

@@ -128,27 +128,50 @@ fn parse_conv(fmt: &str, mut i: usize) -> Result<(Spec, usize), String> {
     }
 }
 
+/// A format parsed once, to format many values (the columns of a dump).
+pub struct Printf(Format);
+
+impl Printf {
+    pub fn parse(fmt: &str) -> Result<Printf, String> {
+        parse(fmt).map(Printf)
+    }
+    /// Append one floating-point value; integer conversions truncate toward zero (a C cast).
+    pub fn push_number(&self, out: &mut String, v: f64) {
+        let f = &self.0;
+        out.push_str(&f.before);
+        if is_int_conv(f.spec.conv) {
+            out.push_str(&render_int(&f.spec, v as i64));
+        } else {
+            out.push_str(&render_float(&f.spec, v));
+        }
+        out.push_str(&f.after);
+    }
+    /// Append one integer; float conversions print it as a double.
+    pub fn push_int(&self, out: &mut String, i: i64) {
+        let f = &self.0;
+        out.push_str(&f.before);
+        if is_int_conv(f.spec.conv) {
+            out.push_str(&render_int(&f.spec, i));
+        } else {
+            out.push_str(&render_float(&f.spec, i as f64));
+        }
+        out.push_str(&f.after);
+    }
+}
+
 /// Format one floating-point value, e.g. `format_number("%12.8g", x)`.
 /// Integer conversions (`%d`) truncate the value toward zero, as a C cast does.
 pub fn format_number(fmt: &str, v: f64) -> Result<String, String> {
-    let f = parse(fmt)?;
-    let body = if is_int_conv(f.spec.conv) {
-        render_int(&f.spec, v as i64)
-    } else {
-        render_float(&f.spec, v)
-    };
-    Ok(format!("{}{}{}", f.before, body, f.after))
+    let mut s = String::new();
+    Printf::parse(fmt)?.push_number(&mut s, v);
+    Ok(s)
 }
 
 /// Format one integer, e.g. `format_int("%8d", step)`; float conversions print it as a double.
 pub fn format_int(fmt: &str, i: i64) -> Result<String, String> {
-    let f = parse(fmt)?;
-    let body = if is_int_conv(f.spec.conv) {
-        render_int(&f.spec, i)
-    } else {
-        render_float(&f.spec, i as f64)
-    };
-    Ok(format!("{}{}{}", f.before, body, f.after))
+    let mut s = String::new();
+    Printf::parse(fmt)?.push_int(&mut s, i);
+    Ok(s)
 }
 
 /// Check a format without formatting anything (for input validation).

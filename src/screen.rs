@@ -1,6 +1,9 @@
 //! Where messages go: the screen (stdout, or a file, or nowhere) and the log file, like LAMMPS's
 //! `-screen` and `-log`; plus a progress bar with an ETA when the screen is a terminal.
+//! The bar is indicatif's: a screen line written while it shows goes through its `suspend`, which
+//! clears the bar, writes the line and redraws it, so thermo lines never come out glued to it.
 
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::fs::File;
 use std::io::{IsTerminal, Write};
 use std::sync::Mutex;
@@ -10,6 +13,8 @@ pub struct Screen {
     screen: Mutex<Option<Box<dyn Write + Send>>>,
     log: Mutex<Option<File>>,
     terminal: bool,
+    /// The progress bar of the run in progress, while it is drawn.
+    bar: Mutex<Option<ProgressBar>>,
 }
 
 impl Screen {
@@ -18,6 +23,7 @@ impl Screen {
             screen: Mutex::new(screen),
             log: Mutex::new(None),
             terminal,
+            bar: Mutex::new(None),
         }
     }
     pub fn stdout() -> Screen {
@@ -33,9 +39,16 @@ impl Screen {
         self.to_log(text);
     }
     pub fn to_screen(&self, text: &str) {
-        if let Some(s) = self.screen.lock().unwrap().as_mut() {
-            let _ = writeln!(s, "{text}");
-            let _ = s.flush();
+        let write = || {
+            if let Some(s) = self.screen.lock().unwrap().as_mut() {
+                let _ = writeln!(s, "{text}");
+                let _ = s.flush();
+            }
+        };
+        let bar = self.bar.lock().unwrap().clone();
+        match bar {
+            Some(b) => b.suspend(write),
+            None => write(),
         }
     }
     /// One line to the log with one write (crate::output::atomic): a killed run leaves whole lines.
@@ -57,54 +70,48 @@ impl Screen {
     }
 }
 
-/// A one-line progress bar on stderr, shown only on a terminal and for runs long enough to need it.
+/// A one-line progress bar on stderr, shown only when both the screen and stderr are a terminal,
+/// and only once a run has lasted 250 ms (short runs draw nothing).
 pub struct Progress {
-    total: i64,
-    done: i64,
+    total: u64,
+    done: u64,
     start: Instant,
-    last_draw: Instant,
     active: bool,
+    bar: Option<ProgressBar>,
 }
 
 impl Progress {
     pub fn new(screen: &Screen, total: i64) -> Progress {
-        let now = Instant::now();
         Progress {
-            total,
+            total: total.max(0) as u64,
             done: 0,
-            start: now,
-            last_draw: now,
+            start: Instant::now(),
             active: screen.is_terminal() && std::io::stderr().is_terminal() && total > 0,
+            bar: None,
         }
     }
-    pub fn tick(&mut self, _screen: &Screen) {
+    pub fn tick(&mut self, screen: &Screen) {
         self.done += 1;
-        if !self.active || self.last_draw.elapsed().as_millis() < 250 {
-            return;
+        if let Some(b) = &self.bar {
+            b.set_position(self.done);
+        } else if self.active && self.start.elapsed().as_millis() >= 250 {
+            let b = ProgressBar::with_draw_target(Some(self.total), ProgressDrawTarget::stderr());
+            b.set_style(
+                ProgressStyle::with_template(
+                    "[{bar:30}] {percent:>3}% step {pos}/{len} ETA {eta_precise}",
+                )
+                .expect("a valid template")
+                .progress_chars("#> "),
+            );
+            b.set_position(self.done);
+            *screen.bar.lock().unwrap() = Some(b.clone());
+            self.bar = Some(b);
         }
-        self.last_draw = Instant::now();
-        let frac = self.done as f64 / self.total as f64;
-        let el = self.start.elapsed().as_secs_f64();
-        let eta = if frac > 0.0 {
-            el * (1.0 - frac) / frac
-        } else {
-            0.0
-        };
-        let width = 30;
-        let filled = (frac * width as f64) as usize;
-        eprint!(
-            "\r[{}{}] {:5.1}% step {}/{} ETA {}   ",
-            "#".repeat(filled),
-            " ".repeat(width - filled.min(width)),
-            100.0 * frac,
-            self.done,
-            self.total,
-            hms(eta)
-        );
     }
-    pub fn finish(&mut self, _screen: &Screen) {
-        if self.active && self.start.elapsed().as_millis() >= 250 {
-            eprint!("\r{}\r", " ".repeat(70));
+    pub fn finish(&mut self, screen: &Screen) {
+        if let Some(b) = self.bar.take() {
+            *screen.bar.lock().unwrap() = None;
+            b.finish_and_clear();
         }
     }
 }

@@ -67,6 +67,10 @@ pub struct Simulation {
     pub liggghts: crate::liggghts::Settings,
     /// Restart files: pending state after read_restart, periodic checkpoints.
     pub restart: crate::restart::RestartState,
+    /// Set by `fix halt`: the run in progress ends after this step.
+    pub halt_now: bool,
+    /// `-skiprun` and `fix halt ... error soft`: later `run` commands do nothing (lmp's timeout).
+    pub skip_runs: bool,
 }
 
 impl Simulation {
@@ -110,6 +114,8 @@ impl Simulation {
             pair_forces: Default::default(),
             liggghts: Default::default(),
             restart: Default::default(),
+            halt_now: false,
+            skip_runs: false,
         }
     }
 
@@ -424,16 +430,29 @@ impl Simulation {
         // As lmp's timer: the loop time excludes the setup (neighbor build, first forces).
         self.run_start = Instant::now();
         let mut progress = crate::screen::Progress::new(&self.screen, last - self.step);
+        let r = self.advance(last, &mut progress);
+        progress.finish(&self.screen);
+        r?;
+        crate::restart::exact::record(self);
+        crate::thermo::finish_run(self)?;
+        Ok(())
+    }
+
+    /// The steps of a run, up to `last` or to a `fix halt`.
+    fn advance(&mut self, last: i64, progress: &mut crate::screen::Progress) -> Result<()> {
+        self.halt_now = false;
         while self.step < last {
             self.step += 1;
             self.one_step()?;
             self.output_step()?;
             crate::restart::end_of_step(self)?;
             progress.tick(&self.screen);
+            if self.halt_now {
+                // The loop time and step count report the steps done, as lmp's.
+                self.run_last = self.step;
+                break;
+            }
         }
-        progress.finish(&self.screen);
-        crate::restart::exact::record(self);
-        crate::thermo::finish_run(self)?;
         Ok(())
     }
 

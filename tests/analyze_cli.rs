@@ -262,3 +262,34 @@ fn deck_command_errors_and_check_mode() {
         .unwrap();
     assert!(o.status.success(), "{:?}", text(&o));
 }
+
+#[test]
+fn the_plot_reads_at_a_glance_nn_three_digits_and_the_fit_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let (t, m, h) = synthetic();
+    std::fs::write(dir.path().join("curve.txt"), t).unwrap();
+    let o = bin()
+        .current_dir(dir.path())
+        .args(["analyze", "curve.txt", "--fit-range", "0.5", "1.0"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{:?}", text(&o));
+    let svg = std::fs::read_to_string(dir.path().join("curve.svg")).unwrap();
+    // P_max = 5000 pN: the axis is in nN, its ticks under four digits
+    assert!(svg.contains("indentation load P (nN)"), "{svg}");
+    // %.3g for values in [1e-3, 1e3): three significant digits, trailing zeros dropped
+    let sig3 = |v: f64| {
+        let e = v.abs().log10().floor() as i32;
+        let s = format!("{:.*}", (2 - e).max(0) as usize, v);
+        match s.contains('.') {
+            true => s.trim_end_matches('0').trim_end_matches('.').to_string(),
+            false => s,
+        }
+    };
+    let title = format!("M = {} GPa, H = {} GPa", sig3(m), sig3(h));
+    assert!(svg.contains(&title), "{title} not in the title");
+    assert!(
+        svg.contains("fit 0.5-1 P_max: m = 1.5, h_p = 18 nm"),
+        "{svg}"
+    );
+}

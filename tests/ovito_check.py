@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Checks that a LAMMPS `dump custom` file opens in OVITO with the expected particle properties.
 
-usage: ovito_check.py DUMP --atoms N --frames K
+usage: ovito_check.py DUMP --atoms N --frames K      (DUMP may be gzip-compressed, NAME.gz)
 
 OVITO must map the LAMMPS column names onto its standard properties (Particle Identifier,
 Particle Type, Position, Velocity, Force, Radius, Angular Velocity, Torque), see every frame and
@@ -9,6 +9,7 @@ every particle, and read the same numbers as the text (checked for the first and
 against a plain parse of the file). Prints what it found; exits 1 on any mismatch.
 """
 import argparse
+import gzip
 import sys
 
 from ovito.io import import_file
@@ -27,7 +28,8 @@ EXPECTED = {
 
 def text_frames(path):
     """Plain parse: list of (columns, {id: row}) per frame."""
-    frames, lines = [], open(path).read().splitlines()
+    opener = gzip.open if path.endswith(".gz") else open  # lmp's and csh-dem's NAME.gz
+    frames, lines = [], opener(path, "rt").read().splitlines()
     i = 0
     while i < len(lines):
         assert lines[i].startswith("ITEM: TIMESTEP"), lines[i]

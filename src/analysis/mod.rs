@@ -371,7 +371,9 @@ pub fn figure(c: &Curve, a: &Analysis) -> Figure {
         r.map(|i| (c.depth[i], c.load[i])).collect()
     };
     let op = &a.oliver_pharr;
-    let (l, f) = (a.units.length, a.units.force);
+    let l = a.units.length;
+    // loads in the unit that keeps the axis under four digits (300000 pN -> 300 nN)
+    let (k, f) = crate::plot::readable_force(op.p_max.max(a.peak_load), a.units.force);
     let mut series = Vec::new();
     if let Some(b) = &br {
         series.push(Series {
@@ -392,10 +394,11 @@ pub fn figure(c: &Curve, a: &Analysis) -> Figure {
     let n = 100;
     series.push(Series {
         label: format!(
-            "fit P = {} (h - {})^{}, R² = {:.4}",
-            g(a.fit.b),
-            g(a.fit.h_p),
-            g(a.fit.m),
+            "fit {}-{} P_max: m = {}, h_p = {} {l}, R² = {:.4}",
+            a.fit_range.0,
+            a.fit_range.1,
+            crate::plot::sig3(a.fit.m),
+            crate::plot::sig3(a.fit.h_p),
             a.fit.r2
         ),
         points: (0..=n)
@@ -409,7 +412,7 @@ pub fn figure(c: &Curve, a: &Analysis) -> Figure {
     });
     let h_s = op.h_max - op.p_max / op.s;
     series.push(Series {
-        label: format!("stiffness S = {} {f}/{l}", g(op.s)),
+        label: format!("stiffness S = {} {f}/{l}", crate::plot::sig3(op.s * k)),
         points: vec![(h_s, 0.0), (op.h_max, op.p_max)],
         dashed: true,
         ..Default::default()
@@ -422,14 +425,14 @@ pub fn figure(c: &Curve, a: &Analysis) -> Figure {
             ..Default::default()
         });
     }
-    Figure {
+    let mut fig = Figure {
         title: format!(
             "{}: M = {} {p}, H = {} {p}",
             Path::new(&a.file)
                 .file_name()
                 .map_or(a.file.clone(), |n| n.to_string_lossy().into_owned()),
-            g(a.modulus),
-            g(a.hardness),
+            crate::plot::sig3(a.modulus),
+            crate::plot::sig3(a.hardness),
             p = a.pressure_unit
         ),
         xlabel: format!("indentation depth h ({l})"),
@@ -437,7 +440,9 @@ pub fn figure(c: &Curve, a: &Analysis) -> Figure {
         series,
         vlines: vec![(op.h_c, format!("h_c = {} {l}", g(op.h_c)))],
         ..Default::default()
-    }
+    };
+    fig.scale_y(k);
+    fig
 }
 
 /// Files to write after an analysis; None leaves one out. A plot named `*.png` is PNG, else SVG.

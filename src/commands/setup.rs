@@ -349,7 +349,8 @@ pub fn run(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     }
     sim.thermo.begin = start.map(|(s, _)| s);
     sim.thermo.end = stop.map(|(s, _)| s);
-    if sim.check_only {
+    // -skiprun, or after `fix halt ... error soft`: lmp ignores the run command.
+    if sim.check_only || sim.skip_runs {
         return Ok(());
     }
     sim.run_pre = pre;
@@ -384,7 +385,7 @@ fn run_every(
             }
         }
         iter += 1;
-        if nleft <= chunk {
+        if nleft <= chunk || sim.halt_now {
             break;
         }
     }

@@ -17,6 +17,7 @@ pub mod crack_detect;
 pub mod fix_print;
 pub mod freeze;
 pub mod gravity;
+pub mod halt;
 pub mod mesh_surface;
 pub mod move_fix;
 pub mod move_mesh;
@@ -103,6 +104,7 @@ pub const STYLES: &[&str] = &[
     "addforce",
     "aveforce",
     "gravity",
+    "halt",
     "move",
     "print",
     "ave/time",
@@ -136,6 +138,7 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
         "addforce" => Box::new(addforce::AddForce::parse(id, bit, sim, args)?),
         "aveforce" => Box::new(aveforce::AveForce::parse(id, bit, sim, args)?),
         "gravity" => Box::new(gravity::Gravity::parse(id, bit, sim, args)?),
+        "halt" => Box::new(halt::Halt::parse(id, args)?),
         "move" => Box::new(move_fix::Move::parse(id, bit, sim, args)?),
         "print" => Box::new(fix_print::FixPrint::parse(id, sim, args)?),
         "ave/time" => Box::new(ave_time::AveTime::parse(id, sim, args)?),

@@ -11,9 +11,8 @@ use super::columns::{Column, ColumnRef};
 use super::{check_file_name, Frame, GroupLookup, Schedule};
 use crate::error::{Error, Result};
 use crate::input::words::{unknown, Args, Command, Word};
-use crate::printf::{format_int, format_number};
+use crate::printf::{format_number, Printf};
 use std::fmt::Write as _;
-use std::fs::File;
 
 pub const MODIFY_KEYWORDS: &[&str] = &[
     "append", "delay", "every", "first", "flush", "format", "pad", "sort", "time", "units",
@@ -52,6 +51,21 @@ impl Formats {
             return l[c].clone();
         }
         if is_int { "%d" } else { "%g" }.to_string()
+    }
+
+    /// Every column's format parsed once (`is_int(c)`: column c holds integers); `None` for a
+    /// plain `%d`, which the writers print directly.
+    pub fn compile(
+        &self,
+        ncol: usize,
+        is_int: impl Fn(usize) -> bool,
+    ) -> std::result::Result<Vec<Option<Printf>>, String> {
+        (0..ncol)
+            .map(|c| match self.resolve(c, is_int(c)) {
+                f if f == "%d" => Ok(None),
+                f => Printf::parse(&f).map(Some),
+            })
+            .collect()
     }
 
     /// Parse `format line "..." | int fmt | float fmt | M fmt | none` for `ncol` columns.
@@ -113,11 +127,13 @@ pub struct DumpCustom {
     pub columns: Vec<Column>,
     pub names: Vec<String>,
     pub formats: Formats,
+    /// `formats` parsed, one per column (set up by `from_parts` and `dump_modify format`).
+    printf: Vec<Option<Printf>>,
     pub sort: Sort,
     pub append: bool,
     pub time: bool,
     pub units: bool,
-    out: Option<File>,
+    out: Option<super::Records>,
     buf: String,
 }
 
@@ -142,7 +158,7 @@ impl DumpCustom {
     /// The file word and the column words, up to the end or to `modify` (for `write_dump`).
     fn from_parts(id: String, groupbit: u32, every: i64, a: &mut Args) -> Result<DumpCustom> {
         let fw = a.word("file")?;
-        check_file_name(fw)?;
+        check_file_name(fw, true)?;
         let mut columns = Vec::new();
         let mut names = Vec::new();
         while let Some(w) = a.peek() {
@@ -156,6 +172,10 @@ impl DumpCustom {
         if columns.is_empty() {
             return Err(a.missing("column"));
         }
+        let formats = Formats::default();
+        let printf = formats
+            .compile(columns.len(), |c| columns[c].is_int())
+            .map_err(|e| fw.err(e))?;
         Ok(DumpCustom {
             id,
             groupbit,
@@ -164,7 +184,8 @@ impl DumpCustom {
             pad: 0,
             columns,
             names,
-            formats: Formats::default(),
+            formats,
+            printf,
             sort: Sort::Off,
             append: false,
             time: false,
@@ -202,7 +223,14 @@ impl DumpCustom {
                     self.sched.every = n;
                 }
                 "pad" => self.pad = a.usize("pad Nchar")?,
-                "format" => self.formats.modify(a, self.columns.len())?,
+                "format" => {
+                    self.formats.modify(a, self.columns.len())?;
+                    let cols = &self.columns;
+                    self.printf = self
+                        .formats
+                        .compile(cols.len(), |c| cols[c].is_int())
+                        .map_err(|e| kw.err(e))?;
+                }
                 "sort" => self.sort = parse_sort(a, self.columns.len())?,
                 "precision" | "sfactor" | "tfactor" => {
                     return Err(kw.err(format!("dump_modify {} applies only to dump xtc", kw.text)))
@@ -279,31 +307,34 @@ impl DumpCustom {
         }
         let _ = writeln!(out, "ITEM: ATOMS {}", self.names.join(" "));
 
-        let fmts: Vec<String> = (0..self.columns.len())
-            .map(|c| self.formats.resolve(c, self.columns[c].is_int()))
-            .collect();
         for &i in &order {
             for (c, col) in self.columns.iter().enumerate() {
                 if c > 0 {
                     out.push(' ');
                 }
-                let f = fmts[c].as_str();
+                let f = self.printf[c].as_ref();
                 match col {
                     Column::Attr(a) if col.is_int() => {
                         let v = Column::attr_int(*a, i, atoms);
-                        if f == "%d" {
-                            let _ = write!(out, "{v}");
-                        } else {
-                            out.push_str(&format_int(f, v).map_err(|e| self.fmt_err(e))?);
+                        match f {
+                            None => {
+                                let _ = write!(out, "{v}");
+                            }
+                            Some(f) => f.push_int(out, v),
                         }
                     }
-                    Column::Attr(a) => {
-                        let v = Column::attr_value(*a, i, dom, atoms);
-                        out.push_str(&format_number(f, v).map_err(|e| self.fmt_err(e))?);
-                    }
-                    Column::Ref(_) => {
-                        let v = extra[c].as_ref().unwrap()[i];
-                        out.push_str(&format_number(f, v).map_err(|e| self.fmt_err(e))?);
+                    _ => {
+                        let v = match col {
+                            Column::Attr(a) => Column::attr_value(*a, i, dom, atoms),
+                            Column::Ref(_) => extra[c].as_ref().unwrap()[i],
+                        };
+                        match f {
+                            // a plain %d of a float column: C's cast, as format_number
+                            None => {
+                                let _ = write!(out, "{}", v as i64);
+                            }
+                            Some(f) => f.push_number(out, v),
+                        }
                     }
                 }
             }
@@ -621,7 +652,7 @@ dump c all custom 5 lc.txt id type x\ndump_modify c format float %.10g first yes
                 .map(|e| e.msg)
                 .unwrap_or_default()
         };
-        assert!(e("dump d all custom 1 x.gz id").contains("compressed"));
+        assert!(e("dump d all custom 1 x.zst id").contains("compressed"));
         assert!(e("dump d all custom 0 x.txt id").contains("> 0"));
         assert!(e("dump d all custom 1 x.txt").contains("column"));
         assert!(e("dump d all custom 1 x.txt id bogus").contains("known:"));
@@ -658,5 +689,27 @@ dump c all custom 5 lc.txt id type x\ndump_modify c format float %.10g first yes
         let frame: Vec<&str> = t.lines().skip(9).take(3).collect();
         assert_eq!(frame, ["3 3", "2 5.5", "1 1.12346"]);
         assert!(t.ends_with("1 1.12346\n"));
+    }
+
+    #[test]
+    fn gz_dumps_hold_the_text_frames_in_one_gzip_stream() {
+        let dir = tempfile::tempdir().unwrap();
+        let run = |name: &str| {
+            let f = dir.path().join(name);
+            ours(
+                dir.path(),
+                &format!("s all custom 2 {} id x", f.display()),
+                None,
+                &[0, 1, 2, 3, 4],
+                0.0,
+            );
+            f
+        };
+        let text = std::fs::read(run("s.txt")).unwrap();
+        let gz = std::fs::read(run("s.txt.gz")).unwrap();
+        // one gzip stream (a single-member reader sees every frame), trailer written at close
+        let mut back = Vec::new();
+        std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(&gz[..]), &mut back).unwrap();
+        assert!(back == text, "decompressed .gz differs from the text dump");
     }
 }

@@ -18,9 +18,8 @@ use super::dump::Formats;
 use super::{check_file_name, Frame, GroupLookup, Schedule};
 use crate::error::{Error, Result};
 use crate::input::words::{unknown, Args, Command};
-use crate::printf::{format_int, format_number};
+use crate::printf::{format_number, Printf};
 use std::fmt::Write as _;
-use std::fs::File;
 
 pub const MODIFY_KEYWORDS: &[&str] = &[
     "append", "delay", "every", "first", "flush", "format", "label", "pad",
@@ -40,9 +39,11 @@ pub struct DumpLocal {
     pub columns: Vec<LocalColumn>,
     pub names: Vec<String>,
     pub formats: Formats,
+    /// `formats` parsed, one per column.
+    printf: Vec<Option<Printf>>,
     pub label: String,
     pub append: bool,
-    out: Option<File>,
+    out: Option<super::Records>,
     buf: String,
 }
 
@@ -60,7 +61,7 @@ impl DumpLocal {
             return Err(nw.unwrap().err("dump frequency N must be > 0"));
         }
         let fw = a.word("file")?;
-        check_file_name(fw)?;
+        check_file_name(fw, true)?;
         let mut columns = Vec::new();
         let mut names = Vec::new();
         while let Some(w) = a.next_word() {
@@ -91,7 +92,7 @@ impl DumpLocal {
         if columns.is_empty() {
             return Err(a.missing("column"));
         }
-        Ok(DumpLocal {
+        let mut d = DumpLocal {
             id,
             sched: Schedule::new(every),
             file: fw.text.clone(),
@@ -99,11 +100,14 @@ impl DumpLocal {
             columns,
             names,
             formats: Formats::default(),
+            printf: Vec::new(),
             label: "ENTRIES".into(),
             append: false,
             out: None,
             buf: String::new(),
-        })
+        };
+        d.printf = d.compile().map_err(|e| fw.err(e))?;
+        Ok(d)
     }
 
     pub fn modify(&mut self, a: &mut Args) -> Result<()> {
@@ -128,7 +132,10 @@ impl DumpLocal {
                 }
                 "pad" => self.pad = a.usize("pad Nchar")?,
                 "label" => self.label = a.str("label")?.to_string(),
-                "format" => self.formats.modify(a, self.columns.len())?,
+                "format" => {
+                    self.formats.modify(a, self.columns.len())?;
+                    self.printf = self.compile().map_err(|e| kw.err(e))?;
+                }
                 _ => {
                     return Err(unknown(
                         kw,
@@ -139,6 +146,13 @@ impl DumpLocal {
             }
         }
         Ok(())
+    }
+
+    /// The column formats parsed (at setup and after `dump_modify format`).
+    fn compile(&self) -> std::result::Result<Vec<Option<Printf>>, String> {
+        let cols = &self.columns;
+        self.formats
+            .compile(cols.len(), |c| cols[c] == LocalColumn::Index)
     }
 
     pub fn write(&mut self, fr: &Frame) -> Result<()> {
@@ -220,22 +234,19 @@ impl DumpLocal {
             out.push(' ');
         }
         out.push('\n');
-        let fmts: Vec<String> = self
-            .columns
-            .iter()
-            .enumerate()
-            .map(|(c, col)| self.formats.resolve(c, *col == LocalColumn::Index))
-            .collect();
         for row in 0..n {
             for (c, v) in values.iter().enumerate() {
-                let f = fmts[c].as_str();
-                match v {
-                    None => {
-                        out.push_str(&format_int(f, row as i64 + 1).map_err(|e| self.fmt_err(e))?)
+                let f = self.printf[c].as_ref();
+                match (v, f) {
+                    (None, None) => {
+                        let _ = write!(out, "{}", row + 1);
                     }
-                    Some(v) => {
-                        out.push_str(&format_number(f, v[row]).map_err(|e| self.fmt_err(e))?)
+                    (None, Some(f)) => f.push_int(out, row as i64 + 1),
+                    // a plain %d of a value column: C's cast, as format_number
+                    (Some(v), None) => {
+                        let _ = write!(out, "{}", v[row] as i64);
                     }
+                    (Some(v), Some(f)) => f.push_number(out, v[row]),
                 }
                 out.push(' ');
             }

@@ -2,7 +2,8 @@
 //!
 //! - [`dump`]: `dump ID group custom N file cols...`, `dump_modify`, `write_dump`.
 //! - [`local`]: `dump ID group local N file index c_ID[N] ...`, per-pair rows.
-//! - [`vtk`]: `dump ID group vtk N file.vtp [cols...]`, one .vtp per frame plus a .pvd index.
+//! - [`vtk`]: `dump ID group vtk N file.vtp [cols...]` (or LIGGGHTS's `custom/vtk`), one .vtp
+//!   per frame plus a .pvd index.
 //! - [`data`]: `read_data` / `write_data` for atom_style sphere.
 //! - [`columns`]: the per-atom quantities both dump styles can write, by their LAMMPS names.
 //!
@@ -52,7 +53,7 @@ pub fn no_extra(c: &ColumnRef) -> Result<Vec<f64>> {
 /// The group lookup a dump parser needs: group name -> mask bit(s).
 pub type GroupLookup<'a> = &'a dyn Fn(&Word) -> Result<u32>;
 
-pub const DUMP_STYLES: &[&str] = &["custom", "local", "vtk"];
+pub const DUMP_STYLES: &[&str] = &["custom", "local", "vtk", "custom/vtk"];
 
 /// One `dump` command's writer.
 pub enum Dump {
@@ -71,7 +72,8 @@ impl Dump {
         match style.text.as_str() {
             "custom" => Ok(Dump::Custom(dump::DumpCustom::parse(cmd, group)?)),
             "local" => Ok(Dump::Local(local::DumpLocal::parse(cmd, group)?)),
-            "vtk" => Ok(Dump::Vtk(vtk::DumpVtk::parse(cmd, group)?)),
+            // custom/vtk: LIGGGHTS's name for it
+            "vtk" | "custom/vtk" => Ok(Dump::Vtk(vtk::DumpVtk::parse(cmd, group)?)),
             _ => Err(unknown(style, "dump style", DUMP_STYLES)),
         }
     }
@@ -151,9 +153,11 @@ pub fn frame_name(file: &str, step: i64, pad: usize) -> String {
 
 /// Write one dump frame's text: to `pattern` with `*` replaced by the step (a file per frame,
 /// written whole through a temporary file), or appended with one write to the file kept open
-/// in `out` (opened on first use, truncated unless `append`).
+/// in `out` (opened on first use, truncated unless `append`). A name ending in `.gz` gets the
+/// text gzip-compressed, as lmp's gzip pipe: a file per frame is one gzip file; a growing file
+/// is one gzip stream (OVITO reads only a file's first gzip member), see [`Records`].
 pub fn emit_frame(
-    out: &mut Option<std::fs::File>,
+    out: &mut Option<Records>,
     id: &str,
     pattern: &str,
     pad: usize,
@@ -165,22 +169,70 @@ pub fn emit_frame(
     let io = |e: std::io::Error| {
         crate::error::Error::new(format!("dump {id}: cannot write '{name}': {e}"))
     };
+    let gz = pattern.ends_with(".gz");
     if pattern.contains('*') {
-        return atomic::write_file(std::path::Path::new(&name), text.as_bytes()).map_err(io);
+        let bytes = if gz {
+            let mut z = gzip_stream();
+            z.write_all(text.as_bytes()).map_err(io)?;
+            z.finish().map_err(io)?
+        } else {
+            text.as_bytes().to_vec()
+        };
+        return atomic::write_file(std::path::Path::new(&name), &bytes).map_err(io);
     }
     if out.is_none() {
-        *out = Some(atomic::open_records(std::path::Path::new(&name), append).map_err(io)?);
+        let file = atomic::open_records(std::path::Path::new(&name), append).map_err(io)?;
+        *out = Some(Records {
+            file,
+            gz: gz.then(gzip_stream),
+        });
     }
-    let f = out.as_mut().expect("opened above");
-    atomic::append_record(f, text.as_bytes()).map_err(io)
+    out.as_mut().expect("opened above").append(text).map_err(io)
 }
 
-/// Refuse file names we cannot honour, at the file word.
-pub fn check_file_name(w: &Word) -> Result<()> {
+use std::io::Write as _;
+
+/// gzip's default level 6, as lmp's `gzip -6` pipe.
+fn gzip_stream() -> flate2::write::GzEncoder<Vec<u8>> {
+    flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::new(6))
+}
+
+/// A growing dump file, plain or one gzip stream. Each frame is compressed and sync-flushed to a
+/// byte boundary, and its bytes go out in one write, so a killed run leaves every frame written
+/// decodable (only the gzip trailer is missing); the trailer is written when the dump closes
+/// (undump, end of the deck).
+pub struct Records {
+    file: std::fs::File,
+    gz: Option<flate2::write::GzEncoder<Vec<u8>>>,
+}
+
+impl Records {
+    fn append(&mut self, text: &str) -> std::io::Result<()> {
+        let Some(z) = &mut self.gz else {
+            return atomic::append_record(&mut self.file, text.as_bytes());
+        };
+        z.write_all(text.as_bytes())?;
+        z.flush()?;
+        let bytes = std::mem::take(z.get_mut());
+        atomic::append_record(&mut self.file, &bytes)
+    }
+}
+
+impl Drop for Records {
+    fn drop(&mut self) {
+        if let Some(tail) = self.gz.take().and_then(|z| z.finish().ok()) {
+            let _ = atomic::append_record(&mut self.file, &tail);
+        }
+    }
+}
+
+/// Refuse file names we cannot honour, at the file word; `gzip`: the style writes `.gz`.
+pub fn check_file_name(w: &Word, gzip: bool) -> Result<()> {
     let f = &w.text;
-    if f.ends_with(".gz") || f.ends_with(".zst") || f.ends_with(".bin") {
+    if (f.ends_with(".gz") && !gzip) || f.ends_with(".zst") || f.ends_with(".bin") {
         return Err(w.err(format!(
-            "compressed/binary dump files are not supported ('{f}'): write plain text and compress it afterwards"
+            "compressed/binary dump files are not supported here ('{f}'): dump custom and dump \
+             local write .gz; dump vtk compresses inside the file (dump_modify binary yes)"
         )));
     }
     if f.contains('%') {

@@ -9,7 +9,12 @@
 //!
 //! Every point carries the arrays id, type, radius, velocity, force, omega, torque; extra columns
 //! (any `dump custom` column name, `c_ID`, `f_ID[i]`, `v_name`, ...) become scalar Float64 arrays.
-//! Data are ASCII, doubles in shortest round-trip form. To add a default array, extend `vectors`.
+//! Data are ASCII (doubles in shortest round-trip form) or, with `dump_modify ID binary yes` and by
+//! default for frames of more than [`BINARY_ABOVE`] points, appended binary: each array's bytes in
+//! 32 KiB blocks compressed with zlib (in parallel), base64-encoded, the compression header encoded
+//! apart from the blocks, as VTK's own vtkXMLWriter writes them (`compressor="vtkZLibDataCompressor"`).
+//! `dump ID group custom/vtk ...` (LIGGGHTS's spelling) is the same writer. To add a default array,
+//! extend `vectors`.
 
 use super::columns::Column;
 use super::dump::fetch_ref;
@@ -20,7 +25,14 @@ use crate::math::Vec3;
 use std::fmt::Write as _;
 use std::path::Path;
 
-pub const MODIFY_KEYWORDS: &[&str] = &["delay", "every", "first", "flush", "pad"];
+pub const MODIFY_KEYWORDS: &[&str] = &["binary", "delay", "every", "first", "flush", "pad"];
+
+/// Frames with more points than this are written binary unless `dump_modify binary no`
+/// (a 600k-sphere frame: hundreds of MB as ASCII, a fraction compressed; see docs/engine-output.md).
+pub const BINARY_ABOVE: usize = 10_000;
+
+/// Uncompressed bytes per zlib block (VTK's default block size).
+const BLOCK: usize = 32768;
 
 pub struct DumpVtk {
     pub id: String,
@@ -29,6 +41,8 @@ pub struct DumpVtk {
     pub file: String,
     pub pad: usize,
     pub extra: Vec<(Column, String)>,
+    /// `dump_modify binary yes|no`; None: binary above [`BINARY_ABOVE`] points.
+    pub binary: Option<bool>,
     /// (time, frame file name relative to the collection) of every frame written so far.
     pub frames: Vec<(f64, String)>,
 }
@@ -45,7 +59,7 @@ impl DumpVtk {
             return Err(nw.unwrap().err("dump frequency N must be > 0"));
         }
         let fw = a.word("file")?;
-        check_file_name(fw)?;
+        check_file_name(fw, false)?;
         if !fw.text.ends_with(".vtp") {
             return Err(fw.err(format!(
                 "dump vtk writes PolyData: the file name must end in .vtp, found '{}'",
@@ -63,6 +77,7 @@ impl DumpVtk {
             file: fw.text.clone(),
             pad: 0,
             extra,
+            binary: None,
             frames: Vec::new(),
         })
     }
@@ -74,6 +89,7 @@ impl DumpVtk {
         while let Some(kw) = a.next_keyword() {
             match kw.text.as_str() {
                 "first" => self.sched.first = a.yes_no("first")?,
+                "binary" => self.binary = Some(a.yes_no("binary")?),
                 "flush" => {
                     a.yes_no("flush")?;
                 }
@@ -150,34 +166,30 @@ impl DumpVtk {
         s
     }
 
-    /// One frame as VTK XML PolyData text.
+    /// One frame as VTK XML PolyData.
     pub fn format_frame(&self, fr: &Frame) -> Result<String> {
         let atoms = fr.atoms;
         let sel: Vec<usize> = (0..atoms.len())
             .filter(|&i| atoms.mask[i] & self.groupbit != 0)
             .collect();
         let n = sel.len();
-        let mut s = String::with_capacity(200 + n * 200);
-        let _ = write!(
-            s,
-            "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <PolyData>\n    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{n}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n"
-        );
-        open_array(&mut s, "Int64", "id", 1);
-        for &i in &sel {
-            let _ = write!(s, "{} ", atoms.tag[i]);
-        }
-        close_array(&mut s);
-        open_array(&mut s, "Int32", "type", 1);
-        for &i in &sel {
-            let _ = write!(s, "{} ", atoms.type_[i]);
-        }
-        close_array(&mut s);
-        open_array(&mut s, "Float64", "radius", 1);
-        for &i in &sel {
-            push_shortest(&mut s, atoms.radius[i]);
-            s.push(' ');
-        }
-        close_array(&mut s);
+        let mut point_data = vec![
+            Array::new(
+                "id",
+                1,
+                Data::Int64(sel.iter().map(|&i| atoms.tag[i]).collect()),
+            ),
+            Array::new(
+                "type",
+                1,
+                Data::Int32(sel.iter().map(|&i| atoms.type_[i] as i32).collect()),
+            ),
+            Array::new(
+                "radius",
+                1,
+                Data::Float64(sel.iter().map(|&i| atoms.radius[i]).collect()),
+            ),
+        ];
         let vectors: [(&str, &[Vec3]); 4] = [
             ("velocity", &atoms.v),
             ("force", &atoms.f),
@@ -185,7 +197,7 @@ impl DumpVtk {
             ("torque", &atoms.torque),
         ];
         for (name, v) in vectors {
-            vec_array(&mut s, name, sel.iter().map(|&i| v[i]));
+            point_data.push(Array::vectors(name, sel.iter().map(|&i| v[i])));
         }
         for (col, name) in &self.extra {
             let vals: Vec<f64> = match col {
@@ -198,52 +210,161 @@ impl DumpVtk {
                     sel.iter().map(|&i| all[i]).collect()
                 }
             };
-            open_array(&mut s, "Float64", &xml_escape(name), 1);
-            for v in vals {
-                push_shortest(&mut s, v);
+            point_data.push(Array::new(&xml_escape(name), 1, Data::Float64(vals)));
+        }
+        let points = Array::vectors("Points", sel.iter().map(|&i| atoms.x[i]));
+        let verts = [
+            Array::new("connectivity", 1, Data::Int64((0..n as i64).collect())),
+            Array::new("offsets", 1, Data::Int64((1..=n as i64).collect())),
+        ];
+        let binary = self.binary.unwrap_or(n > BINARY_ABOVE);
+        let mut w = Writer::new(binary, n);
+        let _ = write!(
+            w.xml,
+            "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\" header_type=\"UInt64\"{}>\n  <PolyData>\n    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{n}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n",
+            if binary { " compressor=\"vtkZLibDataCompressor\"" } else { "" }
+        );
+        for a in &point_data {
+            w.array(a);
+        }
+        w.xml.push_str("      </PointData>\n      <Points>\n");
+        w.array(&points);
+        w.xml.push_str("      </Points>\n      <Verts>\n");
+        for a in &verts {
+            w.array(a);
+        }
+        w.xml
+            .push_str("      </Verts>\n    </Piece>\n  </PolyData>\n");
+        Ok(w.finish())
+    }
+}
+
+/// The values of one DataArray.
+enum Data {
+    Int64(Vec<i64>),
+    Int32(Vec<i32>),
+    Float64(Vec<f64>),
+}
+
+struct Array {
+    name: String,
+    ncomp: usize,
+    data: Data,
+}
+
+impl Array {
+    fn new(name: &str, ncomp: usize, data: Data) -> Array {
+        Array {
+            name: name.to_string(),
+            ncomp,
+            data,
+        }
+    }
+    fn vectors(name: &str, it: impl Iterator<Item = Vec3>) -> Array {
+        let v = it.flat_map(|v| [v.x, v.y, v.z]).collect();
+        Array::new(name, 3, Data::Float64(v))
+    }
+    fn type_name(&self) -> &'static str {
+        match self.data {
+            Data::Int64(_) => "Int64",
+            Data::Int32(_) => "Int32",
+            Data::Float64(_) => "Float64",
+        }
+    }
+    /// Little-endian bytes, as the file's byte_order says.
+    fn bytes(&self) -> Vec<u8> {
+        match &self.data {
+            Data::Int64(v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
+            Data::Int32(v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
+            Data::Float64(v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
+        }
+    }
+}
+
+/// The XML of a frame, with the arrays inline (ASCII) or appended after it (binary).
+struct Writer {
+    xml: String,
+    /// The base64 text of `<AppendedData>`; offsets count its characters.
+    appended: Option<String>,
+}
+
+impl Writer {
+    fn new(binary: bool, n: usize) -> Writer {
+        Writer {
+            xml: String::with_capacity(if binary { 4096 } else { 200 + n * 200 }),
+            appended: binary.then(String::new),
+        }
+    }
+
+    fn array(&mut self, a: &Array) {
+        let s = &mut self.xml;
+        let _ = write!(
+            s,
+            "        <DataArray type=\"{}\" Name=\"{}\"",
+            a.type_name(),
+            a.name
+        );
+        if a.ncomp > 1 {
+            let _ = write!(s, " NumberOfComponents=\"{}\"", a.ncomp);
+        }
+        if let Some(app) = &mut self.appended {
+            let _ = writeln!(s, " format=\"appended\" offset=\"{}\"/>", app.len());
+            append_compressed(app, &a.bytes());
+            return;
+        }
+        s.push_str(" format=\"ascii\">\n          ");
+        match &a.data {
+            Data::Int64(v) => v.iter().for_each(|x| {
+                let _ = write!(s, "{x} ");
+            }),
+            Data::Int32(v) => v.iter().for_each(|x| {
+                let _ = write!(s, "{x} ");
+            }),
+            Data::Float64(v) => v.iter().for_each(|&x| {
+                push_shortest(s, x);
                 s.push(' ');
-            }
-            close_array(&mut s);
+            }),
         }
-        s.push_str("      </PointData>\n      <Points>\n");
-        vec_array(&mut s, "Points", sel.iter().map(|&i| atoms.x[i]));
-        s.push_str("      </Points>\n      <Verts>\n");
-        open_array(&mut s, "Int64", "connectivity", 1);
-        for k in 0..n {
-            let _ = write!(s, "{k} ");
+        s.push_str("\n        </DataArray>\n");
+    }
+
+    fn finish(mut self) -> String {
+        if let Some(app) = self.appended {
+            self.xml
+                .push_str("  <AppendedData encoding=\"base64\">\n   _");
+            self.xml.push_str(&app);
+            self.xml.push_str("\n  </AppendedData>\n");
         }
-        close_array(&mut s);
-        open_array(&mut s, "Int64", "offsets", 1);
-        for k in 1..=n {
-            let _ = write!(s, "{k} ");
-        }
-        close_array(&mut s);
-        s.push_str("      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n");
-        Ok(s)
+        self.xml.push_str("</VTKFile>\n");
+        self.xml
     }
 }
 
-fn open_array(s: &mut String, ty: &str, name: &str, ncomp: usize) {
-    let _ = write!(s, "        <DataArray type=\"{ty}\" Name=\"{name}\"");
-    if ncomp > 1 {
-        let _ = write!(s, " NumberOfComponents=\"{ncomp}\"");
-    }
-    s.push_str(" format=\"ascii\">\n          ");
-}
-
-fn close_array(s: &mut String) {
-    s.push_str("\n        </DataArray>\n");
-}
-
-fn vec_array(s: &mut String, name: &str, it: impl Iterator<Item = Vec3>) {
-    open_array(s, "Float64", name, 3);
-    for v in it {
-        for d in 0..3 {
-            push_shortest(s, v[d]);
-            s.push(' ');
-        }
-    }
-    close_array(s);
+/// One array as VTK's zlib-compressed appended data: the header (UInt64 block count, block size,
+/// size of the last partial block (0: none), compressed size of each block) base64-encoded, then
+/// the compressed blocks base64-encoded together.
+fn append_compressed(out: &mut String, raw: &[u8]) {
+    use base64::Engine as _;
+    use rayon::prelude::*;
+    use std::io::Write as _;
+    let blocks: Vec<Vec<u8>> = raw
+        .par_chunks(BLOCK)
+        .map(|b| {
+            let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::new(6));
+            z.write_all(b).expect("writing to memory");
+            z.finish().expect("writing to memory")
+        })
+        .collect();
+    let mut header: Vec<u64> = vec![
+        blocks.len() as u64,
+        BLOCK as u64,
+        (raw.len() % BLOCK) as u64,
+    ];
+    header.extend(blocks.iter().map(|b| b.len() as u64));
+    let header: Vec<u8> = header.iter().flat_map(|x| x.to_le_bytes()).collect();
+    let b64 = base64::engine::general_purpose::STANDARD;
+    b64.encode_string(header, out);
+    b64.encode_string(blocks.concat(), out);
 }
 
 fn xml_escape(s: &str) -> String {

@@ -169,6 +169,8 @@ pub struct Study {
     pub file: PathBuf,
     /// The deck, absolute.
     pub deck: PathBuf,
+    /// The deck as the study file names it (relative to the study file), for the report.
+    pub deck_name: String,
     /// Where run directories, the CSV, figures and the report go.
     pub out: PathBuf,
     /// The working directory of each run (relative paths in the deck resolve from here).
@@ -441,6 +443,7 @@ impl Study {
         Ok(Study {
             file: path.to_path_buf(),
             deck,
+            deck_name: deck_s,
             out,
             workdir,
             mode,

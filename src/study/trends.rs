@@ -17,6 +17,7 @@
 use super::config::Role;
 use super::results::{Quantity, Results};
 use crate::analysis::g;
+use crate::plot::sig3;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Verdict {
@@ -62,7 +63,7 @@ fn spearman(v: &[(f64, f64)]) -> f64 {
 
 fn list(v: &[(f64, f64)]) -> String {
     v.iter()
-        .map(|(x, y)| format!("{} -> {}", g(*x), g(*y)))
+        .map(|(x, y)| format!("{} -> {}", g(*x), sig3(*y)))
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -85,7 +86,7 @@ fn first_step_dominates(v: &[(f64, f64)]) -> Result<(bool, String), String> {
     let (a, b) = (v[1].1 - v[0].1, v[v.len() - 1].1 - v[1].1);
     Ok((
         a > b,
-        format!("{}; first step +{}, rest +{}", list(v), g(a), g(b)),
+        format!("{}; first step +{}, rest +{}", list(v), sig3(a), sig3(b)),
     ))
 }
 
@@ -98,7 +99,12 @@ fn first_slope_steeper(v: &[(f64, f64)]) -> Result<(bool, String), String> {
     let b = (v[n].1 - v[1].1) / (v[n].0 - v[1].0);
     Ok((
         a > b,
-        format!("{}; slope first step {}, beyond {}", list(v), g(a), g(b)),
+        format!(
+            "{}; slope first step {}, beyond {}",
+            list(v),
+            sig3(a),
+            sig3(b)
+        ),
     ))
 }
 
@@ -205,7 +211,7 @@ impl Ctx<'_, '_> {
             gain(0.64).map(|b| {
                 (
                     b > a,
-                    format!("increase {} at 0.56, {} at 0.64", g(a), g(b)),
+                    format!("increase {} at 0.56, {} at 0.64", sig3(a), sig3(b)),
                 )
             })
         });
@@ -274,7 +280,7 @@ impl Ctx<'_, '_> {
 
 fn describe(all: &[(Role, f64)]) -> String {
     all.iter()
-        .map(|(r, v)| format!("{}: {}", r.name(), g(*v)))
+        .map(|(r, v)| format!("{}: {}", r.name(), sig3(*v)))
         .collect::<Vec<_>>()
         .join(", ")
 }

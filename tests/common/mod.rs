@@ -53,13 +53,26 @@ fn which(program: &str) -> Option<PathBuf> {
         .find(|p| p.is_file())
 }
 
-fn require(program: &str) -> PathBuf {
+pub fn require(program: &str) -> PathBuf {
     which(program).unwrap_or_else(|| {
         panic!(
             "reference code `{program}` is not installed: run `bash scripts/test.sh` \
              (it installs lammps and liggghts) before `cargo test`"
         )
     })
+}
+
+/// The test venv's Python (OVITO and VTK installed by scripts/test.sh), or CSH_DEM_OVITO_PYTHON.
+pub fn venv_python() -> PathBuf {
+    let p = std::env::var_os("CSH_DEM_OVITO_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("target/venv/bin/python"));
+    assert!(
+        p.is_file(),
+        "no Python with OVITO and VTK at {}: run `bash scripts/test.sh` (it creates the venv)",
+        p.display()
+    );
+    p
 }
 
 fn var_args(vars: &[(&str, &str)]) -> Vec<String> {
