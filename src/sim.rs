@@ -326,7 +326,11 @@ impl Simulation {
 
     /// LAMMPS `neighbor->decide()`: every/delay/check.
     fn neighbor_due(&self) -> bool {
-        let forced = self.fixes.iter().flatten().any(|f| f.next_reneighbor() == Some(self.step));
+        let forced = self
+            .fixes
+            .iter()
+            .flatten()
+            .any(|f| f.next_reneighbor() == Some(self.step));
         if !self.list.valid || forced {
             return true;
         }

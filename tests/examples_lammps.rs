@@ -43,7 +43,10 @@ fn pour_2d_runs_and_agrees_with_lmp() {
     let (until, n) = identical_until(&pair);
     println!("thermo identical until step {until} ({n} rows)");
     assert!(until >= 8000.0, "thermo identical only until step {until}");
-    assert!(history_error(&pair, "Atoms") == 0.0, "insertion counts differ");
+    assert!(
+        history_error(&pair, "Atoms") == 0.0,
+        "insertion counts differ"
+    );
     let ke = history_error(&pair, "KinEng");
     let rot = history_error(&pair, "c_1");
     println!("KinEng history within {ke:.3e} of its peak, c_1 within {rot:.3e}");
@@ -62,7 +65,10 @@ fn granregion_box_runs_and_agrees_with_lmp() {
     let pair = run_both("example_granregion_box", "granregion/in.granregion.box");
     let (until, n) = identical_until(&pair);
     println!("thermo identical until step {until} ({n} rows)");
-    assert!(history_error(&pair, "Atoms") == 0.0, "insertion counts differ");
+    assert!(
+        history_error(&pair, "Atoms") == 0.0,
+        "insertion counts differ"
+    );
     let (l, c) = beds(&pair, 2);
     assert_eq!(l.n, c.n);
     assert!(rel(l.mass, c.mass) < 0.01, "mass {} vs {}", c.mass, l.mass);

@@ -13,7 +13,10 @@ fn pour_flatwall_runs_and_agrees_with_lmp() {
     let pair = run_both("example_pour_flatwall", "granular/in.pour.flatwall");
     let (until, n) = identical_until(&pair);
     println!("thermo identical until step {until} ({n} rows)");
-    assert!(history_error(&pair, "Atoms") == 0.0, "insertion counts differ");
+    assert!(
+        history_error(&pair, "Atoms") == 0.0,
+        "insertion counts differ"
+    );
     let (l, c) = beds(&pair, 2);
     assert_eq!(l.n, c.n);
     assert!(rel(l.mass, c.mass) < 0.01, "mass {} vs {}", c.mass, l.mass);
@@ -27,7 +30,10 @@ fn pour_drum_runs_and_agrees_with_lmp() {
     let pair = run_both("example_pour_drum", "granular/in.pour.drum");
     let (until, n) = identical_until(&pair);
     println!("thermo identical until step {until} ({n} rows)");
-    assert!(history_error(&pair, "Atoms") == 0.0, "insertion counts differ");
+    assert!(
+        history_error(&pair, "Atoms") == 0.0,
+        "insertion counts differ"
+    );
     let (l, c) = beds(&pair, 2);
     assert_eq!(l.n, c.n);
     assert!(rel(l.mass, c.mass) < 0.01, "mass {} vs {}", c.mass, l.mass);
@@ -39,7 +45,10 @@ fn pour_chute_runs_and_agrees_with_lmp() {
     let pair = run_both("example_pour_chute", "pour/in.pour");
     let (until, n) = identical_until(&pair);
     println!("thermo identical until step {until} ({n} rows)");
-    assert!(history_error(&pair, "Atoms") == 0.0, "insertion counts differ");
+    assert!(
+        history_error(&pair, "Atoms") == 0.0,
+        "insertion counts differ"
+    );
     let (l, c) = beds(&pair, 2);
     assert_eq!(l.n, c.n);
     assert!(rel(l.mass, c.mass) < 0.01, "mass {} vs {}", c.mass, l.mass);

@@ -704,9 +704,17 @@ fn group_dynamic(sim: &mut Simulation, idw: &Word, style: &Word, a: &mut Args) -
                 }
             }
             "property" => {
-                return Err(kw.err("group dynamic property: csh-dem has no custom per-atom properties"))
+                return Err(
+                    kw.err("group dynamic property: csh-dem has no custom per-atom properties")
+                )
             }
-            _ => return Err(unknown(kw, "group dynamic keyword", &["region", "var", "every"])),
+            _ => {
+                return Err(unknown(
+                    kw,
+                    "group dynamic keyword",
+                    &["region", "var", "every"],
+                ))
+            }
         }
     }
     let bit = sim
@@ -716,7 +724,9 @@ fn group_dynamic(sim: &mut Simulation, idw: &Word, style: &Word, a: &mut Args) -
     if bit == parent {
         return Err(idw.err("a dynamic group cannot be its own parent"));
     }
-    let f = Box::new(DynamicGroup::new(&idw.text, bit, parent, region, variable, every));
+    let f = Box::new(DynamicGroup::new(
+        &idw.text, bit, parent, region, variable, every,
+    ));
     match sim.fix_index(&fid) {
         Some(k) => sim.fixes[k] = Some(f),
         None => sim.fixes.push(Some(f)),

@@ -8,9 +8,7 @@ use crate::input::words::{unknown, Args, Command, Word};
 use crate::math::Vec3;
 use crate::sim::Simulation;
 
-const PARAMETERS: &[&str] = &[
-    "x", "y", "z", "boundary", "ortho", "remap", "set", "units",
-];
+const PARAMETERS: &[&str] = &["x", "y", "z", "boundary", "ortho", "remap", "set", "units"];
 
 /// One operation, in deck order.
 enum Op<'a> {
@@ -67,7 +65,9 @@ pub fn change_box(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let scale = if box_units {
         Vec3::new(1.0, 1.0, 1.0)
     } else {
-        sim.lattice.as_ref().map_or(Vec3::new(1.0, 1.0, 1.0), |l| l.spacings())
+        sim.lattice
+            .as_ref()
+            .map_or(Vec3::new(1.0, 1.0, 1.0), |l| l.spacings())
     };
     let mut saved = (sim.domain.lo, sim.domain.hi);
     for op in &ops {
@@ -122,9 +122,7 @@ fn apply(
         }
         Op::Boundary(b, w) => {
             if dom.dimension == 2 && b[2][0] != Boundary::Periodic {
-                return Err(w.err(
-                    "change_box boundary: a 2d simulation must stay periodic in z",
-                ));
+                return Err(w.err("change_box boundary: a 2d simulation must stay periodic in z"));
             }
             // As LAMMPS: a dimension that stops being periodic forgets its image counts.
             for d in 0..3 {

@@ -55,7 +55,12 @@ pub fn boundary_words(a: &mut Args) -> Result<[[Boundary; 2]; 3]> {
     let mut out = [[Boundary::Periodic; 2]; 3];
     for (d, name) in ["x", "y", "z"].iter().enumerate() {
         let w = a.word(&format!("{name} boundary"))?;
-        let bad = || w.err(format!("boundary '{}' must be one or two of p f s m", w.text));
+        let bad = || {
+            w.err(format!(
+                "boundary '{}' must be one or two of p f s m",
+                w.text
+            ))
+        };
         let chars: Vec<char> = w.text.chars().collect();
         let pair = match chars.as_slice() {
             [c] => [*c, *c],

@@ -90,12 +90,18 @@ impl Pour {
         let tw = args.peek().cloned();
         let itype = args.usize("type")?;
         if itype == 0 || itype > sim.atoms.ntypes {
-            return Err(parse_err(&tw.unwrap(), &format!("invalid atom type {itype}")));
+            return Err(parse_err(
+                &tw.unwrap(),
+                &format!("invalid atom type {itype}"),
+            ));
         }
         let sw = args.peek().cloned();
         let seed = args.i64("seed")?;
         if seed <= 0 || seed > i32::MAX as i64 {
-            return Err(parse_err(&sw.unwrap(), "seed must be a positive 32-bit integer"));
+            return Err(parse_err(
+                &sw.unwrap(),
+                "seed must be a positive 32-bit integer",
+            ));
         }
         let dimension = sim.domain.dimension;
         let mut region = None;
@@ -106,7 +112,9 @@ impl Pour {
         let mut rate = 0.0;
         let (mut vx, mut vy, mut vfall) = ((0.0, 0.0), (0.0, 0.0), 0.0);
         let mut id_next = false;
-        const KEYWORDS: &[&str] = &["region", "diam", "dens", "vol", "rate", "vel", "id", "ignore"];
+        const KEYWORDS: &[&str] = &[
+            "region", "diam", "dens", "vol", "rate", "vel", "id", "ignore",
+        ];
         while let Some(kw) = args.next_keyword() {
             match kw.as_str() {
                 "region" => region = Some(args.word("region ID")?),
@@ -141,7 +149,10 @@ impl Pour {
                 // ignores line and triangle particles, which csh-dem does not have
                 "ignore" => {}
                 "mol" | "molfrac" | "rigid" | "shake" => {
-                    return Err(parse_err(kw, &format!("'{}': csh-dem pours single spheres, not molecules", kw.text)))
+                    return Err(parse_err(
+                        kw,
+                        &format!("'{}': csh-dem pours single spheres, not molecules", kw.text),
+                    ))
                 }
                 _ => return Err(unknown(kw, "fix pour keyword", KEYWORDS)),
             }
@@ -157,7 +168,10 @@ impl Pour {
                 let d = dimension - 1;
                 let outside = (0..dimension).any(|k| lo[k] < dom_lo[k] || hi[k] > dom_hi[k]);
                 if outside {
-                    return Err(parse_err(rw, "the insertion region extends outside the box"));
+                    return Err(parse_err(
+                        rw,
+                        "the insertion region extends outside the box",
+                    ));
                 }
                 // As LAMMPS: a quasi-2d slab counts at least unit thickness in y.
                 let v = if dimension == 3 {
@@ -167,7 +181,14 @@ impl Pour {
                 };
                 (Volume::Block { lo, hi }, lo[d], hi[d], v)
             }
-            Shape::Cylinder { axis: 2, c1, c2, radius, lo, hi } if dimension == 3 => {
+            Shape::Cylinder {
+                axis: 2,
+                c1,
+                c2,
+                radius,
+                lo,
+                hi,
+            } if dimension == 3 => {
                 if c1 - radius < dom_lo.x
                     || c1 + radius > dom_hi.x
                     || c2 - radius < dom_lo.y
@@ -175,10 +196,22 @@ impl Pour {
                     || lo < dom_lo.z
                     || hi > dom_hi.z
                 {
-                    return Err(parse_err(rw, "the insertion region extends outside the box"));
+                    return Err(parse_err(
+                        rw,
+                        "the insertion region extends outside the box",
+                    ));
                 }
                 let v = PI * radius * radius * (hi - lo);
-                (Volume::Cylinder { xc: c1, yc: c2, rc: radius }, lo, hi, v)
+                (
+                    Volume::Cylinder {
+                        xc: c1,
+                        yc: c2,
+                        rc: radius,
+                    },
+                    lo,
+                    hi,
+                    v,
+                )
             }
             _ => {
                 return Err(parse_err(
@@ -197,12 +230,19 @@ impl Pour {
             Radii::Poly(p) => p.iter().map(|&(r, _)| r).fold(0.0, f64::max),
         };
         // LAMMPS sizes nper with the largest sphere (the mean one for poly).
-        let volume_one = |r: f64| if dimension == 3 { 4.0 / 3.0 * PI * r * r * r } else { PI * r * r };
+        let volume_one = |r: f64| {
+            if dimension == 3 {
+                4.0 / 3.0 * PI * r * r * r
+            } else {
+                PI * r * r
+            }
+        };
         let v_one = match &radii {
             Radii::Poly(p) => p.iter().map(|&(r, f)| volume_one(r) * f).sum(),
             _ => volume_one(radius_max),
         };
-        let g = gravity(sim).ok_or_else(|| parse_err(&args.command().name, "no fix gravity is defined"))?;
+        let g = gravity(sim)
+            .ok_or_else(|| parse_err(&args.command().name, "no fix gravity is defined"))?;
         let grav = -g.magnitude();
         // nfreq: the time to fall from the top of the region to its bottom, which moves at
         // `rate`: zhi + v t + g t^2 / 2 = zlo + rate t.
@@ -211,7 +251,10 @@ impl Pour {
         let nfreq = (t / sim.dt + 0.5) as i64;
         let nper = (volfrac * region_volume / v_one) as usize;
         if nper == 0 {
-            return Err(parse_err(nw.as_ref().unwrap(), "the insertion count per insertion is 0 (region too small for the volume fraction)"));
+            return Err(parse_err(
+                nw.as_ref().unwrap(),
+                "the insertion count per insertion is 0 (region too small for the volume fraction)",
+            ));
         }
         let nfirst = sim.step + 1;
         let nfinal = nfirst + ninsert.saturating_sub(1) as i64 / nper as i64 * nfreq;
@@ -277,7 +320,10 @@ fn parse_diam(args: &mut Args) -> Result<Radii> {
             }
             let mut p = Vec::with_capacity(n);
             for _ in 0..n {
-                p.push((0.5 * args.positive("diameter")?, args.non_negative("fraction")?));
+                p.push((
+                    0.5 * args.positive("diameter")?,
+                    args.non_negative("fraction")?,
+                ));
             }
             let sum: f64 = p.iter().map(|&(_, f)| f).sum();
             if (sum - 1.0).abs() > 1.0e-10 {
@@ -325,9 +371,9 @@ impl Pour {
             return false;
         }
         match self.volume {
-            Volume::Block { lo: blo, hi: bhi } => !(0..fall).any(|d| {
-                Self::outside(sim, d, x[d], blo[d] - delta, bhi[d] + delta)
-            }),
+            Volume::Block { lo: blo, hi: bhi } => {
+                !(0..fall).any(|d| Self::outside(sim, d, x[d], blo[d] - delta, bhi[d] + delta))
+            }
             Volume::Cylinder { xc, yc, rc } => {
                 let d = sim.domain.minimum_image(Vec3::new(x.x - xc, x.y - yc, 0.0));
                 let r = rc + delta;
@@ -433,7 +479,8 @@ impl Pour {
         let inserted = near.len() - previous;
         self.ninserted += inserted;
         if inserted < nnew {
-            sim.screen.line("WARNING: Less insertions than requested (fix pour)");
+            sim.screen
+                .line("WARNING: Less insertions than requested (fix pour)");
         }
         self.next = (self.ninserted < self.ninsert).then_some(step + self.nfreq);
         sim.list.valid = false;
@@ -449,10 +496,17 @@ impl Fix for Pour {
     }
     fn init(&mut self, sim: &mut Simulation) -> Result<()> {
         let Some(g) = gravity(sim) else {
-            return Err(Error::new(format!("fix {} pour: no fix gravity is defined", self.id)));
+            return Err(Error::new(format!(
+                "fix {} pour: no fix gravity is defined",
+                self.id
+            )));
         };
         let dir = g.direction();
-        let down = if self.dimension == 3 { Vec3::new(0.0, 0.0, -1.0) } else { Vec3::new(0.0, -1.0, 0.0) };
+        let down = if self.dimension == 3 {
+            Vec3::new(0.0, 0.0, -1.0)
+        } else {
+            Vec3::new(0.0, -1.0, 0.0)
+        };
         if (0..3).any(|d| (dir[d] - down[d]).abs() > GRAVITY_SLACK) {
             return Err(Error::new(format!(
                 "fix {} pour: gravity must point in -{} to pour",
@@ -461,7 +515,10 @@ impl Fix for Pour {
             )));
         }
         if -g.magnitude() != self.grav {
-            return Err(Error::new(format!("fix {} pour: gravity changed since the fix was defined", self.id)));
+            return Err(Error::new(format!(
+                "fix {} pour: gravity changed since the fix was defined",
+                self.id
+            )));
         }
         if self.dt_run.is_some_and(|dt| dt != sim.dt) {
             return Err(Error::new(format!(

@@ -3,7 +3,7 @@
 //! final particles, so the end state (count, mass, bed height) can be compared as well as the
 //! thermo output. A missing package is an error (scripts/test.sh installs it), never a skip.
 
-use super::{csh_dem, lmp, out_dir, parse_dump, read_thermo, Frame, Run, Thermo};
+use super::{csh_dem, lmp, out_dir, parse_dump, parse_thermo, Frame, Run, Thermo};
 use std::path::{Path, PathBuf};
 
 /// An example of the `lammps-examples` package, e.g. `pour/in.pour.2d`.
@@ -50,7 +50,10 @@ pub fn run_both(case: &str, rel: &str) -> Pair {
         } else {
             csh_dem(&wrap, &[], &dir, "csh")
         };
-        sides.push((read_thermo(&run.log), final_frame(&run)));
+        // warnings between thermo rows (fix pour's "less insertions") would end a block
+        let log = std::fs::read_to_string(&run.log).expect("log");
+        let kept: Vec<&str> = log.lines().filter(|l| !l.starts_with("WARNING")).collect();
+        sides.push((parse_thermo(&kept.join("\n")), final_frame(&run)));
     }
     let csh = sides.pop().unwrap();
     let lmp = sides.pop().unwrap();
@@ -92,7 +95,10 @@ pub fn identical_until(pair: &Pair) -> (f64, usize) {
 pub fn history_error(pair: &Pair, column: &str) -> f64 {
     let (cols, l) = rows(&pair.lmp.0);
     let (_, c) = rows(&pair.csh.0);
-    let k = cols.iter().position(|n| n == column).expect("thermo column");
+    let k = cols
+        .iter()
+        .position(|n| n == column)
+        .expect("thermo column");
     let peak = l.iter().map(|r| r[k].abs()).fold(0.0, f64::max);
     let worst = l
         .iter()
@@ -129,10 +135,12 @@ pub fn bed(frame: &Frame, columns: &[String], up: usize) -> Bed {
 
 /// The final beds of both runs, printed.
 pub fn beds(pair: &Pair, up: usize) -> (Bed, Bed) {
-    let cols: Vec<String> = ["id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let cols: Vec<String> = [
+        "id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     let (l, c) = (bed(&pair.lmp.1, &cols, up), bed(&pair.csh.1, &cols, up));
     println!("final bed: lmp {l:?}\n           csh {c:?}");
     (l, c)
