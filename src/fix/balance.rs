@@ -53,7 +53,7 @@ pub fn balance_words(a: &mut Args, fixed_grid: bool) -> Result<()> {
             }
         }
     }
-    while let Some(kw) = a.next_keyword() {
+    if let Some(kw) = a.next_keyword() {
         match kw.as_str() {
             "out" => {
                 return Err(kw.err(
