@@ -49,3 +49,57 @@ fn analyze_reads_lammps_fix_print_and_ave_time_files() {
         assert_eq!(j["popins"].as_array().unwrap().len(), 0);
     }
 }
+
+/// A curve from lmp whose unloading law has its residual depth above the surface
+/// (P = b (h + 3)^1.5): the default fit holds h_p at 0 and warns, the unbounded one
+/// (`--hp-bound none`) recovers h_p = -3 nm and the closed-form M.
+#[test]
+fn analyze_bounds_h_p_on_an_lmp_curve() {
+    let dir = common::out_dir("analyze_lmp_files_hp");
+    common::lmp(
+        &common::deck("analyze_curve.in"),
+        &[("hp", "-3")],
+        &dir,
+        1,
+        "lmp",
+    );
+    let run = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec![
+            "analyze",
+            "curve_print.txt",
+            "--no-plot",
+            "--json",
+            "r.json",
+        ];
+        args.extend(extra);
+        let o = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
+            .current_dir(&dir)
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_str(&std::fs::read_to_string(dir.join("r.json")).unwrap()).unwrap()
+    };
+    let b = run(&[]);
+    assert_eq!(b["fit"]["h_p"].as_f64(), Some(0.0), "{}", b["fit"]);
+    assert_eq!(b["fit"]["at_bound"].as_bool(), Some(true));
+    let w = b["warnings"].as_array().unwrap();
+    assert!(
+        w.iter()
+            .any(|w| w.as_str().unwrap().contains("held at its bound 0")),
+        "{w:?}"
+    );
+    let f = run(&["--hp-bound", "none"]);
+    let hp = f["fit"]["h_p"].as_f64().unwrap();
+    assert!((hp + 3.0).abs() < 1e-6, "unbounded h_p {hp}");
+    // Closed form with h_p = -3: b = 5000/28^1.5, S = 1.5 * 5000/28, h_c = 25 - 0.75*28/1.5.
+    let s = 1.5 * 5000.0 / 28.0;
+    let hc = 25.0 - 0.75 * 5000.0 / s;
+    let m = PI.sqrt() / 2.0 * s / (23.96 * hc * hc).sqrt() * 1e-3;
+    let fm = f["modulus"].as_f64().unwrap();
+    assert!((fm / m - 1.0).abs() < 1e-6, "M {fm} vs {m}");
+    println!(
+        "h_p = -3 curve: bounded M {} m {}, unbounded M {fm} m {}",
+        b["modulus"], b["fit"]["m"], f["fit"]["m"]
+    );
+}

@@ -328,7 +328,7 @@ fn union_of_spheres_from_outside_is_two_hertz_contacts() {
 }
 
 /// The main job, inputs/in.indent, on a small fcc block written by write_data: the tip
-/// approaches, touches (depth 0 = first contact, with a small load), loads to the requested
+/// approaches, touches (at depth h0 below the mean surface, with a small load), loads to the requested
 /// depth with the load building up under the tip, retracts to its start, and the analysis
 /// prints M and H. A depth beyond half the specimen is refused before any curve is written.
 #[test]
@@ -367,10 +367,18 @@ write_data fcc.data\n",
         .filter(|l| !l.starts_with('#'))
         .map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect())
         .collect();
-    // fix print writes on multiples of `every` (20 steps = 0.01 nm of travel)
+    // depth 0 is the mean surface under the footprint; the curve starts at the first contact,
+    // at depth h0 (fix print writes on multiples of `every`, 20 steps = 0.01 nm of travel)
+    let log = std::fs::read_to_string(&run.log).unwrap();
+    let h0: f64 = log
+        .lines()
+        .find_map(|l| l.split("first contact at depth ").nth(1))
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|w| w.parse().ok())
+        .unwrap_or_else(|| panic!("no depth zero line in the log:\n{log}"));
     assert!(
-        (0.0..0.01).contains(&rows[0][1]) && rows[0][3] >= 1.0,
-        "starts at first contact: {:?}",
+        (0.0..0.01).contains(&(rows[0][1] - h0)) && rows[0][3] >= 1.0,
+        "starts at first contact (depth {h0}): {:?}",
         rows[0]
     );
     let dmax = rows.iter().map(|r| r[1]).fold(f64::MIN, f64::max);
@@ -381,7 +389,6 @@ write_data fcc.data\n",
         rows.last().unwrap()[1] < 0.0 && rows.last().unwrap()[2] == 0.0,
         "not retracted"
     );
-    let log = std::fs::read_to_string(&run.log).unwrap();
     let line = log
         .lines()
         .find(|l| l.starts_with("main job: M = "))
