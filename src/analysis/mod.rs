@@ -253,27 +253,29 @@ pub fn analyze(c: &Curve, o: &Options) -> Result<Analysis> {
             hardness: o.units.gpa(op.p_max / a_c),
         }
     });
+    let mut warnings = Vec::new();
     let contact_hull = match &o.contacts {
         None => None,
         Some(path) => {
             let pts = hull::read_contacts(path)?;
             let area = hull::hull_area(&pts);
-            if area <= 0.0 {
-                return Err(Error::new(format!(
-                    "{}: {} contact points at P_max span no area (the hull needs 3 not on a line)",
-                    path.display(),
-                    pts.len()
-                )));
+            if area > 0.0 {
+                Some(ContactHull {
+                    file: path.display().to_string(),
+                    contacts: pts.len(),
+                    area,
+                    hardness: o.units.gpa(op.p_max / area),
+                })
+            } else {
+                warnings.push(format!(
+                    "no contact hull: the {} contact points at P_max in {} span no area",
+                    pts.len(),
+                    path.display()
+                ));
+                None
             }
-            Some(ContactHull {
-                file: path.display().to_string(),
-                contacts: pts.len(),
-                area,
-                hardness: o.units.gpa(op.p_max / area),
-            })
         }
     };
-    let mut warnings = Vec::new();
     if !(M_RANGE.0..=M_RANGE.1).contains(&fit.m) {
         warnings.push(format!(
             "the fitted exponent m = {} lies outside {}..{} (flat punch .. cone): no indenter shape unloads elastically so; M and H hinge on the fit range (see the fit sensitivity)",
