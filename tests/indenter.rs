@@ -372,9 +372,15 @@ write_data fcc.data\n",
     let log = std::fs::read_to_string(&run.log).unwrap();
     let h0: f64 = log
         .lines()
-        .find_map(|l| l.split("first contact at depth ").nth(1))
-        .and_then(|r| r.split_whitespace().next())
-        .and_then(|w| w.parse().ok())
+        // the echoed deck line holds the literal `${h0}`: take the first line whose word parses
+        .find_map(|l| {
+            l.split("first contact at depth ")
+                .nth(1)?
+                .split_whitespace()
+                .next()?
+                .parse::<f64>()
+                .ok()
+        })
         .unwrap_or_else(|| panic!("no depth zero line in the log:\n{log}"));
     assert!(
         (0.0..0.01).contains(&(rows[0][1] - h0)) && rows[0][3] >= 1.0,

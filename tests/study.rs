@@ -185,8 +185,8 @@ fn study_runs_analyses_reports_and_skips_finished_runs() {
     let (m64, h64) = closed_form(0.64, 0.1, 190.0, 0.7, 57000.0);
     let row = format!(
         "| 0.64 | 5 | 18.2 ± 4.2 | {} | 0.086 | 0.44 ± 0.14 | {} |",
-        csh_dem::analysis::g(m64),
-        csh_dem::analysis::g(h64)
+        csh_dem::plot::sig3(m64),
+        csh_dem::plot::sig3(h64)
     );
     assert!(md.contains(&row), "no row {row} in\n{md}");
     for (statement, verdict) in [

@@ -18,10 +18,10 @@ pub fn hard_particles(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     a.done()
 }
 
-/// `compute_modify ID dynamic yes` (and `dynamic/dof yes`), the line LIGGGHTS decks carry for
-/// `thermo_temp`: csh-dem's temperatures already recount their atoms at every evaluation, which
-/// is what `dynamic yes` asks for. `dynamic no` and `extra/dof` would need a fixed count and are
-/// errors rather than silently different.
+/// `compute_modify ID dynamic yes|no` (and `dynamic/dof`), the line LIGGGHTS decks carry for
+/// `thermo_temp`: thermo_temp counts its atoms at run setup unless `yes` makes it recount at
+/// every evaluation (LAMMPS). Other temperatures always recount, so there only `yes` is
+/// accepted; `extra/dof` is an error rather than silently different.
 pub fn compute_modify(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let mut a = cmd.args();
     let id = a.word("compute ID")?;

@@ -110,19 +110,18 @@ mod tests {
     }
 
     #[test]
-    fn compute_modify_dynamic_yes_is_accepted_and_no_is_an_error() {
-        run(&deck(
-            "",
-            PROPS,
-            HERTZ,
-            "compute_modify thermo_temp dynamic yes",
-        ))
-        .unwrap();
+    fn compute_modify_dynamic_is_thermo_temps_and_only_yes_elsewhere() {
+        // thermo_temp counts its atoms at run setup (LAMMPS's default, `dynamic no`) or at every
+        // evaluation (`dynamic yes`); a user temperature always recounts, so `no` is refused there
+        for v in ["yes", "no"] {
+            let line = format!("compute_modify thermo_temp dynamic {v}");
+            run(&deck("", PROPS, HERTZ, &line)).unwrap();
+        }
         let e = err_of(&deck(
             "",
             PROPS,
             HERTZ,
-            "compute_modify thermo_temp dynamic no",
+            "compute t all temp\ncompute_modify t dynamic no",
         ));
         assert!(e.contains("dynamic yes"), "{e}");
         let e = err_of(&deck("", PROPS, HERTZ, "compute_modify nosuch dynamic yes"));
