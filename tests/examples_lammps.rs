@@ -6,7 +6,7 @@
 //! step 8000 of 25000, then chaotic.
 
 mod common;
-use common::examples::{beds, history_error, identical_until, rel, run_both};
+use common::examples::{history_error, identical_until, rel, run_both, same_insertions_and_mass};
 use common::{csh_dem, deck, lmp, out_dir};
 
 /// The same seed inserts the same particles: positions, radii, masses and velocities in the
@@ -40,20 +40,13 @@ fn fix_pour_inserts_what_lmp_inserts() {
 #[test]
 fn pour_2d_runs_and_agrees_with_lmp() {
     let pair = run_both("example_pour_2d", "pour/in.pour.2d");
-    let (until, n) = identical_until(&pair);
-    println!("thermo identical until step {until} ({n} rows)");
+    let (until, _) = identical_until(&pair);
     assert!(until >= 8000.0, "thermo identical only until step {until}");
-    assert!(
-        history_error(&pair, "Atoms") == 0.0,
-        "insertion counts differ"
-    );
     let ke = history_error(&pair, "KinEng");
     let rot = history_error(&pair, "c_1");
     println!("KinEng history within {ke:.3e} of its peak, c_1 within {rot:.3e}");
     assert!(ke < 0.03, "kinetic energy history {ke:.3e} of its peak");
-    let (l, c) = beds(&pair, 1);
-    assert_eq!(l.n, c.n);
-    assert!(rel(l.mass, c.mass) < 0.01, "mass {} vs {}", c.mass, l.mass);
+    let (l, c) = same_insertions_and_mass(&pair, 1);
     assert!(rel(l.mean_height, c.mean_height) < 0.03);
     assert!(rel(l.top, c.top) < 0.03);
 }
@@ -63,13 +56,5 @@ fn pour_2d_runs_and_agrees_with_lmp() {
 #[test]
 fn granregion_box_runs_and_agrees_with_lmp() {
     let pair = run_both("example_granregion_box", "granregion/in.granregion.box");
-    let (until, n) = identical_until(&pair);
-    println!("thermo identical until step {until} ({n} rows)");
-    assert!(
-        history_error(&pair, "Atoms") == 0.0,
-        "insertion counts differ"
-    );
-    let (l, c) = beds(&pair, 2);
-    assert_eq!(l.n, c.n);
-    assert!(rel(l.mass, c.mass) < 0.01, "mass {} vs {}", c.mass, l.mass);
+    same_insertions_and_mass(&pair, 2);
 }

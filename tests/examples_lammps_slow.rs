@@ -4,7 +4,7 @@
 //! end state is compared: particles inserted (exact), mass, bed height, kinetic energy history.
 
 mod common;
-use common::examples::{beds, history_error, identical_until, rel, run_both};
+use common::examples::{run_both, same_insertions_and_mass};
 
 // granular/in.pour.flatwall and in.pour.drum run in csh-dem but do not agree with lmp yet
 // (docs/reference-codes.md): they are not asserted here.
@@ -13,13 +13,5 @@ use common::examples::{beds, history_error, identical_until, rel, run_both};
 #[test]
 fn pour_chute_runs_and_agrees_with_lmp() {
     let pair = run_both("example_pour_chute", "pour/in.pour");
-    let (until, n) = identical_until(&pair);
-    println!("thermo identical until step {until} ({n} rows)");
-    assert!(
-        history_error(&pair, "Atoms") == 0.0,
-        "insertion counts differ"
-    );
-    let (l, c) = beds(&pair, 2);
-    assert_eq!(l.n, c.n);
-    assert!(rel(l.mass, c.mass) < 0.01, "mass {} vs {}", c.mass, l.mass);
+    same_insertions_and_mass(&pair, 2);
 }

@@ -149,3 +149,19 @@ pub fn beds(pair: &Pair, up: usize) -> (Bed, Bed) {
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs()
 }
+
+/// The end-state check shared by the pours: thermo identical up to where chaos parts them
+/// (printed), the same insertion counts at every thermo step, the same number of particles in
+/// the bed and its mass within 1 %. Returns the two beds for further checks.
+pub fn same_insertions_and_mass(pair: &Pair, up: usize) -> (Bed, Bed) {
+    let (until, n) = identical_until(pair);
+    println!("thermo identical until step {until} ({n} rows)");
+    assert!(
+        history_error(pair, "Atoms") == 0.0,
+        "insertion counts differ"
+    );
+    let (l, c) = beds(pair, up);
+    assert_eq!(l.n, c.n);
+    assert!(rel(l.mass, c.mass) < 0.01, "mass {} vs {}", c.mass, l.mass);
+    (l, c)
+}
