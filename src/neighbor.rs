@@ -96,6 +96,8 @@ pub struct NeighList {
     pub second_slots: Vec<u32>,
     /// Positions at the last build, for the displacement trigger.
     x_at_build: Vec<Vec3>,
+    /// Radii at the last build: spheres that grow (fix adapt) use up the skin as moving does.
+    r_at_build: Vec<f64>,
     natoms_at_build: usize,
     /// Tags at the last build: unchanged means no particle moved to another local index.
     tags_at_build: Vec<i64>,
@@ -153,17 +155,47 @@ impl NeighList {
         self.partner.len()
     }
 
-    /// True if some particle moved more than half the skin since the last build.
+    /// True if some particle moved, or moved and grew, by more than half the skin since the
+    /// last build: |dx| + dr > skin/2 (LIGGGHTS's check_distance with varying radii; with
+    /// constant radii, LAMMPS's |dx|^2 > skin^2/4).
     pub fn needs_rebuild(&self, atoms: &Atoms, skin: f64) -> bool {
         if !self.valid || atoms.len() != self.natoms_at_build {
             return true;
         }
         let trigger = 0.25 * skin * skin;
+        let half = trigger.sqrt();
         atoms
             .x
             .par_iter()
-            .zip(self.x_at_build.par_iter())
-            .any(|(&x, &x0)| (x - x0).norm2() > trigger)
+            .zip(atoms.radius.par_iter())
+            .zip(self.x_at_build.par_iter().zip(self.r_at_build.par_iter()))
+            .any(|((&x, &r), (&x0, &r0))| {
+                let dr = r - r0;
+                // (half - dr)^2 expanded as LIGGGHTS does, so dr = 0 is the plain check
+                dr * dr > trigger || (x - x0).norm2() > trigger - 2.0 * dr * half + dr * dr
+            })
+    }
+
+    /// Whether the list still holds every pair that can touch: a pair left out was farther
+    /// apart than its range plus the skin at the build, so it can touch only once the moves
+    /// and growths |dx| + dr of its two particles add up to more than the skin. Checked after
+    /// a fix changed radii past the neighbor check of its step (fix adapt in pre_force).
+    pub fn covers_contacts(&self, atoms: &Atoms, skin: f64) -> bool {
+        if !self.valid || atoms.len() != self.natoms_at_build {
+            return false;
+        }
+        let (mut first, mut second) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for i in 0..atoms.len() {
+            let used =
+                (atoms.x[i] - self.x_at_build[i]).norm() + (atoms.radius[i] - self.r_at_build[i]);
+            if used > first {
+                second = first;
+                first = used;
+            } else if used > second {
+                second = used;
+            }
+        }
+        atoms.len() < 2 || first + second <= skin
     }
 
     /// Positions of the particles at the last build (in the order of that build).
@@ -262,6 +294,8 @@ impl NeighList {
         drop((old_offsets, old_partner));
         self.x_at_build.clear();
         self.x_at_build.extend_from_slice(&atoms.x);
+        self.r_at_build.clear();
+        self.r_at_build.extend_from_slice(&atoms.radius);
         self.tags_at_build.clear();
         self.tags_at_build.extend_from_slice(&atoms.tag);
         self.natoms_at_build = n;

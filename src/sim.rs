@@ -345,6 +345,8 @@ impl Simulation {
             self.build_neighbors()?;
             crate::restart::after_setup_build(self)?;
         }
+        self.each_fix(|f, s| f.setup_pre_force(s))?;
+        self.rebuild_if_outgrown()?;
         self.compute_forces(true)?;
         self.each_fix(|f, s| f.setup(s))?;
         Ok(())
@@ -377,6 +379,9 @@ impl Simulation {
         progress.finish(&self.screen);
         r?;
         crate::restart::exact::record(self);
+        // After the record: a fix that restores state here (fix adapt reset yes) leaves a
+        // state the next run cannot continue exactly.
+        self.each_fix(|f, s| f.post_run(s))?;
         crate::thermo::finish_run(&self.view())?;
         Ok(())
     }
@@ -407,12 +412,24 @@ impl Simulation {
             self.remap_and_check()?;
             self.build_neighbors()?;
         }
+        self.each_fix(|f, s| f.pre_force(s))?;
+        self.rebuild_if_outgrown()?;
         self.compute_forces(false)?;
         // After the overlap check, so a particle driven into another reports the overlap.
         self.check_runaway()?;
         self.each_fix(|f, s| f.post_force(s))?;
         self.each_fix(|f, s| f.final_integrate(s))?;
         self.each_fix(|f, s| f.end_of_step(s))?;
+        Ok(())
+    }
+
+    /// A pre_force fix grew particles past what the list covers (it marked the list invalid):
+    /// rebuild it now, so the forces of this step see every contact.
+    fn rebuild_if_outgrown(&mut self) -> Result<()> {
+        if self.pair.is_some() && !self.list.valid {
+            self.remap_and_check()?;
+            self.build_neighbors()?;
+        }
         Ok(())
     }
 

@@ -4,7 +4,9 @@
 //! reference codes' examples".
 
 mod common;
-use common::examples::{atom_lines, beds, history_error, identical_until, rel, run_both_liggghts};
+use common::examples::{
+    atom_lines, beds, history_error, identical_until, rel, run_both_liggghts, run_decks, short_deck,
+};
 use common::{csh_dem, deck, liggghts, out_dir};
 use std::collections::BTreeMap;
 
@@ -148,4 +150,63 @@ fn tutorial_no_hysteresis_runs_as_in_liggghts() {
         0.03,
         0.01,
     );
+}
+
+/// packing/in.packing (338 spheres of two sizes inserted once by insert/pack to a volume
+/// fraction of 0.25, then grown by `fix adapt 40 atom diameter v_dgrown` from an atom-style
+/// variable of `compute property/atom radius`, then relaxed), its growth run shortened from
+/// 50,000 to 8,000 steps and its relaxation from 20,000 to 2,000 (the growth rate per step,
+/// `Rgrowrate`, is the deck's): every printed thermo value identical until step 5000, the same
+/// spheres with the same radii and masses (the growth is the same at every step: mean radius
+/// and volume fraction identical, each radius its template's grown 201 times), and KinEng
+/// within 1 % of its peak at every thermo step (measured 1.9e-3). The growth pushes
+/// spheres into contact at its steps; from step 5440 the first such contact's tangential
+/// history parts the two codes (docs/reference-codes.md, with the full run).
+#[test]
+fn tutorial_packing_grows_as_in_liggghts() {
+    let dir = out_dir("tut_packing");
+    let deck = short_deck(
+        &dir,
+        "packing/in.packing",
+        &[
+            ("run\t\t${growts}", "run\t\t8000"),
+            ("run\t\t${relaxts}", "run\t\t2000"),
+        ],
+    );
+    let pair = run_decks("tut_packing/run", (&deck, "liggghts"), &deck);
+    let (identical, rows) = identical_until(&pair);
+    println!("thermo identical until step {identical} ({rows} rows)");
+    assert!(identical >= 5000.0, "thermo parts at step {identical}");
+    assert!(history_error(&pair, "Atoms") == 0.0);
+    let ke = history_error(&pair, "KinEng");
+    println!("KinEng history: worst difference {ke:.2e} of its peak");
+    assert!(ke < 0.01);
+    let (l, c) = beds(&pair, 2);
+    assert_eq!((l.n, c.n), (338, 338));
+    assert!(rel(l.mass, c.mass) < 1e-12, "mass {} vs {}", c.mass, l.mass);
+    let radii = |f: &common::Frame| -> Vec<f64> { f.atoms.values().map(|a| a[2]).collect() };
+    let (rl, rc) = (radii(&pair.reference.1), radii(&pair.csh.1));
+    let fraction = |r: &[f64]| {
+        r.iter()
+            .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r * r * r)
+            .sum::<f64>()
+            / 0.0015
+    };
+    println!(
+        "mean radius {:.6e}, volume fraction {:.6}",
+        rl.iter().sum::<f64>() / rl.len() as f64,
+        fraction(&rl)
+    );
+    assert!(rl == rc, "the grown radii differ");
+    // 201 changes: at the growth run's setup (step 1) and at its 200 multiples of 40; the
+    // deck prints Rgrowrate with 15 digits and the variable reads that text (final.dump
+    // prints 6 digits)
+    let grown = |r0: f64| r0 * 1.00026291903569_f64.powi(201);
+    for r in &rc {
+        let off = rel(grown(0.005), *r).min(rel(grown(0.008), *r));
+        assert!(
+            off < 1e-6,
+            "radius {r} is not 0.005 or 0.008 grown 201 times"
+        );
+    }
 }

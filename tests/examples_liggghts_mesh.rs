@@ -10,34 +10,11 @@
 mod common;
 use common::examples::{
     atom_lines, history_error, identical_until, liggghts_tutorial, run_decks,
-    same_insertions_and_mass,
+    same_insertions_and_mass, short_deck,
 };
 use common::{csh_dem, deck, liggghts, out_dir};
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
-
-/// A tutorial with its `run` lines shortened (each edit must match once), and its meshes
-/// beside it.
-fn short_deck(dir: &Path, tutorial: &str, runs: &[(&str, &str)]) -> PathBuf {
-    let tut = liggghts_tutorial(tutorial);
-    let mut text = std::fs::read_to_string(&tut).unwrap();
-    for (from, to) in runs {
-        assert_eq!(text.matches(from).count(), 1, "{tutorial}: '{from}'");
-        text = text.replace(from, to);
-    }
-    let deck = dir.join(format!(
-        "{}.short",
-        tut.file_name().unwrap().to_str().unwrap()
-    ));
-    std::fs::write(&deck, text).unwrap();
-    let meshes = dir.join("meshes");
-    std::fs::create_dir_all(&meshes).unwrap();
-    for f in std::fs::read_dir(tut.parent().unwrap().join("meshes")).unwrap() {
-        let f = f.unwrap().path();
-        std::fs::copy(&f, meshes.join(f.file_name().unwrap())).unwrap();
-    }
-    deck
-}
+use std::path::Path;
 
 /// Every `post/*.stl` of the two runs agrees: the same files, the same lines, every word equal
 /// and every number within 1e-12 + 1e-5 of its magnitude (`%g` prints 6 digits). LIGGGHTS's

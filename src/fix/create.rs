@@ -33,6 +33,7 @@ pub const STYLES: &[&str] = &[
     "particledistribution/discrete",
     "insert/pack",
     "insert/stream",
+    "adapt",
 ];
 
 /// Common head of every fix command: `fix ID group style ...`.
@@ -92,6 +93,7 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
         "insert/stream" => Box::new(crate::liggghts::insert_stream::InsertStream::parse(
             id, bit, sim, args,
         )?),
+        "adapt" => Box::new(adapt::Adapt::parse(id, bit, sim, args)?),
         _ => return Err(unknown(head.style, "fix style", STYLES)),
     })
 }

@@ -1,8 +1,10 @@
 //! Fixes: operations applied during a run at fixed points of the timestep, as in LAMMPS.
 //!
 //! A fix implements the hooks it needs. The step order (LAMMPS Verlet) is: initial_integrate,
-//! neighbor check, force clear, pair forces, post_force, final_integrate, end_of_step, output.
-//! At run setup, forces are computed and `setup` is called (by default: post_force).
+//! neighbor check, force clear, pre_force, pair forces, post_force, final_integrate,
+//! end_of_step, output; post_run once the run's last step is output. At run setup, the list
+//! is built, `setup_pre_force` is called, forces are computed and `setup` is called (by
+//! default: post_force).
 //! Hooks get a [`Step`] (the state to change, the other fixes, computes and variables to read);
 //! outputs read a [`View`]. To add a fix: write a module with a struct implementing `Fix`, and
 //! add its style to `create` (src/fix/create.rs).
@@ -12,6 +14,7 @@ use crate::error::Result;
 use crate::input::words::Args;
 use std::any::Any;
 
+pub mod adapt;
 pub mod addforce;
 pub mod ave_time;
 pub mod aveforce;
@@ -63,6 +66,17 @@ pub trait Fix: Send + Any {
     fn post_integrate(&mut self, _sim: &mut Step) -> Result<()> {
         Ok(())
     }
+    /// At run setup, after the neighbor build and before the setup forces (LAMMPS
+    /// setup_pre_force). Not called in an exact continuation (restart/exact.rs).
+    fn setup_pre_force(&mut self, _sim: &mut Step) -> Result<()> {
+        Ok(())
+    }
+    /// After the neighbor check (and rebuild), before the pair forces. A fix that changes
+    /// radii here marks the list invalid when it no longer covers the contacts
+    /// (`NeighList::covers_contacts`); the step then rebuilds it before the forces.
+    fn pre_force(&mut self, _sim: &mut Step) -> Result<()> {
+        Ok(())
+    }
     fn post_force(&mut self, _sim: &mut Step) -> Result<()> {
         Ok(())
     }
@@ -70,6 +84,10 @@ pub trait Fix: Send + Any {
         Ok(())
     }
     fn end_of_step(&mut self, _sim: &mut Step) -> Result<()> {
+        Ok(())
+    }
+    /// After the run's last step and its output (LAMMPS post_run).
+    fn post_run(&mut self, _sim: &mut Step) -> Result<()> {
         Ok(())
     }
     /// Global scalar (`f_ID`), vector element (`f_ID[i]`, 1-based) or array element.

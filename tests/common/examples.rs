@@ -29,6 +29,24 @@ fn installed(dir: &str, rel: &str, package: &str) -> PathBuf {
     p
 }
 
+/// A tutorial with its `run` lines shortened (each edit must match once), written into `dir`
+/// with its meshes beside it.
+pub fn short_deck(dir: &Path, tutorial: &str, runs: &[(&str, &str)]) -> PathBuf {
+    let tut = liggghts_tutorial(tutorial);
+    let mut text = std::fs::read_to_string(&tut).unwrap();
+    for (from, to) in runs {
+        assert_eq!(text.matches(from).count(), 1, "{tutorial}: '{from}'");
+        text = text.replace(from, to);
+    }
+    let deck = dir.join(format!(
+        "{}.short",
+        tut.file_name().unwrap().to_str().unwrap()
+    ));
+    std::fs::write(&deck, text).unwrap();
+    copy_meshes(&tut, dir);
+    deck
+}
+
 /// Both codes' run of one example: thermo blocks and final particles of the reference code
 /// (lmp or liggghts) and of csh-dem.
 pub struct Pair {
