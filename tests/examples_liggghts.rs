@@ -159,9 +159,9 @@ fn tutorial_no_hysteresis_runs_as_in_liggghts() {
 /// `Rgrowrate`, is the deck's): every printed thermo value identical until step 5000, the same
 /// spheres with the same radii and masses (the growth is the same at every step: mean radius
 /// and volume fraction identical, each radius its template's grown 201 times), and KinEng
-/// within 1 % of its peak at every thermo step (measured 1.9e-3). The growth pushes
-/// spheres into contact at its steps; from step 5440 the first such contact's tangential
-/// history parts the two codes (docs/reference-codes.md, with the full run).
+/// within 1 % of its peak at every thermo step (measured 1.9e-3). At the growth run's step
+/// 5440 a growth step closes a contact whose tangential force differs (LIGGGHTS reuses the
+/// spring of an earlier contact: docs/reference-codes.md item 8, and item 14 for the full run).
 #[test]
 fn tutorial_packing_grows_as_in_liggghts() {
     let dir = out_dir("tut_packing");
