@@ -255,8 +255,12 @@ pub fn reset_timestep(sim: &mut Simulation, cmd: &Command) -> Result<()> {
         }
     }
     sim.state.time_at = time.unwrap_or_else(|| sim.state.time());
+    let old = sim.state.step;
     sim.state.time_step = n;
     sim.state.step = n;
+    for f in sim.fixes.iter_mut() {
+        f.reset_timestep(n, old);
+    }
     Ok(())
 }
 

@@ -90,6 +90,9 @@ pub trait Fix: Send + Any {
     fn post_run(&mut self, _sim: &mut Step) -> Result<()> {
         Ok(())
     }
+    /// `reset_timestep`: the step number jumps from `old` to `new` (LIGGGHTS
+    /// Fix::reset_timestep); schedules kept as step numbers follow it.
+    fn reset_timestep(&mut self, _new: i64, _old: i64) {}
     /// Global scalar (`f_ID`), vector element (`f_ID[i]`, 1-based) or array element.
     fn value(&self, _sim: &View, _index: &[usize]) -> Option<f64> {
         None

@@ -575,6 +575,10 @@ impl Fix for InsertPack {
     fn next_reneighbor(&self) -> Option<i64> {
         self.next
     }
+    /// The next insertion moves with the step number (LIGGGHTS FixInsert::reset_timestep).
+    fn reset_timestep(&mut self, new: i64, old: i64) {
+        self.next = self.next.map(|s| s + new - old);
+    }
     fn pre_exchange(&mut self, sim: &mut Step) -> Result<()> {
         if self.next == Some(sim.state.step) {
             self.insert(sim)?;

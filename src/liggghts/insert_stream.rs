@@ -508,6 +508,18 @@ impl Fix for InsertStream {
     fn next_reneighbor(&self) -> Option<i64> {
         self.next
     }
+    /// The next insertion, and each carried sphere's insertion and release steps, move with
+    /// the step number, so the carriage goes on along its line. (LIGGGHTS 3.8.0 also restarts
+    /// each carried sphere's line at its current position while keeping the steps elapsed:
+    /// the spheres jump ahead by v_n times the time they were carried, docs/liggghts.md.)
+    fn reset_timestep(&mut self, new: i64, old: i64) {
+        let shift = new - old;
+        self.next = self.next.map(|s| s + shift);
+        for r in self.releases.values_mut() {
+            r.step += shift;
+            r.release += shift;
+        }
+    }
     fn pre_exchange(&mut self, sim: &mut Step) -> Result<()> {
         if self.next == Some(sim.state.step) {
             self.insert(sim)?;

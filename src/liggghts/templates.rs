@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 use crate::fix::Fix;
 use crate::input::words::{unknown, Args, Word};
 use crate::random::RanPark;
+use crate::restart::{Decoder, Encoder};
 use crate::sim::Simulation;
 use std::cell::RefCell;
 use std::f64::consts::PI;
@@ -280,6 +281,21 @@ impl Fix for ParticleDistribution {
         "particledistribution/discrete"
     }
     fn setup(&mut self, _sim: &mut Step) -> Result<()> {
+        Ok(())
+    }
+    /// The stream that picks each sphere's template: a run split through a restart draws what
+    /// the uninterrupted one draws.
+    fn write_restart(&self, _sim: &View, out: &mut Encoder) -> Result<bool> {
+        out.i64(self.random.borrow().state() as i64);
+        Ok(true)
+    }
+    fn read_restart(&mut self, _sim: &View, inp: &mut Decoder) -> Result<()> {
+        let v = inp.i64()?;
+        let seed = i32::try_from(v)
+            .ok()
+            .filter(|&s| s > 0)
+            .ok_or_else(|| inp.error(format!("bad random state {v}")))?;
+        self.random.borrow_mut().reset(seed);
         Ok(())
     }
     fn as_any(&self) -> &dyn std::any::Any {
