@@ -96,6 +96,8 @@ pub struct NeighList {
     pub second_slots: Vec<u32>,
     /// Positions at the last build, for the displacement trigger.
     x_at_build: Vec<Vec3>,
+    /// The box corners at the last build, for the trigger of a changing box.
+    corners_at_build: [Vec3; 8],
     natoms_at_build: usize,
     /// Tags at the last build: unchanged means no particle moved to another local index.
     tags_at_build: Vec<i64>,
@@ -166,6 +168,43 @@ impl NeighList {
             .any(|(&x, &x0)| (x - x0).norm2() > trigger)
     }
 
+    /// The image shifts of the current box: a box that deforms between builds (fix deform,
+    /// a barostat) moves its images every step, as LAMMPS's ghosts follow it.
+    pub fn set_shifts(&mut self, domain: &Domain) {
+        for a in -1..=1 {
+            for b in -1..=1 {
+                for c in -1..=1 {
+                    self.shifts[image_code(a, b, c) as usize] =
+                        domain.image_shift(a as f64, b as f64, c as f64);
+                }
+            }
+        }
+    }
+
+    /// How far the box has moved since the build, as LAMMPS's neighbor check with a changing
+    /// box: the two largest corner displacements, to take off the skin.
+    pub fn box_drift(&self, domain: &Domain) -> f64 {
+        let now = domain.corners();
+        if now == self.corners_at_build {
+            return 0.0;
+        }
+        let (mut d1, mut d2) = (0.0f64, 0.0f64);
+        let corners: &[usize] = if domain.triclinic {
+            &[0, 1, 2, 3, 4, 5, 6, 7]
+        } else {
+            &[0, 7]
+        };
+        for &k in corners {
+            let d = (now[k] - self.corners_at_build[k]).norm();
+            if d > d1 {
+                d1 = d;
+            } else if d > d2 {
+                d2 = d;
+            }
+        }
+        d1 + d2
+    }
+
     /// Positions of the particles at the last build (in the order of that build).
     pub fn build_positions(&self) -> &[Vec3] {
         &self.x_at_build
@@ -193,15 +232,8 @@ impl NeighList {
             self.save_history(nhist)
         };
         self.nhist = nhist;
-        let l = domain.length();
-        for a in -1..=1 {
-            for b in -1..=1 {
-                for c in -1..=1 {
-                    self.shifts[image_code(a, b, c) as usize] =
-                        Vec3::new(a as f64 * l.x, b as f64 * l.y, c as f64 * l.z);
-                }
-            }
-        }
+        self.set_shifts(domain);
+        self.corners_at_build = domain.corners();
         let max_radius = atoms.radius.par_iter().cloned().reduce(|| 0.0, f64::max);
         let cut = range_fn.max_range(max_radius) + skin;
         if cut.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) || !cut.is_finite() {
@@ -209,6 +241,8 @@ impl NeighList {
                 "neighbor cutoff {cut} is not positive: particles need a diameter and the pair style a range"
             )));
         }
+        // A tilted box is as thin as the distance between its opposite faces.
+        let l = domain.face_distances();
         for d in 0..domain.dimension {
             if domain.periodic(d) && l[d] < 2.0 * cut {
                 return Err(Error::new(format!(
@@ -630,6 +664,38 @@ pub fn spatial_order(atoms: &Atoms, domain: &Domain, binsize: f64) -> Option<Vec
     Some(keyed.into_iter().map(|(_, i)| i as usize).collect())
 }
 
+/// The coordinates particles are binned in: box coordinates in an orthogonal box; in a tilted
+/// one, lamda coordinates scaled by the distance between opposite faces, so that two particles
+/// closer than a bin width are at most one bin apart in each direction and crossing the last
+/// bin is crossing a periodic face.
+struct BinFrame {
+    /// Face distances of a triclinic box, None if orthogonal.
+    scale: Option<Vec3>,
+}
+
+impl BinFrame {
+    fn new(domain: &Domain) -> BinFrame {
+        BinFrame {
+            scale: domain.triclinic.then(|| domain.face_distances()),
+        }
+    }
+    fn coords(&self, domain: &Domain, x: Vec3) -> Vec3 {
+        match self.scale {
+            None => x,
+            Some(w) => {
+                let s = domain.x2lamda(x);
+                Vec3::new(s.x * w.x, s.y * w.y, s.z * w.z)
+            }
+        }
+    }
+    fn bounds(&self, domain: &Domain) -> (Vec3, Vec3) {
+        match self.scale {
+            None => (domain.lo, domain.hi),
+            Some(w) => (Vec3::ZERO, w),
+        }
+    }
+}
+
 /// Particles sorted into cubic-ish cells at least one cutoff wide.
 struct Bins {
     n: [i32; 3],
@@ -642,16 +708,19 @@ struct Bins {
 
 impl Bins {
     fn new(atoms: &Atoms, domain: &Domain, cut: f64) -> Bins {
-        let mut lo = domain.lo;
-        let mut hi = domain.hi;
+        let frame = BinFrame::new(domain);
+        let (mut lo, mut hi) = frame.bounds(domain);
         let mut periodic = [false; 3];
         for d in 0..3 {
-            periodic[d] = domain.periodic(d);
+            // A 2d simulation has no images in z (LAMMPS makes no z ghosts in 2d), however
+            // thin its periodic z slab.
+            periodic[d] = domain.periodic(d) && d < domain.dimension;
             if !periodic[d] {
                 // Non-periodic dimensions bin the particles' actual extent (shrink-wrap, lost atoms).
                 for x in &atoms.x {
-                    lo[d] = lo[d].min(x[d]);
-                    hi[d] = hi[d].max(x[d]);
+                    let u = frame.coords(domain, *x);
+                    lo[d] = lo[d].min(u[d]);
+                    hi[d] = hi[d].max(u[d]);
                 }
             }
         }
@@ -679,6 +748,7 @@ impl Bins {
             .par_iter()
             .with_min_len(1024)
             .map(|x| {
+                let x = frame.coords(domain, *x);
                 let mut b = [0i32; 3];
                 for d in 0..3 {
                     let k = ((x[d] - lo[d]) * inv[d]).floor() as i64;

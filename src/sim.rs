@@ -177,10 +177,6 @@ impl Simulation {
             .zip(self.state.atoms.image.par_iter_mut())
             .with_min_len(1024)
             .for_each(|(x, img)| d.remap(x, img));
-        let fixed =
-            |dim: usize, side: usize| d.boundary[dim][side] == crate::domain::Boundary::Fixed;
-        let fixed = [0, 1, 2].map(|dim| [fixed(dim, 0), fixed(dim, 1)]);
-        let (lo, hi) = (d.lo, d.hi);
         let lost: Vec<usize> = self
             .state
             .atoms
@@ -188,9 +184,7 @@ impl Simulation {
             .par_iter()
             .enumerate()
             .with_min_len(1024)
-            .filter(|(_, x)| {
-                (0..3).any(|k| (fixed[k][0] && x[k] < lo[k]) || (fixed[k][1] && x[k] > hi[k]))
-            })
+            .filter(|(_, x)| d.beyond_fixed(**x))
             .map(|(i, _)| i)
             .collect();
         if !lost.is_empty() {
@@ -268,11 +262,14 @@ impl Simulation {
         if ago < s.delay || ago % s.every.max(1) != 0 {
             return false;
         }
-        !s.check || self.list.needs_rebuild(&self.state.atoms, s.skin)
+        // A box that moved since the build takes its corners' drift off the skin (LAMMPS).
+        let skin = s.skin - self.list.box_drift(&self.state.domain);
+        !s.check || self.list.needs_rebuild(&self.state.atoms, skin)
     }
 
     fn compute_forces(&mut self, setup: bool) -> Result<()> {
         self.state.virial = [0.0; 6];
+        self.list.set_shifts(&self.state.domain);
         if self.pair.is_none() {
             for f in self.state.atoms.f.iter_mut() {
                 *f = Vec3::ZERO;

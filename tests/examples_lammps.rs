@@ -58,3 +58,28 @@ fn granregion_box_runs_and_agrees_with_lmp() {
     let pair = run_both("example_granregion_box", "granregion/in.granregion.box");
     same_insertions_and_mass(&pair, 2);
 }
+
+/// multi/in.granular (3290 discs of diameters 1 and 20 in a 2d box made triclinic, sheared by
+/// fix deform xy erate 1e-3 under fix nph/sphere iso 0 -> 1, drag 1, 2000 steps): every printed
+/// thermo value (temp, press, vol, etotal) identical to lmp's at every row to step 2000, and the
+/// final dump's header a tilted box as lmp writes it, with the same tilt.
+#[test]
+fn multi_granular_sheared_triclinic_box_agrees_with_lmp() {
+    let pair = run_both("example_multi_granular", "multi/in.granular");
+    let (until, n) = identical_until(&pair);
+    println!("thermo identical until step {until} ({n} rows)");
+    assert!(until >= 2000.0, "thermo identical only until step {until}");
+    let header = |code: &str| -> Vec<String> {
+        let path = common::root().join(format!(
+            "tests/out/example_multi_granular/{code}/final.dump"
+        ));
+        let text = std::fs::read_to_string(&path).unwrap();
+        text.lines().skip(4).take(4).map(str::to_string).collect()
+    };
+    let (l, c) = (header("lmp"), header("csh"));
+    assert_eq!(l[0], "ITEM: BOX BOUNDS xy xz yz pp pp pp");
+    assert_eq!(c[0], l[0]);
+    let tilt = |h: &[String]| -> f64 { h[1].split_whitespace().nth(2).unwrap().parse().unwrap() };
+    println!("final xy {} (lmp {})", tilt(&c), tilt(&l));
+    assert!(tilt(&l) > 0.0 && rel(tilt(&l), tilt(&c)) < 1e-12);
+}

@@ -872,26 +872,43 @@ pub fn velocity(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             }
         }
         Op::Create(t, seed) => {
-            if loop_mode != "all" {
-                return Err(
-                    style.err("velocity create supports loop all only (the LAMMPS default)")
-                );
-            }
-            // LAMMPS loop all: one generator, a triple per atom ID 1..max, kept for group members.
             let mut rng = crate::random::RanPark::new(seed);
-            let maxtag = sim.state.atoms.max_tag();
             let mut vnew = vec![None; sim.state.atoms.len()];
-            for tag in 1..=maxtag {
-                let triple = crate::random::velocity_triple(&mut rng, dist_gauss);
-                if let Some(i) = sim.state.atoms.index_of(tag) {
-                    if sim.state.atoms.mask[i] & bit != 0 {
-                        // LAMMPS divides by sqrt(mass) so every particle gets the same temperature.
-                        vnew[i] = Some(triple / sim.state.atoms.rmass[i].sqrt());
+            match loop_mode.as_str() {
+                // LAMMPS loop all: one generator, a triple per atom ID 1..max, kept for group
+                // members.
+                "all" => {
+                    for tag in 1..=sim.state.atoms.max_tag() {
+                        let triple = crate::random::velocity_triple(&mut rng, dist_gauss);
+                        if let Some(i) = sim.state.atoms.index_of(tag) {
+                            if sim.state.atoms.mask[i] & bit != 0 {
+                                vnew[i] = Some(triple);
+                            }
+                        }
                     }
                 }
+                // loop geom: the generator reseeded from each particle's position.
+                "geom" => {
+                    for &i in &sel {
+                        rng.reset_coord(seed, sim.state.atoms.x[i]);
+                        vnew[i] = Some(crate::random::velocity_triple(&mut rng, dist_gauss));
+                    }
+                }
+                _ => {
+                    return Err(style.err(
+                        "velocity create supports loop all and geom (loop local depends on the processor count)",
+                    ))
+                }
             }
+            let flat = sim.state.domain.dimension == 2;
             for (i, v) in vnew.into_iter().enumerate() {
-                if let Some(v) = v {
+                if let Some(mut v) = v {
+                    // LAMMPS divides by sqrt(mass) so every particle gets the same
+                    // temperature, and draws no z velocity in 2d.
+                    v *= 1.0 / sim.state.atoms.rmass[i].sqrt();
+                    if flat {
+                        v.z = 0.0;
+                    }
                     sim.state.atoms.v[i] = v;
                 }
             }
@@ -1037,7 +1054,8 @@ fn scale_to(sim: &mut Simulation, sel: &[usize], t: f64) -> Result<()> {
             "cannot scale velocities of a group with no temperature",
         ));
     }
-    let t_now = ke2 * sim.state.units.mvv2e / (dof * sim.state.units.boltz);
+    // compute temp's order: the sum times mvv2e / (dof boltz).
+    let t_now = ke2 * (sim.state.units.mvv2e / (dof * sim.state.units.boltz));
     let f = (t / t_now).sqrt();
     for &i in sel {
         sim.state.atoms.v[i] *= f;

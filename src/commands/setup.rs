@@ -154,8 +154,15 @@ pub fn comm_modify(_sim: &mut Simulation, cmd: &Command) -> Result<()> {
                 a.f64("cutoff")?;
             }
             "mode" => {
-                a.choice("mode", &["single", "multi"])?;
+                a.choice("mode", &["single", "multi", "multi/old"])?;
             }
+            // Multi-cutoff communication of a mode multi: its ghost cutoffs per type or
+            // collection.
+            "cutoff/multi" | "cutoff/multi/old" => {
+                a.word("types")?;
+                a.f64("cutoff")?;
+            }
+            "reduce/multi" => {}
             "single" | "multi" if cmd.name.text == "communicate" => {}
             "group" => {
                 a.word("group")?;
@@ -164,7 +171,14 @@ pub fn comm_modify(_sim: &mut Simulation, cmd: &Command) -> Result<()> {
                 return Err(unknown(
                     kw,
                     &format!("{} keyword", cmd.name.text),
-                    &["vel", "cutoff", "mode", "group"],
+                    &[
+                        "vel",
+                        "cutoff",
+                        "mode",
+                        "group",
+                        "cutoff/multi",
+                        "reduce/multi",
+                    ],
                 ))
             }
         }
@@ -203,7 +217,8 @@ pub fn timestep(sim: &mut Simulation, cmd: &Command) -> Result<()> {
 pub fn neighbor(sim: &mut Simulation, cmd: &Command) -> Result<()> {
     let mut a = cmd.args();
     let skin = a.non_negative("skin")?;
-    a.choice("style", &["bin", "nsq", "multi"])?;
+    // The binning strategy only: every style finds the same pairs.
+    a.choice("style", &["bin", "nsq", "multi", "multi/old"])?;
     a.done()?;
     sim.neighbor.skin = skin;
     sim.neighbor.skin_set = true;
@@ -230,12 +245,40 @@ pub fn neigh_modify(sim: &mut Simulation, cmd: &Command) -> Result<()> {
             "cluster" => {
                 a.yes_no("cluster")?;
             }
+            // neighbor multi's collections (which types share bins): binning only.
+            "collection/interval" => {
+                let n = a.usize("N")?;
+                let mut last = 0.0;
+                for _ in 0..n {
+                    let w = a.peek().cloned();
+                    let c = a.positive("cutoff")?;
+                    if c <= last {
+                        return Err(w.unwrap().err("collection/interval cutoffs must increase"));
+                    }
+                    last = c;
+                }
+            }
+            "collection/type" => {
+                let n = a.usize("N")?;
+                for _ in 0..n {
+                    a.word("types")?;
+                }
+            }
             _ => {
                 return Err(unknown(
                     kw,
                     "neigh_modify keyword",
                     &[
-                        "every", "delay", "check", "once", "page", "one", "binsize", "cluster",
+                        "every",
+                        "delay",
+                        "check",
+                        "once",
+                        "page",
+                        "one",
+                        "binsize",
+                        "cluster",
+                        "collection/interval",
+                        "collection/type",
                     ],
                 ))
             }

@@ -29,6 +29,8 @@ pub const STYLES: &[&str] = &[
     "balance",
     "pour",
     "enforce2d",
+    "deform",
+    "nph/sphere",
     "particletemplate/sphere",
     "particledistribution/discrete",
     "insert/pack",
@@ -80,6 +82,8 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
         "balance" => Box::new(balance::Balance::parse(id, args)?),
         "pour" => Box::new(pour::Pour::parse(id, bit, sim, args)?),
         "enforce2d" => Box::new(enforce2d::Enforce2d::parse(id, bit, sim, args)?),
+        "deform" => Box::new(deform::Deform::parse(id, bit, sim, args)?),
+        "nph/sphere" => Box::new(nh_sphere::NphSphere::parse(id, bit, sim, args)?),
         "particletemplate/sphere" => Box::new(crate::liggghts::templates::ParticleTemplate::parse(
             id, bit, sim, args,
         )?),

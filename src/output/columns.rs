@@ -150,6 +150,9 @@ impl Column {
             Attr::Id => atoms.tag[i] as f64,
             Attr::Type => atoms.type_[i] as f64,
             Attr::X(d) => atoms.x[i][d],
+            // A tilted box unwraps by its edge vectors and scales to lamda coordinates.
+            Attr::U(d) if domain.triclinic => domain.unwrap(atoms.x[i], atoms.image[i])[d],
+            Attr::S(d) if domain.triclinic => domain.x2lamda(atoms.x[i])[d],
             Attr::U(d) => atoms.x[i][d] + atoms.image[i][d] as f64 * (domain.hi[d] - domain.lo[d]),
             Attr::S(d) => (atoms.x[i][d] - domain.lo[d]) / (domain.hi[d] - domain.lo[d]),
             Attr::Image(d) => atoms.image[i][d] as f64,

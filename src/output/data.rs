@@ -82,6 +82,8 @@ pub struct DataFile {
     pub ntypes: usize,
     pub lo: Vec3,
     pub hi: Vec3,
+    /// The `xy xz yz` header line of a triclinic box.
+    pub tilt: Option<[f64; 3]>,
     pub atoms: Vec<AtomRecord>,
     pub velocities: Vec<VelocityRecord>,
     /// Coefficient sections (`Pair Coeffs`, `PairIJ Coeffs`, ...) as (name, lines) for the
@@ -271,7 +273,7 @@ fn header_line(l: &Lines, n: usize, c: &str, d: &mut DataFile) -> Result<()> {
                 return Err(l.err(n, "box bounds: lo must be below hi"));
             }
         }
-        (_, [_, _, "xy", "xz", "yz"]) => return Err(l.err(n, "triclinic boxes are not supported")),
+        (6, [_, _, "xy", "xz", "yz"]) => d.tilt = Some([num(0)?, num(1)?, num(2)?]),
         (2, ["atoms"]) => d.natoms = count(w[0])?,
         (3, ["atom", "types"]) => {
             d.ntypes = count(w[0])?;
@@ -512,6 +514,15 @@ pub fn apply(d: &DataFile, o: &ReadOptions, domain: &mut Domain, atoms: &mut Ato
             }
             domain.lo = d.lo;
             domain.hi = d.hi;
+            if let Some([xy, xz, yz]) = d.tilt {
+                if domain.dimension == 2 && (xz != 0.0 || yz != 0.0) {
+                    return Err(Error::new(format!(
+                        "read_data {}: a 2d box cannot have a non-zero xz or yz tilt",
+                        d.path
+                    )));
+                }
+                (domain.triclinic, domain.xy, domain.xz, domain.yz) = (true, xy, xz, yz);
+            }
             domain.min_lo = d.lo;
             domain.min_hi = d.hi;
             domain.defined = true;
@@ -621,6 +632,13 @@ pub fn format_data(step: i64, domain: &Domain, atoms: &Atoms) -> String {
         s.push(' ');
         push_shortest(&mut s, domain.hi[k]);
         let _ = writeln!(s, " {name}lo {name}hi");
+    }
+    if domain.triclinic {
+        for t in [domain.xy, domain.xz, domain.yz] {
+            push_shortest(&mut s, t);
+            s.push(' ');
+        }
+        s.push_str("xy xz yz\n");
     }
     if atoms.is_empty() {
         return s;
@@ -860,8 +878,8 @@ set atom 1 omega 0.1 0.2 1e16\nset atom 2 image -3 0 0\nrun 0\n";
             e.starts_with("bad.data:4:") && e.contains("unknown header line"),
             "{e}"
         );
-        let e = bad("t\n\n2 atoms\n1 atom types\n0 0 0 xy xz yz\n");
-        assert!(e.contains("triclinic"), "{e}");
+        let e = bad("t\n\n2 atoms\n1 atom types\n0 0 xy xz yz\n");
+        assert!(e.contains("unknown header line"), "{e}");
         let e = bad("t\n\n1 atoms\n1 atom types\n\nAtoms # atomic\n\n1 1 0 0 0\n");
         assert!(e.contains("atom_style 'atomic'"), "{e}");
         let e = bad("t\n\n1 atoms\n1 atom types\n");

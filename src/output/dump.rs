@@ -144,15 +144,25 @@ impl Formats {
 pub fn push_box_header(out: &mut String, fr: &Frame, id: &str, what: &str, n: usize) -> Result<()> {
     let dom = fr.domain;
     let b = dom.boundary_string();
+    // A tilted box: its bounding box and the tilt factors, as LAMMPS writes them.
+    let tilt = if dom.triclinic { "xy xz yz " } else { "" };
     let _ = write!(
         out,
-        "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF {what}\n{n}\nITEM: BOX BOUNDS {} {} {}\n",
+        "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF {what}\n{n}\nITEM: BOX BOUNDS {tilt}{} {} {}\n",
         fr.step, b[0], b[1], b[2]
     );
+    let (lo, hi) = if dom.triclinic {
+        dom.bounding_box()
+    } else {
+        (dom.lo, dom.hi)
+    };
+    let f = |v: f64| format_number("%-1.16e", v).map_err(|e| fmt_err(id, e));
     for d in 0..3 {
-        let lo = format_number("%-1.16e", dom.lo[d]).map_err(|e| fmt_err(id, e))?;
-        let hi = format_number("%-1.16e", dom.hi[d]).map_err(|e| fmt_err(id, e))?;
-        let _ = writeln!(out, "{lo} {hi}");
+        let _ = write!(out, "{} {}", f(lo[d])?, f(hi[d])?);
+        if dom.triclinic {
+            let _ = write!(out, " {}", f([dom.xy, dom.xz, dom.yz][d])?);
+        }
+        out.push('\n');
     }
     Ok(())
 }
@@ -360,6 +370,41 @@ mod tests {
     use crate::math::Vec3;
     use crate::output::columns::RefKind;
     use crate::output::data::mass_from_density;
+
+    /// A tilted box's header as lmp writes it (multi/in.granular's box, tilted by xy -2.5):
+    /// the bounding box in x and the tilt factors as a third column.
+    #[test]
+    fn triclinic_box_header_is_lammps_bounding_box_and_tilts() {
+        let h = 0.7071067811865476;
+        let domain = Domain {
+            lo: Vec3::new(0.0, 0.0, -h),
+            hi: Vec3::new(84.8528137423857, 84.8528137423857, h),
+            dimension: 2,
+            triclinic: true,
+            xy: -2.5,
+            ..Domain::default()
+        };
+        let atoms = Atoms::default();
+        let meshes = Default::default();
+        let fr = Frame {
+            step: 7,
+            time: 0.0,
+            units: "lj",
+            domain: &domain,
+            atoms: &atoms,
+            extra: &crate::output::frame::no_extra,
+            meshes: &meshes,
+        };
+        let mut out = String::new();
+        push_box_header(&mut out, &fr, "d", "ATOMS", 0).unwrap();
+        assert_eq!(
+            out,
+            "ITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS xy xz yz pp pp pp\n\
+             -2.5000000000000000e+00 8.4852813742385706e+01 -2.5000000000000000e+00\n\
+             0.0000000000000000e+00 8.4852813742385706e+01 0.0000000000000000e+00\n\
+             -7.0710678118654757e-01 7.0710678118654757e-01 0.0000000000000000e+00\n"
+        );
+    }
 
     const DECK_HEAD: &str = "units nano\natom_style sphere\nboundary p f m\nregion b block 0 10 0 10 0 10\ncreate_box 2 b\n\
 create_atoms 1 single 1.123456789 2.5 3.5\ncreate_atoms 2 single 5.5 6.25 7.000000001\ncreate_atoms 1 single 3 3 3\n\
