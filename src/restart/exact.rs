@@ -188,7 +188,15 @@ pub fn state_parts(sim: &Simulation) -> Vec<u64> {
         hash(&|e| e.f64(sim.state.dt)),
         hash(&|e| e.bool(sim.control.lost_ok)),
         hash(&|e| super::state::encode_neighbor(e, sim, false)),
-        hash(&|e| super::state::encode_domain(e, &sim.state.domain)),
+        hash(&|e| {
+            let d = &sim.state.domain;
+            super::state::encode_domain(e, d);
+            // the tilt, which restart files do not carry yet
+            e.bool(d.triclinic);
+            for t in [d.xy, d.xz, d.yz] {
+                e.f64(t);
+            }
+        }),
         hash(&|e| {
             for k in 0..32u32 {
                 let name = sim

@@ -21,6 +21,11 @@ use crate::sim::Simulation;
 /// The payload of a restart file for the current state of `sim`.
 /// `within_run`: written at the end of a step of a run (see `exact::step_state`).
 pub fn capture(sim: &Simulation, within_run: bool) -> Result<Vec<u8>> {
+    if sim.state.domain.triclinic {
+        return Err(Error::new(
+            "restart files of a triclinic box are not supported yet (its tilt would be lost)",
+        ));
+    }
     let mut e = Encoder::default();
     e.section("sim", |e| {
         e.i64(sim.state.step);
