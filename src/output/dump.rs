@@ -375,7 +375,7 @@ mod tests {
     /// the bounding box in x and the tilt factors as a third column.
     #[test]
     fn triclinic_box_header_is_lammps_bounding_box_and_tilts() {
-        let h = 0.7071067811865476;
+        let h = std::f64::consts::FRAC_1_SQRT_2;
         let domain = Domain {
             lo: Vec3::new(0.0, 0.0, -h),
             hi: Vec3::new(84.8528137423857, 84.8528137423857, h),
