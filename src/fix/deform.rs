@@ -254,9 +254,6 @@ impl Fix for Deform {
         }
         Ok(())
     }
-    fn setup(&mut self, _sim: &mut Step) -> Result<()> {
-        Ok(())
-    }
     fn end_of_step(&mut self, sim: &mut Step) -> Result<()> {
         if sim.state.step % self.nevery != 0 {
             return Ok(());
