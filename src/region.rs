@@ -788,8 +788,8 @@ impl Region {
     /// region both kinds are tried, skipping open faces. Motion is honoured: the contact's
     /// delta is recomputed from the moved surface point, and `vwall` is the surface velocity
     /// there (see [`Region::update_motion`]). Union/intersect (as LAMMPS): the members'
-    /// contacts whose surface point lies outside every other member (union) or inside every
-    /// other member (intersect). `out` is cleared first; nothing is allocated once it has
+    /// contacts whose surface point lies outside every other closed member (union) or inside
+    /// every other member (intersect; see [`hides_contact`] for open members). `out` is cleared first; nothing is allocated once it has
     /// capacity. Prism yields no contacts (`has_surface` is false).
     pub fn surface(&self, x: Vec3, cutoff: f64, out: &mut Vec<SurfaceContact>) {
         out.clear();
@@ -816,7 +816,7 @@ impl Region {
                         .iter()
                         .enumerate()
                         .filter(|&(m, _)| m != k)
-                        .all(|(_, o)| o.contains(xs) != union);
+                        .all(|(_, o)| !hides_contact(o, xs, union, interior));
                     if keep {
                         out[j].iwall += 16 * (k + 1);
                         j += 1;
@@ -1126,6 +1126,11 @@ impl Region {
                 if rho < a.radius_at(z) && z > a.lo && z < a.hi {
                     return;
                 }
+                // beyond cutoff of the shape's bounding cylinder: no surface point is nearer
+                if rho >= a.radlo.max(a.radhi) + cutoff || z <= a.lo - cutoff || z >= a.hi + cutoff
+                {
+                    return;
+                }
                 if rho == 0.0 {
                     // On the axis every meridian is equally near: take any one.
                     er = unit(perp(a.axis).0);
@@ -1198,6 +1203,20 @@ impl Region {
             }
             Shape::Prism { .. } | Shape::Union(_) | Shape::Intersect(_) => {}
         }
+    }
+}
+
+/// Does member `other` of a union (`union`) or intersect hide a contact whose surface point
+/// is xs, on the combination's `interior` side? A union keeps the points outside its other
+/// members, an intersect those inside them. An open member matches every point (LAMMPS
+/// `match`), so LAMMPS's union never lets one hide a contact (it tests `openflag`, and its
+/// exterior side flips the member's side, which an open member ignores), while its
+/// intersect's exterior side hides every contact at an open member.
+fn hides_contact(other: &Region, xs: Vec3, union: bool, interior: bool) -> bool {
+    match (union, interior) {
+        (true, _) => !other.is_open() && other.contains(xs),
+        (false, true) => !other.contains(xs),
+        (false, false) => other.is_open() || !other.contains(xs),
     }
 }
 
@@ -1756,6 +1775,45 @@ mod tests {
         let c = contacts(&ci, Vec3::new(2.0, 0.0, 3.0), 1.0);
         let m = c.iter().find(|c| c.iwall == 2).unwrap();
         assert!(close(m.r, (2.25 - 2.0) * 0.8) && m.radii[0] < 0.0);
+    }
+
+    #[test]
+    fn union_of_open_members_keeps_their_walls() {
+        // granregion.funnel's hopper: a cone open at both ends over a cylinder plug open at
+        // the top. Every point matches an open member, so the union must not let the other
+        // member hide a contact: the cone's mantle, the plug's mantle and its bottom are
+        // walls; re-made with `open 1`, the plug has no bottom.
+        let dom = box_domain(0.0, 60.0);
+        let hopper = |plug: &str| {
+            let m = regions(
+                &[
+                    &format!("cyl cylinder z 25 25 2 0 10 side in units box {plug}"),
+                    "cone cone z 25 25 2 20 10 50 side in units box open 1 open 2",
+                    "hop union 2 cone cyl",
+                ],
+                None,
+                &dom,
+                &HashMap::new(),
+            )
+            .unwrap();
+            m["hop"].clone()
+        };
+        let closed = hopper("open 2");
+        // In the cone, 0.2 inside its mantle at z = 30 (radius 11 there).
+        let slope = 18.0f64.atan2(40.0);
+        let x = Vec3::new(25.0 + 11.0 - 0.2 / slope.cos(), 25.0, 30.0);
+        let c = contacts(&closed, x, 0.5);
+        assert_eq!(c.len(), 1, "{c:?}");
+        assert!(close(c[0].r, 0.2) && c[0].iwall == 2 + 16);
+        // In the plug near its mantle and its bottom: two contacts of the cylinder.
+        let c = contacts(&closed, Vec3::new(26.7, 25.0, 0.4), 0.5);
+        assert_eq!(c.len(), 2, "{c:?}");
+        assert!(c.iter().any(|c| close(c.r, 0.3) && c.iwall == 2 + 32));
+        assert!(c.iter().any(|c| close(c.r, 0.4) && c.iwall == 32));
+        let opened = hopper("open 1 open 2");
+        let c = contacts(&opened, Vec3::new(26.7, 25.0, 0.4), 0.5);
+        assert_eq!(c.len(), 1, "{c:?}");
+        assert!(close(c[0].r, 0.3) && c[0].iwall == 2 + 32);
     }
 
     #[test]

@@ -16,19 +16,13 @@
 
 mod common;
 use common::examples::{
-    beds, history_error, lammps_example, rel, rows, run_decks, same_insertions_and_mass,
+    beds, edit, history_error, lammps_example, rel, rows, run_decks, same_insertions_and_mass,
 };
 use common::{lmp, out_dir, read_thermo, Thermo};
 use std::path::{Path, PathBuf};
 
 /// The wall law of the deck's three wall/gran/region fixes.
 const WALL_LAW: &str = "hertz/material 1e5 0.1 0.3 tangential mindlin NULL 1.0 0.5";
-
-/// Replace `from` (which must occur exactly `n` times in the deck) by `to`.
-fn edit(deck: &str, from: &str, to: &str, n: usize) -> String {
-    assert_eq!(deck.matches(from).count(), n, "in.pour.drum: '{from}'");
-    deck.replace(from, to)
-}
 
 /// The shortened copy csh-dem runs, and lmp's copy with its wall defects worked around.
 fn decks(dir: &Path) -> (PathBuf, PathBuf) {

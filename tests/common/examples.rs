@@ -96,6 +96,13 @@ pub fn run_decks(case: &str, (reference_deck, reference): (&Path, &str), csh_dec
     Pair { reference, csh }
 }
 
+/// `deck` with `from` (which must occur exactly `n` times in it) replaced by `to`: a run
+/// length shortened, or a reference defect worked around on one side.
+pub fn edit(deck: &str, from: &str, to: &str, n: usize) -> String {
+    assert_eq!(deck.matches(from).count(), n, "deck text '{from}'");
+    deck.replace(from, to)
+}
+
 /// The STL meshes a deck reads (`meshes/` beside it, as the LIGGGHTS tutorials keep them),
 /// copied into the run directory.
 fn copy_meshes(deck: &Path, dir: &Path) {
@@ -124,15 +131,17 @@ pub fn rows(blocks: &[Thermo]) -> (Vec<String>, Vec<Vec<f64>>) {
     (blocks[0].columns.clone(), out)
 }
 
-/// The last step up to which every thermo value is the same in both runs (as printed), and
-/// the number of rows compared.
+/// The last step up to which every thermo value is the same in both runs (as printed; the
+/// wall-clock column `CPU` left out), and the number of rows compared.
 pub fn identical_until(pair: &Pair) -> (f64, usize) {
-    let (_, l) = rows(&pair.reference.0);
+    let (cols, l) = rows(&pair.reference.0);
     let (_, c) = rows(&pair.csh.0);
     assert_eq!(l.len(), c.len(), "both runs print the same thermo steps");
+    let cpu = cols.iter().position(|n| n == "CPU");
+    let same = |a: &[f64], b: &[f64]| (0..a.len()).all(|k| Some(k) == cpu || a[k] == b[k]);
     let mut last = -1.0;
     for (a, b) in l.iter().zip(&c) {
-        if a != b {
+        if !same(a, b) {
             break;
         }
         last = a[0];
