@@ -30,6 +30,8 @@ struct Raw {
     specimen_var: Option<String>,
     pack: Option<BTreeMap<String, String>>,
     specimens: Option<BTreeMap<String, Vec<String>>>,
+    launcher: Option<String>,
+    sbatch: Option<Vec<String>>,
 }
 
 #[derive(Deserialize)]
@@ -194,6 +196,10 @@ pub struct Study {
     pub seeds: usize,
     /// The replicate specimens, when `seeds` > 1 or `[pack]`/`[specimens]` is given.
     pub replicates: Option<Replicates>,
+    /// The command prefix each run is started through (`launcher`; empty: none).
+    pub launcher: Vec<String>,
+    /// `#SBATCH` options of the Slurm array (`sbatch`), each as written.
+    pub sbatch: Vec<String>,
 }
 
 /// One replicate specimen of a value of the specimen variable.
@@ -515,6 +521,20 @@ impl Study {
         } else {
             None
         };
+        let launcher = match &raw.launcher {
+            None => Vec::new(),
+            Some(l) => super::launcher::split(l).map_err(|m| err("launcher", m))?,
+        };
+        let sbatch = raw.sbatch.unwrap_or_default();
+        if let Some(o) = sbatch
+            .iter()
+            .find(|o| !o.starts_with('-') || o.contains('\n'))
+        {
+            return Err(err(
+                "sbatch",
+                format!("'{o}' is not an sbatch option: each is one option as on the sbatch command line (\"--time=02:00:00\")"),
+            ));
+        }
         Ok(Study {
             file: path.to_path_buf(),
             deck,
@@ -531,6 +551,8 @@ impl Study {
             sensitivity_packing: raw.sensitivity_packing.unwrap_or(0.64),
             seeds,
             replicates,
+            launcher,
+            sbatch,
         })
     }
 

@@ -1,6 +1,6 @@
 //! Running the planned indentations: each in its own directory `OUT/runs/ID/`, as
-//! `csh-dem -in DECK -var NAME VALUE ... -var curve RUNDIR/curve.txt -log RUNDIR/log -screen none`
-//! (the current executable), several at once, then the Oliver-Pharr analysis of the curve the
+//! `[LAUNCHER...] csh-dem -in DECK -var NAME VALUE ... -var curve RUNDIR/curve.txt -log RUNDIR/log
+//! -screen none` (the current executable), several at once, then the Oliver-Pharr analysis of the curve the
 //! deck wrote. The run's record goes to `RUNDIR/result.json`, written atomically: a run whose
 //! record exists with the same `-var` values is finished and is not run again.
 //!
@@ -95,6 +95,8 @@ pub struct RunOptions {
     /// RAYON_NUM_THREADS for each run (None: inherit), so `jobs` runs share the cores
     /// instead of each starting a thread per core.
     pub threads_per_run: Option<usize>,
+    /// The launcher words given on the command line, in place of the study file's.
+    pub launcher: Option<Vec<String>>,
 }
 
 /// The directory of a run.
@@ -149,24 +151,35 @@ fn tail(path: &Path, n: usize) -> String {
     lines[lines.len().saturating_sub(n)..].join("\n")
 }
 
-/// Run one indentation and analyse its curve; never fails (failures are in the record).
-pub fn execute(study: &Study, run: &Run, exe: &Path, threads: Option<usize>) -> Record {
+/// The command line of a run: the study's launcher words (if any), the executable, the deck,
+/// its `-var` values with the curve file, and its log.
+pub fn command_line(study: &Study, run: &Run, exe: &Path) -> Vec<String> {
     let dir = run_dir(study, &run.id);
     let curve = curve_path(study, &run.id);
-    let mut args: Vec<String> = vec!["-in".into(), study.deck.display().to_string()];
+    let mut cmd = study.launcher.clone();
+    cmd.extend([
+        exe.display().to_string(),
+        "-in".into(),
+        study.deck.display().to_string(),
+    ]);
     for (k, v) in run.vars.iter().chain(std::iter::once(&(
         study.curve_var.clone(),
         curve.display().to_string(),
     ))) {
-        args.extend(["-var".into(), k.clone(), v.clone()]);
+        cmd.extend(["-var".into(), k.clone(), v.clone()]);
     }
-    args.extend([
+    cmd.extend([
         "-log".into(),
         dir.join("log").display().to_string(),
         "-screen".into(),
         "none".into(),
     ]);
-    let mut rec = Record {
+    cmd
+}
+
+/// The record of a run about to start (or started elsewhere) with `command`.
+pub(super) fn new_record(run: &Run, command: Vec<String>, threads: Option<usize>) -> Record {
+    Record {
         id: run.id.clone(),
         vars: run.vars.clone(),
         status: Status::RunFailed,
@@ -174,25 +187,57 @@ pub fn execute(study: &Study, run: &Run, exe: &Path, threads: Option<usize>) -> 
         wall_seconds: 0.0,
         started: now(),
         csh_dem_version: env!("CARGO_PKG_VERSION").to_string(),
-        command: std::iter::once(exe.display().to_string())
-            .chain(args.iter().cloned())
-            .collect(),
+        command,
         rayon_threads: threads,
         error: None,
         metrics: None,
         analysis: None,
-    };
+    }
+}
+
+/// Complete the record of a run that ended with exit status `code` (None: killed by a
+/// signal): the error with the last lines of its stderr, or the analysis of its curve.
+pub(super) fn conclude(study: &Study, run: &Run, rec: &mut Record, code: Option<i32>) {
+    rec.exit_code = code;
+    if code != Some(0) {
+        let msg = tail(&run_dir(study, &run.id).join("stderr.txt"), 5);
+        rec.error = Some(format!(
+            "the deck failed ({}){}{}",
+            code.map_or("killed by a signal".into(), |c| format!("exit status {c}")),
+            if msg.is_empty() { "" } else { ": " },
+            msg
+        ));
+        return;
+    }
+    match analysis::analyze_file(&curve_path(study, &run.id), &study.analysis) {
+        Ok(a) => {
+            rec.status = Status::Ok;
+            rec.metrics = Some(metrics(&a));
+            rec.analysis = serde_json::from_str(&a.json()).ok();
+        }
+        Err(e) => {
+            rec.status = Status::AnalysisFailed;
+            rec.error = Some(format!("analysis of the curve: {e}"));
+        }
+    }
+}
+
+/// Run one indentation and analyse its curve; never fails (failures are in the record).
+pub fn execute(study: &Study, run: &Run, exe: &Path, threads: Option<usize>) -> Record {
+    let dir = run_dir(study, &run.id);
+    let command = command_line(study, run, exe);
+    let mut rec = new_record(run, command.clone(), threads);
     let t0 = Instant::now();
     let spawned = std::fs::create_dir_all(&dir).and_then(|_| {
         // A curve left by an interrupted run must not be taken for this run's.
-        let _ = std::fs::remove_file(&curve);
+        let _ = std::fs::remove_file(curve_path(study, &run.id));
         let out = std::fs::File::create(dir.join("stdout.txt"))?;
         let err = std::fs::File::create(dir.join("stderr.txt"))?;
-        let mut cmd = Command::new(exe);
+        let mut cmd = Command::new(&command[0]);
         if let Some(n) = threads {
             cmd.env("RAYON_NUM_THREADS", n.to_string());
         }
-        cmd.args(&args)
+        cmd.args(&command[1..])
             .current_dir(&study.workdir)
             .stdin(Stdio::null())
             .stdout(out)
@@ -201,37 +246,13 @@ pub fn execute(study: &Study, run: &Run, exe: &Path, threads: Option<usize>) -> 
     });
     rec.wall_seconds = t0.elapsed().as_secs_f64();
     match spawned {
-        Err(e) => rec.error = Some(format!("cannot run '{}': {e}", exe.display())),
-        Ok(st) if !st.success() => {
-            rec.exit_code = st.code();
-            let msg = tail(&dir.join("stderr.txt"), 5);
-            rec.error = Some(format!(
-                "the deck failed ({}){}{}",
-                st.code()
-                    .map_or("killed by a signal".into(), |c| format!("exit status {c}")),
-                if msg.is_empty() { "" } else { ": " },
-                msg
-            ));
-        }
-        Ok(st) => {
-            rec.exit_code = st.code();
-            match analysis::analyze_file(&curve, &study.analysis) {
-                Ok(a) => {
-                    rec.status = Status::Ok;
-                    rec.metrics = Some(metrics(&a));
-                    rec.analysis = serde_json::from_str(&a.json()).ok();
-                }
-                Err(e) => {
-                    rec.status = Status::AnalysisFailed;
-                    rec.error = Some(format!("analysis of the curve: {e}"));
-                }
-            }
-        }
+        Err(e) => rec.error = Some(format!("cannot run '{}': {e}", command[0])),
+        Ok(st) => conclude(study, run, &mut rec, st.code()),
     }
     rec
 }
 
-fn save(study: &Study, rec: &Record) -> Result<()> {
+pub(super) fn save(study: &Study, rec: &Record) -> Result<()> {
     let dir = run_dir(study, &rec.id);
     std::fs::create_dir_all(&dir)
         .map_err(|e| Error::new(format!("cannot create '{}': {e}", dir.display())))?;
@@ -285,6 +306,15 @@ impl Progress {
 /// Run every planned run that is not finished (`jobs` at once) and return all records in plan
 /// order, finished ones read back from disk.
 pub fn run_all(study: &Study, plan: &[Run], o: &RunOptions) -> Result<Vec<Record>> {
+    if !study.launcher.is_empty() {
+        super::launcher::check_program(&study.launcher).map_err(|m| {
+            Error::new(format!(
+                "{}: launcher '{}': {m}",
+                study.file.display(),
+                study.launcher.join(" ")
+            ))
+        })?;
+    }
     let mut records: Vec<Option<Record>> = plan
         .iter()
         .map(|r| finished(study, r).filter(|rec| !(o.retry_failed && rec.status != Status::Ok)))

@@ -29,6 +29,17 @@ pub struct Args {
     /// No line per run (errors and the summary only).
     #[arg(long, short = 'q')]
     pub quiet: bool,
+    /// Start each run through this command prefix, e.g. "mpirun -np 4" (words split as a
+    /// shell would; no shell is run); replaces the study file's `launcher`.
+    #[arg(long, value_name = "WORDS")]
+    pub launcher: Option<String>,
+    /// Write a Slurm job array of the runs that are not finished into DIR (runs.sbatch,
+    /// report.sbatch, submit.sh) instead of running them.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["dry_run", "collect"])]
+    pub slurm: Option<PathBuf>,
+    /// Record the runs a Slurm array ran and write the report.
+    #[arg(long, conflicts_with = "dry_run")]
+    pub collect: bool,
 }
 
 pub fn main(args: &[String]) -> Result<()> {
@@ -38,8 +49,19 @@ pub fn main(args: &[String]) -> Result<()> {
     if a.jobs == Some(0) {
         return Err(Error::new("csh-dem study: --jobs must be at least 1"));
     }
+    let launcher = match &a.launcher {
+        Some(l) => Some(
+            study::launcher::split(l)
+                .map_err(|m| Error::new(format!("csh-dem study: --launcher '{l}': {m}")))?,
+        ),
+        None => None,
+    };
     if a.dry_run {
         let s = study::Study::load(&a.study)?;
+        let words = launcher.as_ref().unwrap_or(&s.launcher);
+        if !words.is_empty() {
+            println!("launcher: {}", words.join(" "));
+        }
         for sp in s.packed() {
             let args = sp.pack.as_deref().unwrap_or_default().join(" ");
             println!("specimen {}: csh-dem pack {args}", sp.value);
@@ -72,8 +94,16 @@ pub fn main(args: &[String]) -> Result<()> {
         exe,
         verbose: !a.quiet,
         threads_per_run,
+        launcher,
     };
-    let s = study::run(&a.study, &o, a.png)?;
+    if let Some(dir) = &a.slurm {
+        return write_slurm(&a, &o, dir);
+    }
+    let s = if a.collect {
+        study::collect(&a.study, &o, a.png)?
+    } else {
+        study::run(&a.study, &o, a.png)?
+    };
     let failed: Vec<_> = s
         .records
         .iter()
@@ -94,5 +124,39 @@ pub fn main(args: &[String]) -> Result<()> {
     for f in failed {
         println!("  failed: {} ({})", f.id, f.error_headline());
     }
+    Ok(())
+}
+
+/// `--slurm DIR`: the array and report scripts, and how to submit them.
+fn write_slurm(a: &Args, o: &RunOptions, dir: &std::path::Path) -> Result<()> {
+    let abs = |p: &std::path::Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    let mut collect = vec![
+        o.exe.display().to_string(),
+        "study".into(),
+        abs(&a.study).display().to_string(),
+        "--collect".into(),
+    ];
+    if let Some(l) = &a.launcher {
+        collect.extend(["--launcher".into(), l.clone()]);
+    }
+    if a.png {
+        collect.push("--png".into());
+    }
+    let (files, tasks) = study::slurm(&a.study, o, dir, &collect)?;
+    if tasks == 0 {
+        println!(
+            "every run is finished: `csh-dem study {}` writes the report",
+            a.study.display()
+        );
+        return Ok(());
+    }
+    println!("{tasks} runs as a Slurm job array:");
+    for f in &files {
+        println!("  {}", f.display());
+    }
+    println!(
+        "submit with `sh {}` (the array, then the report after it)",
+        files[2].display()
+    );
     Ok(())
 }
