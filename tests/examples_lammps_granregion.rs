@@ -52,6 +52,19 @@ fn run_start(blocks: &[Thermo], n: usize, name: &str) -> f64 {
     blocks[n].column(name)[0]
 }
 
+/// KinEng at the start of the second run in both codes (lmp, csh-dem), printed.
+fn second_run_ke(pair: &Pair) -> (f64, f64) {
+    let (l, c) = (
+        run_start(&pair.reference.0, 1, "KinEng"),
+        run_start(&pair.csh.0, 1, "KinEng"),
+    );
+    println!(
+        "KinEng at the second run's start: lmp {l}, csh-dem {c} ({:.1e})",
+        rel(l, c)
+    );
+    (l, c)
+}
+
 /// Funnel, shortened to 65,000 steps: the first run (2000 inserted at step 1; KinEng prints
 /// -0 in both, as thermo counts its degrees of freedom at setup) identical; the kinetic
 /// energy at the start of the second run within 1e-4 (measured 1.4e-5) and over the whole
@@ -71,14 +84,7 @@ fn granregion_funnel_drains_through_the_opened_plug_as_in_lmp() {
     let (until, n) = identical_until(&pair);
     println!("thermo identical until step {until} ({n} rows)");
     assert!(until >= 20000.0, "thermo identical only until step {until}");
-    let (l0, c0) = (
-        run_start(&pair.reference.0, 1, "KinEng"),
-        run_start(&pair.csh.0, 1, "KinEng"),
-    );
-    println!(
-        "KinEng at step 20000: lmp {l0}, csh-dem {c0} ({:.1e})",
-        rel(l0, c0)
-    );
+    let (l0, c0) = second_run_ke(&pair);
     assert!(rel(l0, c0) < 1e-4, "KinEng at the start of the second run");
     let ke = history_error(&pair, "KinEng");
     println!("KinEng history within {ke:.3e} of its peak");
@@ -135,10 +141,7 @@ fn granregion_mixer_blades_drag_the_spheres_as_lmp_with_a_wall_per_blade() {
     let (until, n) = identical_until(&pair);
     println!("thermo identical until step {until} ({n} rows)");
     assert!(until >= 30000.0, "thermo identical only until step {until}");
-    let (l0, c0) = (
-        run_start(&pair.reference.0, 1, "KinEng"),
-        run_start(&pair.csh.0, 1, "KinEng"),
-    );
+    let (l0, c0) = second_run_ke(&pair);
     assert_eq!(l0, c0, "KinEng at the start of the second run");
     let ke = history_error(&pair, "KinEng");
     println!("KinEng history within {ke:.3e} of its peak");
