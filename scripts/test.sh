@@ -2,7 +2,8 @@
 # The test command of the project: `bash scripts/test.sh`.
 # Installs what the cross-validation tests need when it is missing (the reference codes lmp and
 # liggghts from Debian, and a Python venv with OVITO for the dump-opens-in-OVITO test), then runs
-# every test with `cargo test --release`. Exits non-zero on any failure. Installs are skipped
+# every test with `cargo test --release --features mpi` (one build: without an MPI launcher the
+# feature build is the serial program, and tests/mpi.rs runs it under mpirun). Exits non-zero on any failure. Installs are skipped
 # when already present, so a second run goes straight to the tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,6 +16,10 @@ apt_missing=()
 command -v lmp >/dev/null 2>&1 || apt_missing+=(lammps)
 command -v liggghts >/dev/null 2>&1 || apt_missing+=(liggghts)
 command -v mpirun >/dev/null 2>&1 || apt_missing+=(openmpi-bin)
+# the `mpi` feature (tests/mpi.rs): Open MPI's headers and libclang for the mpi crate's bindgen
+for pkg in libopenmpi-dev libclang-dev; do
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "ok installed" || apt_missing+=("$pkg")
+done
 # the reference codes' own example decks (tests/examples_lammps.rs, the LIGGGHTS tutorials)
 [ -d /usr/share/lammps/examples ] || apt_missing+=(lammps-examples)
 [ -d /usr/share/doc/liggghts/examples ] || apt_missing+=(liggghts-doc)
@@ -48,4 +53,4 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
 
 echo "test.sh: lmp $(command -v lmp), liggghts $(command -v liggghts), ovito via $CSH_DEM_OVITO_PYTHON"
-cargo test --release --no-fail-fast "$@"
+cargo test --release --features mpi --no-fail-fast "$@"

@@ -192,6 +192,8 @@ fn print_help() {
         env!("CARGO_PKG_VERSION")
     );
     println!("{USAGE}\n");
+    println!("This process:\n{}", crate::parallel::describe());
+    println!("  (mpirun -np N csh-dem ... with a build of --features mpi; docs/parallel.md)\n");
     println!("Flags (as LAMMPS's lmp):");
     println!("  -in FILE          read the deck from FILE (standard input when absent)");
     println!("  -var NAME V ...   define an index variable before the deck runs (repeatable)");
@@ -239,6 +241,7 @@ fn print_help() {
 pub fn main(args: &[String]) -> i32 {
     match run(args) {
         Ok(code) => code,
+        Err(e) if crate::parallel::size() > 1 => crate::parallel::fail(&e.to_string()),
         Err(e) => {
             eprintln!("{e}");
             1
@@ -259,14 +262,14 @@ fn run(args: &[String]) -> Result<i32> {
         None => Screen::stdout(),
         Some("none") => Screen::new(None, false),
         Some(path) => {
-            let f = std::fs::File::create(path)
+            let f = crate::output::atomic::open_records(std::path::Path::new(path), false)
                 .map_err(|e| Error::new(format!("cannot open screen file '{path}': {e}")))?;
             Screen::new(Some(Box::new(f)), false)
         }
     };
     // -check writes no file, the log included
     if let Some(path) = o.log.as_ref().filter(|_| !o.check) {
-        let f = std::fs::File::create(path)
+        let f = crate::output::atomic::open_records(std::path::Path::new(path), false)
             .map_err(|e| Error::new(format!("cannot open log file '{path}': {e}")))?;
         screen.set_log(Some(f));
     }
@@ -275,6 +278,7 @@ fn run(args: &[String]) -> Result<i32> {
     sim.control.skip_runs = o.skiprun;
     sim.screen
         .line(&format!("csh-dem {}", env!("CARGO_PKG_VERSION")));
+    sim.screen.line(&crate::parallel::describe());
     if o.omp {
         sim.screen.line(&format!(
             "  using {} thread(s) (-pk omp; csh-dem's styles need no suffix)",

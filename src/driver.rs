@@ -45,12 +45,7 @@ impl Executor for Simulation {
                 if self.control.check_only {
                     return Ok(());
                 }
-                let f = std::fs::OpenOptions::new()
-                    .create(true)
-                    .write(true)
-                    .append(append)
-                    .truncate(!append)
-                    .open(&w.text)
+                let f = crate::output::atomic::open_records(std::path::Path::new(&w.text), append)
                     .map_err(|e| w.err(format!("cannot open log file '{}': {e}", w.text)))?;
                 self.screen.set_log(Some(f));
                 Ok(())

@@ -35,6 +35,7 @@ pub mod output;
 pub mod outputs;
 pub mod pack;
 pub mod pair;
+pub mod parallel;
 pub mod plot;
 pub mod printf;
 pub mod random;

@@ -9,6 +9,10 @@ fn main() {
     // SAFETY: restoring a signal's default disposition before any thread starts.
     unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let code = cli::main(&args);
+    let code = {
+        // MPI only under an MPI launcher; finalised at the end of this block, before the exit
+        let _mpi = csh_dem::parallel::init();
+        cli::main(&args)
+    };
     std::process::exit(code);
 }

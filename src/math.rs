@@ -2,7 +2,9 @@
 
 use std::ops::{Add, AddAssign, Div, Index, IndexMut, Mul, MulAssign, Neg, Sub, SubAssign};
 
+/// `repr(C)`: three f64 in order, so arrays of Vec3 travel as f64 buffers (crate::parallel).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct Vec3 {
     pub x: f64,
     pub y: f64,

@@ -502,6 +502,15 @@ pub fn finish_run(sim: &View) -> Result<()> {
         format_number("%.4g", rate).unwrap_or_default(),
         sim.list.builds
     ));
+    if crate::parallel::size() > 1 {
+        let comm = crate::parallel::take_comm_seconds();
+        sim.screen.line(&format!(
+            "MPI: {} ranks; {} s of the loop in the force gather ({} %)",
+            crate::parallel::size(),
+            format_number("%.3g", comm).unwrap_or_default(),
+            format_number("%.3g", 100.0 * comm / t.max(1e-300)).unwrap_or_default()
+        ));
+    }
     sim.screen.line("");
     Ok(())
 }

@@ -179,7 +179,8 @@ impl CrackDetect {
                 "file" => {
                     let name = args.word("file name")?;
                     if !sim.control.check_only {
-                        let f = File::create(&name.text).map_err(|e| {
+                        let path = std::path::Path::new(&name.text);
+                        let f = crate::output::atomic::open_records(path, false).map_err(|e| {
                             name.err(format!("cannot open crack/detect file {}: {e}", name.text))
                         })?;
                         file = Some((f, name.text.clone()));

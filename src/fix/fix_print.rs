@@ -55,15 +55,9 @@ pub fn substitute_now(sim: &View, w: &Word) -> Result<String> {
 
 /// Open an output file for `file` (truncate) or `append` (keep), with the name's span in errors.
 pub fn open_output(kw: &Word, name: &Word, what: &str) -> Result<File> {
-    let r = if kw.text == "append" {
-        std::fs::OpenOptions::new()
-            .append(true)
-            .create(true)
-            .open(&name.text)
-    } else {
-        File::create(&name.text)
-    };
-    r.map_err(|e| name.err(format!("cannot open {what} file {}: {e}", name.text)))
+    let append = kw.text == "append";
+    crate::output::atomic::open_records(std::path::Path::new(&name.text), append)
+        .map_err(|e| name.err(format!("cannot open {what} file {}: {e}", name.text)))
 }
 
 impl FixPrint {

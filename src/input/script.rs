@@ -282,15 +282,12 @@ impl Runner {
                     if exec.check_only() {
                         continue;
                     }
-                    let f = if kw.text == "file" {
-                        std::fs::File::create(&w.text)
-                    } else {
-                        std::fs::OpenOptions::new()
-                            .append(true)
-                            .create(true)
-                            .open(&w.text)
-                    }
-                    .map_err(|e| w.err(format!("cannot open print file {}: {e}", w.text)))?;
+                    let append = kw.text == "append";
+                    let f =
+                        crate::output::atomic::open_records(std::path::Path::new(&w.text), append)
+                            .map_err(|e| {
+                                w.err(format!("cannot open print file {}: {e}", w.text))
+                            })?;
                     file = Some((f, w));
                 }
                 "screen" => screen = args.yes_no("screen")?,

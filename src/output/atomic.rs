@@ -18,6 +18,21 @@
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// False on MPI ranks but 0 (crate::parallel): they run the same deck on the same data, and
+/// only rank 0 writes, as in lmp.
+static WRITES: AtomicBool = AtomicBool::new(true);
+
+/// From now on this process writes no file: growing files open /dev/null, files written once
+/// are skipped.
+pub fn discard_writes() {
+    WRITES.store(false, Ordering::Relaxed);
+}
+
+fn writes() -> bool {
+    WRITES.load(Ordering::Relaxed)
+}
 
 /// Write one whole record to an unbuffered file: one `write_all`, nothing buffered after it.
 #[inline]
@@ -27,6 +42,9 @@ pub fn append_record(file: &mut File, record: &[u8]) -> std::io::Result<()> {
 
 /// Open a growing output file: truncated, or kept and appended to with `append`.
 pub fn open_records(path: &Path, append: bool) -> std::io::Result<File> {
+    if !writes() {
+        return std::fs::OpenOptions::new().write(true).open("/dev/null");
+    }
     std::fs::OpenOptions::new()
         .create(true)
         .write(true)
@@ -60,6 +78,11 @@ pub fn write_stream(
     fsync: bool,
     body: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
+    if !writes() {
+        // the other ranks wait for rank 0's file (a deck may read it next)
+        crate::parallel::barrier();
+        return Ok(());
+    }
     let tmp = write_temp(path, fsync, body)?;
     rename_over(&tmp, path)?;
     if fsync {
@@ -72,6 +95,7 @@ pub fn write_stream(
             let _ = d.sync_all();
         }
     }
+    crate::parallel::barrier();
     Ok(())
 }
 
@@ -110,6 +134,9 @@ fn rename_over(tmp: &Path, path: &Path) -> std::io::Result<()> {
 /// Write several files all or none: every one to its temporary first, then the renames; on an
 /// error (returned with the file it concerns) no temporary is left.
 pub fn write_files<'a>(jobs: &[(&'a Path, &[u8])]) -> Result<(), (&'a Path, std::io::Error)> {
+    if !writes() {
+        return Ok(());
+    }
     let mut temps: Vec<PathBuf> = Vec::with_capacity(jobs.len());
     let cleanup = |temps: &[PathBuf]| {
         for t in temps {

@@ -29,6 +29,7 @@ const GATHER_CHUNK: usize = 256;
 
 /// What pass 1 of [`Pair::compute`] leaves for the second particle of a cross-chunk pair.
 #[derive(Clone, Copy, Debug, Default)]
+#[repr(C)]
 pub struct JSlot {
     f: Vec3,
     torque_j: Vec3,
@@ -107,6 +108,60 @@ impl PairBuffers {
     pub fn force(&self, p: usize) -> Vec3 {
         self.pair_f[p]
     }
+}
+
+/// Arrays of plain f64 records, seen as their f64 values for the MPI gather.
+trait Flat: Copy {
+    const WIDTH: usize;
+}
+impl Flat for Vec3 {
+    const WIDTH: usize = 3;
+}
+impl Flat for JSlot {
+    const WIDTH: usize = 6;
+}
+impl Flat for [f64; 6] {
+    const WIDTH: usize = 6;
+}
+fn flat<T: Flat>(v: &mut [T]) -> &mut [f64] {
+    // SAFETY: every Flat type is WIDTH f64 in a row (Vec3 and JSlot are repr(C) of f64 fields,
+    // arrays are contiguous), so the slice is v.len() * WIDTH valid, aligned f64.
+    unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<f64>(), v.len() * T::WIDTH) }
+}
+
+/// MPI, stage 1 (crate::parallel): after pass 1, every rank's chunks' forces, torques, cross
+/// slots, virial parts, pair histories (and recorded pair forces) go to every rank, and the
+/// first deep-overlap pair is the lowest over the ranks; pass 2 then runs on the full arrays.
+fn share_pass1(
+    split: &crate::parallel::ChunkSplit,
+    atoms: &mut Atoms,
+    list: &mut NeighList,
+    buf: &mut PairBuffers,
+    hist_stride: usize,
+) {
+    use std::sync::atomic::Ordering::Relaxed;
+    let ranks = split.chunks.len();
+    let (first, cross) = (&list.offsets, &list.cross_offsets);
+    let particles = |w: usize| split.each(|r| split.elements(r, |i| i, w));
+    let pairs = |w: usize| split.each(|r| split.elements(r, |i| first[i], w));
+    let slots = split.each(|r| split.elements(r, |i| cross[i] as usize, JSlot::WIDTH));
+    let virial = split.each(|r| split.chunks[r].start * 6..split.chunks[r].end * 6);
+    let mut blowup = vec![0.0; ranks];
+    blowup[crate::parallel::rank()] = buf.blowup.load(Relaxed) as f64;
+    let mut parts = vec![
+        (flat(&mut atoms.f), particles(3)),
+        (flat(&mut atoms.torque), particles(3)),
+        (flat(&mut buf.slots), slots),
+        (flat(&mut buf.virial), virial),
+        (&mut list.history[..], pairs(hist_stride)),
+        (&mut blowup[..], (0..ranks).map(|r| r..r + 1).collect()),
+    ];
+    if !buf.pair_f.is_empty() {
+        parts.push((flat(&mut buf.pair_f), pairs(3)));
+    }
+    crate::parallel::share(&mut parts);
+    let lowest = blowup.iter().map(|&b| b as usize).filter(|&b| b != 0).min();
+    buf.blowup.store(lowest.unwrap_or(0), Relaxed);
 }
 
 /// `fetch_min` that treats 0 as "none yet".
@@ -811,6 +866,13 @@ impl Pair {
         buf.virial.resize(nchunks, [0.0; 6]);
         // the springs of the setup pass do not advance: the scalar law does it
         let batched = batched.filter(|_| !setup && batch::simd_enabled());
+        // on several MPI ranks each computes its own range of chunks (stage 1: replicated data)
+        let ranks = crate::parallel::size();
+        let split = (ranks > 1)
+            .then(|| crate::parallel::ChunkSplit::by_pairs(&list.offsets, n, chunk, ranks));
+        let mine = split
+            .as_ref()
+            .map_or(0..nchunks, |s| s.chunks[crate::parallel::rank()].clone());
 
         let a = AtomsView {
             x: &atoms.x,
@@ -846,6 +908,9 @@ impl Pair {
             .for_each_init(
                 || (Vec::new(), batched.map(|_| Batch::new())),
                 |(out, batch), (c, ((fc, tc), w))| {
+                    if !mine.contains(&c) {
+                        return;
+                    }
                     let lo = c * chunk;
                     let hi = lo + fc.len();
                     fc.fill(Vec3::ZERO);
@@ -956,6 +1021,9 @@ impl Pair {
                     *w = wc;
                 },
             );
+        if let Some(s) = &split {
+            share_pass1(s, atoms, list, buf, hist_stride);
+        }
         let second_offsets = &list.second_offsets;
         let second_slots = &list.second_slots;
         let slots: &[JSlot] = &buf.slots;

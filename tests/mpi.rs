@@ -1,0 +1,399 @@
+//! MPI, stage 1 (docs/parallel.md): `mpirun -np N csh-dem` gives the serial program's bytes.
+//! Each deck runs once as the plain serial program (no launcher) and under
+//! `mpirun --oversubscribe -np N` for N = 1..4 (and N = 2 with 2 threads per rank); every dump
+//! and fix output file and every thermo line must be byte-identical. Also: a restart written on
+//! 2 ranks continues on 1 and 4 ranks as the straight run; an error stops every rank with the
+//! message once. Needs a `--features mpi` build and Open MPI's mpirun (scripts/test.sh installs
+//! it); a missing mpirun fails the test.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// How a run is started: the plain program, or under mpirun on `np` ranks.
+#[derive(Clone, Copy, Debug)]
+enum Launch {
+    Serial,
+    Mpi { np: usize, threads: usize },
+}
+
+impl Launch {
+    fn tag(self) -> String {
+        match self {
+            Launch::Serial => "serial".into(),
+            Launch::Mpi { np, threads } => format!("np{np}x{threads}t"),
+        }
+    }
+}
+
+/// The launches every deck is compared over.
+const LAUNCHES: [Launch; 5] = [
+    Launch::Mpi { np: 1, threads: 1 },
+    Launch::Mpi { np: 2, threads: 1 },
+    Launch::Mpi { np: 3, threads: 1 },
+    Launch::Mpi { np: 4, threads: 1 },
+    Launch::Mpi { np: 2, threads: 2 },
+];
+
+fn command(launch: Launch) -> Command {
+    let bin = env!("CARGO_BIN_EXE_csh-dem");
+    let (mut cmd, threads) = match launch {
+        Launch::Serial => (Command::new(bin), 1),
+        Launch::Mpi { np, threads } => {
+            let mut c = Command::new(common::require("mpirun"));
+            c.args(["--oversubscribe", "-np", &np.to_string(), bin]);
+            (c, threads)
+        }
+    };
+    cmd.env("RAYON_NUM_THREADS", threads.to_string())
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1");
+    cmd
+}
+
+/// Runs `deck` with `vars` in `dir` (created); the log is `dir/log.csh-dem`.
+fn run(deck: &Path, vars: &[(&str, String)], dir: &Path, launch: Launch) -> Output {
+    std::fs::create_dir_all(dir).unwrap();
+    let mut cmd = command(launch);
+    cmd.arg("-in").arg(deck).current_dir(dir);
+    for (k, v) in vars {
+        cmd.arg("-var").arg(k).arg(v);
+    }
+    cmd.output().expect("csh-dem (or mpirun) starts")
+}
+
+fn ok(out: Output, what: &str) -> Output {
+    assert!(
+        out.status.success(),
+        "{what} failed ({}):\n{}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// The thermo blocks of a log: each `Step ...` header and the rows of numbers under it.
+fn thermo(log: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(log).unwrap();
+    let mut lines = Vec::new();
+    let mut width = 0;
+    for l in text.lines() {
+        let words: Vec<&str> = l.split_whitespace().collect();
+        if words.first() == Some(&"Step") {
+            width = words.len();
+            lines.push(l.to_string());
+        } else if width > 0
+            && words.len() == width
+            && words.iter().all(|w| w.parse::<f64>().is_ok())
+        {
+            lines.push(l.to_string());
+        } else {
+            width = 0;
+        }
+    }
+    lines
+}
+
+/// Every file the serial run wrote but its log, and its thermo lines, are the same in `other`.
+fn assert_same_outputs(serial: &Path, other: &Path, what: &str) -> usize {
+    let mut files = 0;
+    for e in std::fs::read_dir(serial).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        if name == "log.csh-dem" || !p.is_file() {
+            continue;
+        }
+        let theirs = other.join(&name);
+        assert!(theirs.is_file(), "{what}: no {name}");
+        assert!(
+            std::fs::read(&p).unwrap() == std::fs::read(&theirs).unwrap(),
+            "{what}: {name} differs from the serial run's"
+        );
+        files += 1;
+    }
+    let (a, b) = (
+        thermo(&serial.join("log.csh-dem")),
+        thermo(&other.join("log.csh-dem")),
+    );
+    assert!(a.len() > 2, "{what}: no thermo in the serial log");
+    assert_eq!(a, b, "{what}: thermo differs from the serial run's");
+    files
+}
+
+/// The serial run of `deck`, then every launch of LAUNCHES: the same bytes. Returns the dir of
+/// the serial run.
+fn identical_at_every_rank_count(case: &str, deck: &Path, vars: &[(&str, String)]) -> PathBuf {
+    let root = common::out_dir(&format!("mpi_{case}"));
+    let serial = root.join("serial");
+    ok(run(deck, vars, &serial, Launch::Serial), "serial run");
+    assert_four_chunks(&serial.join("log.csh-dem"));
+    for launch in LAUNCHES {
+        let dir = root.join(launch.tag());
+        ok(run(deck, vars, &dir, launch), &launch.tag());
+        let log = std::fs::read_to_string(dir.join("log.csh-dem")).unwrap();
+        if let Launch::Mpi { np, threads } = launch {
+            let header = format!("  {np} MPI rank(s) x {threads} thread(s) per rank");
+            assert!(
+                log.contains(&header),
+                "{case}: the log does not say '{header}'"
+            );
+        }
+        let files = assert_same_outputs(&serial, &dir, &format!("{case} {}", launch.tag()));
+        println!(
+            "{case} {}: {files} files and thermo identical",
+            launch.tag()
+        );
+    }
+    serial
+}
+
+/// A copy of reference deck `name` in `dir` with each `(from, to)` text replaced (each must
+/// occur): the reference decks' blocks widened to 640 spheres, 5 force chunks of 128, so that
+/// every one of 4 ranks computes some.
+fn widened(name: &str, dir: &Path, edits: &[(&str, &str)]) -> PathBuf {
+    let mut text = std::fs::read_to_string(common::deck(name)).unwrap();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{name}: no '{from}'");
+        text = text.replace(from, to);
+    }
+    let deck = dir.join(name.replace('/', "_"));
+    std::fs::write(&deck, text).unwrap();
+    deck
+}
+
+/// restart_granular.in on an 8 x 8 cell block, the tip above its middle.
+fn granular_deck(dir: &Path) -> PathBuf {
+    widened(
+        "restart_granular.in",
+        dir,
+        &[
+            ("sim block 0 4 0 4", "sim block 0 8 0 8"),
+            ("fill block 0 3.99 0 3.99", "fill block 0 7.99 0 7.99"),
+            ("sphere 14.0 14.0 21.6", "sphere 28.0 28.0 21.6"),
+        ],
+    )
+}
+
+/// The atom count of a log: at least 4 force chunks (more than 3 x 128 particles), so the
+/// 4-rank runs split the work four ways.
+fn assert_four_chunks(log: &Path) {
+    let text = std::fs::read_to_string(log).unwrap();
+    let n: usize = text
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix("Created ")?
+                .strip_suffix(" atoms")?
+                .parse()
+                .ok()
+        })
+        .expect("a 'Created N atoms' line");
+    assert!(n > 3 * 128, "{n} atoms: fewer than 4 force chunks");
+}
+
+fn table() -> String {
+    common::root()
+        .join("inputs/cohesion-0.19nN.table")
+        .to_string_lossy()
+        .into_owned()
+}
+
+/// A periodic fcc block under granular hertz/material + mindlin + sds, a small skin (a list
+/// rebuild every few steps), particles crossing the periodic x and y faces, a wall/gran floor,
+/// a moving sphere region wall and ave/time: restart_granular.in straight.
+#[test]
+fn granular_periodic_rebuilds_identical_on_1_to_4_ranks() {
+    let vars = [
+        ("skin", "0.05".to_string()),
+        ("every", "10".into()),
+        ("N", "100".into()),
+        ("M", "100".into()),
+    ];
+    let dir = common::out_dir("mpi_granular_deck");
+    let serial = identical_at_every_rank_count("granular", &granular_deck(&dir), &vars);
+    // the deck rebuilt its list many times (the claim is about rebuilds)
+    let log = std::fs::read_to_string(serial.join("log.csh-dem")).unwrap();
+    let builds = log
+        .lines()
+        .filter_map(|l| l.strip_suffix(" neighbor list builds"))
+        .map(|l| l.rsplit(' ').next().unwrap().parse::<u64>().unwrap())
+        .max()
+        .unwrap_or(0);
+    assert!(builds >= 10, "only {builds} list builds");
+}
+
+/// The C-S-H law (hybrid/overlay granular + the cohesion table, contact_gap, rolling csh) under
+/// a Berkovich wall/gran/region indenter moving down, with spatial sorts: restart_csh.in.
+#[test]
+fn csh_law_table_berkovich_region_identical_on_1_to_4_ranks() {
+    let vars = [
+        ("table", table()),
+        ("skin", "0.1".into()),
+        ("every", "10".into()),
+        ("sort", "50".into()),
+        ("N", "100".into()),
+        ("M", "100".into()),
+    ];
+    let dir = common::out_dir("mpi_csh_deck");
+    let deck = widened(
+        "restart_csh.in",
+        &dir,
+        &[
+            ("sim block 0 3 0 3", "sim block 0 8 0 8"),
+            ("fill block 0 2.99 0 2.99", "fill block 0 7.99 0 7.99"),
+            ("berkovich 11.54 11.54", "berkovich 30.77 30.77"),
+        ],
+    );
+    identical_at_every_rank_count("csh", &deck, &vars);
+}
+
+/// LIGGGHTS's dialect: pair gran hertz + history + epsd2 and a mesh wall (the Berkovich STL of
+/// `csh-dem berkovich`, fix mesh/surface/stress, move/mesh) into 484 spheres; the deck of
+/// tests/reference_mesh.rs with a dump added before its run.
+#[test]
+fn liggghts_mesh_wall_identical_on_1_to_4_ranks() {
+    let dir = common::out_dir("mpi_mesh_inputs");
+    let stl = dir.join("tip.stl");
+    let st = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
+        .args(["berkovich", "-o"])
+        .arg(&stl)
+        .args(["--height", "6"])
+        .status()
+        .expect("csh-dem berkovich runs");
+    assert!(st.success(), "csh-dem berkovich failed");
+    let text = std::fs::read_to_string(common::deck("liggghts/mesh_berkovich.in")).unwrap();
+    let run_line = "run             ${steps}";
+    assert!(text.contains(run_line));
+    let dumped = text.replace(
+        run_line,
+        &format!(
+            "dump d all custom 50 all.dump id x y z vx vy vz fx fy fz tqx tqy tqz\n\
+             dump_modify d format float %.17g sort id\n{run_line}"
+        ),
+    );
+    let deck = dir.join("mesh_berkovich_dump.in");
+    std::fs::write(&deck, dumped).unwrap();
+    let vars = [
+        ("stl", stl.to_string_lossy().into_owned()),
+        ("steps", "300".into()),
+        ("vz", "-40.0".into()),
+    ];
+    let serial = identical_at_every_rank_count("mesh", &deck, &vars);
+    // the tip reached the block: the mesh wall carried load
+    let fz: Vec<f64> = thermo(&serial.join("log.csh-dem"))
+        .iter()
+        .skip(1)
+        .map(|l| l.split_whitespace().nth(6).unwrap().parse().unwrap())
+        .collect();
+    assert!(fz.iter().any(|&f| f.abs() > 0.0), "the mesh never touched");
+}
+
+/// A restart written on 2 ranks (restart_granular.in: run N, write_restart, run M pre exact)
+/// continues in a new process on 1 and on 4 ranks as the straight serial run, byte for byte.
+#[test]
+fn restart_written_on_2_ranks_continues_on_1_and_4() {
+    let root = common::out_dir("mpi_restart");
+    let deck = granular_deck(&root);
+    let base = [
+        ("skin", "0.05".to_string()),
+        ("every", "10".into()),
+        ("N", "100".into()),
+        ("M", "100".into()),
+    ];
+    let with = |extra: &[(&'static str, String)]| {
+        let mut v = base.to_vec();
+        v.extend_from_slice(extra);
+        v
+    };
+    let straight = root.join("straight");
+    ok(
+        run(
+            &deck,
+            &with(&[("part", "0".into())]),
+            &straight,
+            Launch::Serial,
+        ),
+        "straight",
+    );
+    let split = root.join("split_np2");
+    let split_vars = with(&[("part", "1".into()), ("pre1", "exact".into())]);
+    let np2 = Launch::Mpi { np: 2, threads: 1 };
+    ok(run(&deck, &split_vars, &split, np2), "split on 2 ranks");
+    let frames = same_frames_after(&straight, &split, i64::MIN);
+    assert!(frames >= 20, "split: only {frames} frames compared");
+    let rfile = split
+        .join("granular.restart")
+        .to_string_lossy()
+        .into_owned();
+    for np in [1, 4] {
+        let dir = root.join(format!("second_np{np}"));
+        let vars = with(&[("part", "2".into()), ("rfile", rfile.clone())]);
+        ok(
+            run(&deck, &vars, &dir, Launch::Mpi { np, threads: 1 }),
+            "second",
+        );
+        let frames = same_frames_after(&straight, &dir, 100);
+        assert!(frames >= 10, "np {np}: only {frames} frames compared");
+        println!("restart from 2 ranks continued on {np}: {frames} frames identical");
+    }
+}
+
+/// The frames of `b`'s final.dump after step `after`, each byte-identical to `a`'s frame of
+/// the same step (how many).
+fn same_frames_after(a: &Path, b: &Path, after: i64) -> usize {
+    let frames = |p: &Path| -> Vec<(i64, String)> {
+        let text = std::fs::read_to_string(p.join("final.dump")).unwrap();
+        text.split("ITEM: TIMESTEP\n")
+            .filter(|f| !f.is_empty())
+            .map(|f| (f.lines().next().unwrap().parse().unwrap(), f.to_string()))
+            .collect()
+    };
+    let fa = frames(a);
+    let fb: Vec<_> = frames(b).into_iter().filter(|f| f.0 > after).collect();
+    for (step, text) in &fb {
+        let other = fa.iter().find(|f| f.0 == *step).expect("the step");
+        assert!(
+            other.1 == *text,
+            "step {step} differs from the straight run"
+        );
+    }
+    fb.len()
+}
+
+/// An unknown command on line 3 stops all 3 ranks: non-zero status, the message once, no hang.
+#[test]
+fn error_stops_every_rank_with_one_message() {
+    let dir = common::out_dir("mpi_error");
+    let deck = dir.join("in.bad");
+    std::fs::write(&deck, "units nano\natom_style sphere\nfrobnicate 1 2\n").unwrap();
+    let t = std::time::Instant::now();
+    let out = run(&deck, &[], &dir, Launch::Mpi { np: 3, threads: 1 });
+    assert!(!out.status.success(), "the bad deck succeeded");
+    let all = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let n = all.matches("unknown command 'frobnicate'").count();
+    assert_eq!(n, 1, "the message {n} times:\n{all}");
+    assert!(all.contains("in.bad:3:"), "no file and line:\n{all}");
+    assert!(t.elapsed().as_secs() < 30, "took {:?}", t.elapsed());
+}
+
+/// `csh-dem -h` under mpirun says how many ranks and threads run, once.
+#[test]
+fn help_says_ranks_and_threads() {
+    let dir = common::out_dir("mpi_help");
+    let out = ok(
+        {
+            let mut c = command(Launch::Mpi { np: 2, threads: 2 });
+            c.arg("-h").current_dir(&dir);
+            c.output().unwrap()
+        },
+        "-h",
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = "  2 MPI rank(s) x 2 thread(s) per rank (MPI build)";
+    assert_eq!(text.matches(line).count(), 1, "{text}");
+}
