@@ -502,13 +502,21 @@ pub fn finish_run(sim: &View) -> Result<()> {
         format_number("%.4g", rate).unwrap_or_default(),
         sim.list.builds
     ));
-    if crate::parallel::size() > 1 {
-        let comm = crate::parallel::take_comm_seconds();
+    if crate::parallel::active() {
+        let c = crate::parallel::take_comm();
+        let g = |v: f64| format_number("%.3g", v).unwrap_or_default();
+        let share = |s: f64| g(100.0 * s / t.max(1e-300));
         sim.screen.line(&format!(
-            "MPI: {} ranks; {} s of the loop in the force gather ({} %)",
+            "MPI: {} ranks; pair pass 1 {} s ({} % of the loop); force gather: {} s moving data \
+             ({} %, {} MB a step), {} s waiting for the slowest rank ({} %)",
             crate::parallel::size(),
-            format_number("%.3g", comm).unwrap_or_default(),
-            format_number("%.3g", 100.0 * comm / t.max(1e-300)).unwrap_or_default()
+            g(c.pass1),
+            share(c.pass1),
+            g(c.moving),
+            share(c.moving),
+            g(c.bytes * 1e-6 / (steps.max(1) as f64)),
+            g(c.wait),
+            share(c.wait)
         ));
     }
     sim.screen.line("");

@@ -899,6 +899,7 @@ impl Pair {
             }
             b.clear();
         };
+        let pass1 = std::time::Instant::now();
         atoms
             .f
             .par_chunks_mut(chunk)
@@ -1021,6 +1022,7 @@ impl Pair {
                     *w = wc;
                 },
             );
+        crate::parallel::add_pass1(pass1.elapsed());
         if let Some(s) = &split {
             share_pass1(s, atoms, list, buf, hist_stride);
         }

@@ -15,12 +15,18 @@ pub use split::ChunkSplit;
 mod comm;
 
 use std::ops::Range;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 
 static RANK: AtomicUsize = AtomicUsize::new(0);
 static SIZE: AtomicUsize = AtomicUsize::new(1);
-/// Nanoseconds spent in [`share`] since the last [`take_comm_seconds`].
-static COMM_NS: AtomicU64 = AtomicU64::new(0);
+/// What [`share`] cost since the last [`take_comm`]: nanoseconds waiting for the slowest
+/// rank, nanoseconds moving data (pack, all-gather, unpack), and f64 values received.
+static WAIT_NS: AtomicU64 = AtomicU64::new(0);
+static MOVE_NS: AtomicU64 = AtomicU64::new(0);
+static VALUES: AtomicU64 = AtomicU64::new(0);
+/// Nanoseconds of this rank's share of pair pass 1 (its chunks), for the same report.
+static PASS1_NS: AtomicU64 = AtomicU64::new(0);
+static ACTIVE: AtomicBool = AtomicBool::new(false);
 
 /// The environment variables an MPI launcher sets (Open MPI's mpirun, PMI and PMIx launchers
 /// such as MPICH's hydra and Slurm's srun).
@@ -49,6 +55,7 @@ pub fn init() -> Option<Session> {
         let (universe, rank, size) = comm::init()?;
         RANK.store(rank, Ordering::Relaxed);
         SIZE.store(size, Ordering::Relaxed);
+        ACTIVE.store(true, Ordering::Relaxed);
         if rank != 0 {
             crate::output::atomic::discard_writes();
             silence_stdout();
@@ -69,6 +76,11 @@ fn silence_stdout() {
         // SAFETY: dup2 onto fd 1 replaces stdout; `null` stays owned and is closed after.
         unsafe { libc::dup2(null.as_raw_fd(), 1) };
     }
+}
+
+/// Whether MPI runs (on one rank or more): the run summaries then say what it cost.
+pub fn active() -> bool {
+    ACTIVE.load(Ordering::Relaxed)
 }
 
 pub fn rank() -> usize {
@@ -109,6 +121,10 @@ pub fn share(parts: &mut [(&mut [f64], Vec<Range<usize>>)]) {
     if ranks == 1 {
         return;
     }
+    // timed apart: the wait for the slowest rank (load imbalance) and the data movement
+    let start = std::time::Instant::now();
+    barrier();
+    WAIT_NS.fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
     let start = std::time::Instant::now();
     let me = rank();
     let counts: Vec<usize> = (0..ranks)
@@ -129,13 +145,35 @@ pub fn share(parts: &mut [(&mut [f64], Vec<Range<usize>>)]) {
             at += n;
         }
     }
-    COMM_NS.fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
+    MOVE_NS.fetch_add(start.elapsed().as_nanos() as u64, Ordering::Relaxed);
+    VALUES.fetch_add(all.len() as u64, Ordering::Relaxed);
 }
 
-/// Seconds this rank spent in [`share`] (packing, the all-gather and its wait, unpacking)
-/// since the last call.
-pub fn take_comm_seconds() -> f64 {
-    COMM_NS.swap(0, Ordering::Relaxed) as f64 * 1e-9
+/// Add the time this rank spent in its chunks of pair pass 1.
+pub fn add_pass1(t: std::time::Duration) {
+    PASS1_NS.fetch_add(t.as_nanos() as u64, Ordering::Relaxed);
+}
+
+/// What this rank's force gathers cost since the last call.
+pub struct CommCost {
+    /// Seconds of this rank's pair pass 1 (the part the ranks share).
+    pub pass1: f64,
+    /// Seconds waiting for the slowest rank.
+    pub wait: f64,
+    /// Seconds packing, all-gathering and unpacking.
+    pub moving: f64,
+    /// Bytes received.
+    pub bytes: f64,
+}
+
+pub fn take_comm() -> CommCost {
+    let ns = |a: &AtomicU64| a.swap(0, Ordering::Relaxed) as f64 * 1e-9;
+    CommCost {
+        pass1: ns(&PASS1_NS),
+        wait: ns(&WAIT_NS),
+        moving: ns(&MOVE_NS),
+        bytes: VALUES.swap(0, Ordering::Relaxed) as f64 * 8.0,
+    }
 }
 
 /// Rank r's `mine` (of `counts[r]` values) for every r, in rank order.
