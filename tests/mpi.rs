@@ -134,7 +134,7 @@ fn identical_at_every_rank_count(case: &str, deck: &Path, vars: &[(&str, String)
         ok(run(deck, vars, &dir, launch), &launch.tag());
         let log = std::fs::read_to_string(dir.join("log.csh-dem")).unwrap();
         if let Launch::Mpi { np, threads } = launch {
-            let header = format!("  {np} MPI rank(s) x {threads} thread(s) per rank");
+            let header = format!("  using {np} MPI rank(s) x {threads} thread(s) per rank");
             assert!(
                 log.contains(&header),
                 "{case}: the log does not say '{header}'"
@@ -394,6 +394,6 @@ fn help_says_ranks_and_threads() {
         "-h",
     );
     let text = String::from_utf8_lossy(&out.stdout);
-    let line = "  2 MPI rank(s) x 2 thread(s) per rank (MPI build)";
+    let line = "  using 2 MPI rank(s) x 2 thread(s) per rank (MPI build)";
     assert_eq!(text.matches(line).count(), 1, "{text}");
 }

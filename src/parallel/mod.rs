@@ -91,7 +91,8 @@ pub fn size() -> usize {
     SIZE.load(Ordering::Relaxed)
 }
 
-/// What the log header and `-h` say of the processes: ranks and threads per rank.
+/// What the log header and `-h` say of the processes: ranks and threads per rank (a line that
+/// does not start with a number, which would read as a thermo row).
 pub fn describe() -> String {
     let mpi = if cfg!(feature = "mpi") {
         "MPI build"
@@ -99,7 +100,7 @@ pub fn describe() -> String {
         "built without MPI"
     };
     format!(
-        "  {} MPI rank(s) x {} thread(s) per rank ({mpi})",
+        "  using {} MPI rank(s) x {} thread(s) per rank ({mpi})",
         size(),
         rayon::current_num_threads()
     )
