@@ -153,10 +153,11 @@ impl State {
         )
     }
 
-    /// Shrink-wrapped boundaries follow the particles.
+    /// Shrink-wrapped boundaries follow the particles (and the LIGGGHTS meshes).
     pub fn shrink_wrap(&mut self) {
         use crate::domain::Boundary::{Shrink, ShrinkMin};
-        if self.atoms.is_empty() {
+        let meshes = self.meshes.extent();
+        if self.atoms.is_empty() && meshes.is_none() {
             return;
         }
         for d in 0..3 {
@@ -166,20 +167,16 @@ impl State {
                     continue;
                 }
                 let ext = if side == 0 {
-                    self.atoms
-                        .x
-                        .iter()
-                        .map(|x| x[d])
-                        .fold(f64::INFINITY, f64::min)
+                    let m = meshes.map_or(f64::INFINITY, |(lo, _)| lo[d]);
+                    self.atoms.x.iter().map(|x| x[d]).fold(m, f64::min)
                 } else {
-                    self.atoms
-                        .x
-                        .iter()
-                        .map(|x| x[d])
-                        .fold(f64::NEG_INFINITY, f64::max)
+                    let m = meshes.map_or(f64::NEG_INFINITY, |(_, hi)| hi[d]);
+                    self.atoms.x.iter().map(|x| x[d]).fold(m, f64::max)
                 };
-                // LAMMPS pads shrink-wrapped bounds by a small fraction of the box.
-                let small = 1.0e-4 * (self.domain.hi[d] - self.domain.lo[d]).abs().max(1e-300);
+                // LAMMPS pads shrink-wrapped bounds by a small fraction of the box as it was
+                // defined (set_initial_box), not as it has grown since.
+                let initial = self.domain.min_hi[d] - self.domain.min_lo[d];
+                let small = 1.0e-4 * initial.abs().max(1e-300);
                 if side == 0 {
                     let mut v = ext - small;
                     if b == ShrinkMin {

@@ -9,7 +9,7 @@
 
 mod common;
 use common::examples::{
-    atom_lines, history_error, identical_until, liggghts_tutorial, run_decks,
+    atom_lines, history_error, identical_until, liggghts_tutorial, rel, run_decks,
     same_insertions_and_mass,
 };
 use common::{csh_dem, deck, liggghts, out_dir};
@@ -232,4 +232,143 @@ fn insert_stream_continues_through_a_restart() {
         "two insertions of 20"
     );
     assert!(straight == second, "the run through the restart differs");
+}
+
+/// The conveyor of `Frame`: particles on the belt (x > -0.1, 0 < z < 0.1: its mean x
+/// velocity) and the mass carried off its end (x < -0.1). Columns as [`run_decks`] dumps them.
+fn belt(frame: &common::Frame) -> (f64, f64) {
+    let (mass, x, z, vx) = (3, 4, 6, 7);
+    let on: Vec<&Vec<f64>> = frame
+        .atoms
+        .values()
+        .filter(|a| a[x] > -0.1 && a[z] > 0.0 && a[z] < 0.1)
+        .collect();
+    let vx = on.iter().map(|a| a[vx]).sum::<f64>() / on.len() as f64;
+    let off = frame
+        .atoms
+        .values()
+        .filter(|a| a[x] < -0.1)
+        .map(|a| a[mass]);
+    (vx, off.sum())
+}
+
+/// conveyor/in.conveyor (a belt mesh with `surface_vel -4.5 0 0` under an insert/stream face,
+/// inside a box mesh), its 140,000-step run shortened to `run 60000 upto` (6 insertions):
+/// the same insertions, and the same total mass to the last bit; the thermo (with the box
+/// LIGGGHTS shrink-wraps around the meshes) identical until step 19000 (at step 19,700 a
+/// round-off difference of 1e-15 in the kinetic energy turns into 5e-5: chaos); then, within
+/// chaos-limited bounds, the physics the belt drives: the kinetic energy history within 15 %
+/// of its peak (measured 8.1 %; 11.8 % over the full run), the mass carried off the belt end
+/// within 15 % (measured 6.1 %; 0-6 % every 4,000 steps of the full run) and the mean x
+/// velocity of the particles on the belt within 20 % (measured 4.5 %; up to 12 %). A belt
+/// without surface_vel carries nothing off.
+#[test]
+fn conveyor_carries_what_liggghts_carries() {
+    let dir = out_dir("example_conveyor");
+    let deck = short_deck(
+        &dir,
+        "conveyor/in.conveyor",
+        &[("run\t\t\t140000 upto", "run\t\t\t60000 upto")],
+    );
+    let pair = run_decks("example_conveyor/run", (&deck, "liggghts"), &deck);
+    let (l, c) = same_insertions_and_mass(&pair, 2);
+    assert_eq!(l.n, 232, "liggghts inserted {}", l.n);
+    assert_eq!(l.mass, c.mass, "the inserted mass");
+    let (until, _) = identical_until(&pair);
+    assert_eq!(until, 19000.0, "thermo identical only until step {until}");
+    let ke = history_error(&pair, "KinEng");
+    let ((lv, lm), (cv, cm)) = (belt(&pair.reference.1), belt(&pair.csh.1));
+    println!(
+        "KinEng history within {ke:.3} of its peak; carried off {cm:.4} kg (liggghts {lm:.4}), \
+         mean vx on the belt {cv:.4} m/s (liggghts {lv:.4})"
+    );
+    assert!(ke < 0.15, "kinetic energy history {ke:.3} of its peak");
+    assert!(lm > 1.0, "liggghts carried {lm} kg off the belt");
+    assert!(rel(lm, cm) < 0.15, "carried off {cm} kg vs {lm}");
+    assert!(rel(lv, cv) < 0.2, "mean vx on the belt {cv} vs {lv}");
+}
+
+/// A `dump mesh/gran/VTK` file: its lines, and each CELL_DATA field's values by name.
+fn mesh_vtk(path: &Path) -> (Vec<String>, Vec<(String, Vec<f64>)>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let start = lines
+        .iter()
+        .position(|l| l.starts_with("FIELD"))
+        .expect("FIELD");
+    let mut fields: Vec<(String, Vec<f64>)> = Vec::new();
+    for l in &lines[start + 1..] {
+        let w: Vec<&str> = l.split_whitespace().collect();
+        match w[0].parse::<f64>() {
+            Ok(_) => {
+                let values = w.iter().map(|v| v.parse::<f64>().unwrap());
+                fields.last_mut().expect("a field").1.extend(values);
+            }
+            Err(_) => fields.push((w[0].to_string(), Vec::new())),
+        }
+    }
+    (lines, fields)
+}
+
+/// chute_wear/in.chute_wear (spheres streamed onto a chute mesh/surface/stress with `wear
+/// finnie`, `dump mesh/gran/VTK 200 post/mesh_*.vtk stress wear cad`), its 100,000-step run
+/// shortened to `run 16000 upto` (16 insertions; the first contacts with the chute at step
+/// 11,000): the same insertions and mass, the thermo identical; the 80 mesh files are the
+/// same files, byte-identical until step 15,800 (the run's last but one, measured; the wear
+/// on 30 triangles by then) and, in the last, each field's total (wear, normal and shear
+/// stress) within 1e-9 of liggghts's (measured 9.8e-13; %.11g prints 11 digits).
+#[test]
+fn chute_wear_wears_what_liggghts_wears() {
+    let dir = out_dir("example_chute_wear");
+    let deck = short_deck(
+        &dir,
+        "chute_wear/in.chute_wear",
+        &[("run    100000 upto", "run    16000 upto")],
+    );
+    let pair = run_decks("example_chute_wear/run", (&deck, "liggghts"), &deck);
+    let (l, _) = same_insertions_and_mass(&pair, 2);
+    assert_eq!(l.n, 204, "liggghts inserted {}", l.n);
+    let run = dir.join("run");
+    let names: BTreeSet<String> = std::fs::read_dir(run.join("liggghts/post"))
+        .unwrap()
+        .map(|f| f.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.starts_with("mesh_"))
+        .collect();
+    assert_eq!(names.len(), 80, "liggghts wrote {names:?}");
+    let mut steps: Vec<(i64, String)> = names
+        .iter()
+        .map(|n| (n[5..n.len() - 4].parse().unwrap(), n.clone()))
+        .collect();
+    steps.sort();
+    let (mut identical_until, mut worst) = (0, 0.0_f64);
+    let mut worn = 0.0;
+    for (step, n) in &steps {
+        let (ll, lf) = mesh_vtk(&run.join("liggghts/post").join(n));
+        let (cl, cf) = mesh_vtk(&run.join("csh/post").join(n));
+        assert_eq!(ll.len(), cl.len(), "{n}: line count");
+        let names = |f: &[(String, Vec<f64>)]| f.iter().map(|x| x.0.clone()).collect::<Vec<_>>();
+        assert_eq!(names(&lf), names(&cf), "{n}: fields");
+        if ll == cl && identical_until == step - 200 {
+            identical_until = *step;
+        }
+        for ((name, a), (_, b)) in lf.iter().zip(&cf) {
+            let (ta, tb): (f64, f64) = (a.iter().sum(), b.iter().sum());
+            if ta != 0.0 {
+                worst = worst.max((ta - tb).abs() / ta.abs());
+            }
+            if name == "wear" {
+                worn = ta;
+            }
+        }
+    }
+    println!(
+        "mesh VTK files byte-identical until step {identical_until}; totals of wear and \
+         stress within {worst:.1e} after; total wear at the end {worn:.6}"
+    );
+    assert!(worn > 0.0, "the chute wore");
+    assert_eq!(
+        identical_until, 15800,
+        "mesh files identical until {identical_until}"
+    );
+    assert!(worst < 1e-9, "totals within {worst:.1e}");
 }

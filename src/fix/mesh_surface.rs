@@ -5,7 +5,9 @@
 //! LIGGGHTS converts degrees with pi = 3.14159265, so does csh-dem), applied in the order
 //! given; `curvature deg` (0 < deg <= 60: neighbours whose normals differ by less are
 //! coplanar, default acos(1 - 1e-5)), `precision p` (node equality, default 1e-8),
-//! `curvature_tolerant yes|no`, `verbose yes|no` (accepted). mesh/surface/stress adds
+//! `curvature_tolerant yes|no`, `verbose yes|no` (accepted), `surface_vel vx vy vz` (a
+//! conveyor: the wall velocity along each face, the mesh stays; numbers only, and no
+//! move/mesh on such a mesh, which in LIGGGHTS would overwrite it). mesh/surface/stress adds
 //! `reference_point x y z` (default the origin, in the manipulated frame; it moves with the
 //! mesh) and `stress on|off`, and the global vector f_ID[1..9]: the total force the group's
 //! particles exert on the mesh (1-3), its torque about the reference point (4-6), and the
@@ -24,6 +26,7 @@ use crate::fix::Fix;
 use crate::input::words::Word;
 use crate::input::words::{unknown, Args};
 use crate::math::Vec3;
+use crate::mesh::stress::TriangleLoads;
 use crate::mesh::surface::{MeshState, Meshes};
 use crate::mesh::trimesh::TriMesh;
 use crate::sim::Simulation;
@@ -42,6 +45,8 @@ pub const KEYWORDS: &[&str] = &[
     "verbose",
     "reference_point",
     "stress",
+    "surface_vel",
+    "wear",
 ];
 
 pub struct MeshSurface {
@@ -97,6 +102,8 @@ impl MeshSurface {
         }
         let mut mesh = TriMesh::new(stl.triangles);
         let mut p_ref = Vec3::ZERO;
+        let mut surface_vel = None;
+        let mut wear = false;
         while let Some(kw) = args.next_keyword() {
             match kw.as_str() {
                 "scale" => mesh.scale(args.positive("scale factor")?),
@@ -142,6 +149,19 @@ impl MeshSurface {
                         mesh.precision = p;
                     }
                 }
+                "surface_vel" => {
+                    let mut v = Vec3::ZERO;
+                    for d in 0..3 {
+                        let w = args.peek().cloned();
+                        if let Some(w) = w.filter(|w| w.as_str().starts_with("v_")) {
+                            return Err(w.err(
+                                "surface_vel takes numbers (csh-dem has no v_name belt velocities)",
+                            ));
+                        }
+                        v[d] = args.f64("surface velocity")?;
+                    }
+                    surface_vel = Some(v);
+                }
                 "curvature_tolerant" | "verbose" => {
                     args.choice("yes or no", &["yes", "no"])?;
                 }
@@ -151,10 +171,18 @@ impl MeshSurface {
                 "stress" if stress => {
                     args.choice("on or off", &["on", "off"])?;
                 }
+                "wear" if stress => {
+                    wear = args.choice("finnie or off", &["finnie", "off"])?.as_str() == "finnie";
+                }
                 _ => return Err(unknown(kw, "fix mesh/surface keyword", KEYWORDS)),
             }
         }
         mesh.build_topology(sim.state.domain.lo, sim.state.domain.hi);
+        let ntri = mesh.len();
+        // after the placement keywords, as LIGGGHTS's initVel at post_create
+        if let Some(v) = surface_vel {
+            mesh.set_surface_velocity(v);
+        }
         sim.state.meshes.insert(
             &id,
             MeshState {
@@ -167,9 +195,26 @@ impl MeshSurface {
                 old: [Vec3::ZERO; 2],
                 summed: true,
                 movers: 0,
+                surface_vel: surface_vel.is_some(),
+                loads: stress.then(|| TriangleLoads::new(ntri, wear)),
             },
         );
         Ok(MeshSurface { id, stress })
+    }
+}
+
+impl MeshSurface {
+    /// `wear finnie`: k_finnie of the mesh's type with each particle type (none without wear).
+    fn k_finnie(&self, sim: &Step) -> Result<Vec<f64>> {
+        let s = sim.state.meshes.get(&self.id);
+        let Some(s) = s.filter(|s| s.loads.as_ref().is_some_and(|l| l.wear.is_some())) else {
+            return Ok(Vec::new());
+        };
+        let mat = sim.state.material_lookup();
+        let caller = format!("fix {} mesh/surface/stress wear finnie", self.id);
+        (1..=sim.state.atoms.ntypes)
+            .map(|t| mat.per_pair("k_finnie", &caller, s.atom_type, t))
+            .collect()
     }
 }
 
@@ -184,8 +229,15 @@ impl Fix for MeshSurface {
             "mesh/surface"
         }
     }
-    /// LIGGGHTS clears the totals in pre_force, which run setup does not call.
-    fn setup(&mut self, _sim: &mut Step) -> Result<()> {
+    /// LIGGGHTS clears the totals in pre_force, which run setup does not call; the
+    /// per-triangle forces and wear are cleared (setup_pre_force), and k_finnie read.
+    fn setup(&mut self, sim: &mut Step) -> Result<()> {
+        let k_finnie = self.k_finnie(sim)?;
+        let s = mesh_mut(&mut sim.state.meshes, &self.id)?;
+        if let Some(l) = &mut s.loads {
+            l.clear_step();
+            l.k_finnie = k_finnie;
+        }
         Ok(())
     }
     /// Runs before the walls (it is defined before them): this step's totals start at zero.
@@ -195,12 +247,18 @@ impl Fix for MeshSurface {
         s.summed = false;
         s.force = Vec3::ZERO;
         s.torque = Vec3::ZERO;
+        if let Some(l) = &mut s.loads {
+            l.clear_step();
+        }
         Ok(())
     }
     /// The step's totals are complete once the walls ran (LIGGGHTS calc_total_force).
     fn final_integrate(&mut self, sim: &mut Step) -> Result<()> {
         let s = mesh_mut(&mut sim.state.meshes, &self.id)?;
         s.summed = true;
+        if let Some(l) = &mut s.loads {
+            l.finish_step(&s.mesh);
+        }
         Ok(())
     }
     fn value(&self, sim: &View, index: &[usize]) -> Option<f64> {

@@ -111,6 +111,11 @@ impl MoveMesh {
             return Err(w.err("unexpected argument after the move/mesh style"));
         }
         let s = mesh_mut(&mut sim.state.meshes, &mw.text)?;
+        if s.surface_vel {
+            return Err(mw.err(
+                "this mesh has a surface_vel (a conveyor): move/mesh would replace its velocity",
+            ));
+        }
         s.movers += 1;
         let first = s.movers == 1;
         Ok(MoveMesh {

@@ -10,7 +10,8 @@
 //! contact inherits the history of a coplanar neighbour it was touching before (a sphere
 //! sliding across a seam keeps its spring). Pairs not in contact this step lose their history.
 //! The wall is flat for the law (R* = R_i, m* = m_i), its velocity the barycentric mix of the
-//! node velocities.
+//! node velocities. A mesh/surface/stress mesh gets each contact's force (and wear) on its
+//! triangle (`crate::mesh::stress`).
 //!
 //! Spatial filter: the triangles are binned by their bounds (grown by the largest radius) on a
 //! grid rebuilt each step (the mesh may move), so a particle looks at a few triangles only.
@@ -21,6 +22,7 @@ use crate::contact::ContactModel;
 use crate::context::{Step, View};
 use crate::error::Result;
 use crate::math::Vec3;
+use crate::mesh::stress::Impact;
 use crate::mesh::trimesh::TriMesh;
 use crate::restart::{Decoder, Encoder};
 use crate::wall::{self, Geometry, Laws, Record, Touch, WallHistory};
@@ -203,8 +205,21 @@ impl MeshWall {
             setup,
             &mut self.history,
         );
+        let a = &sim.state.atoms;
         for r in records.iter().filter(|r| r.touching) {
-            st.add_particle_force(sim.state.atoms.mask[r.i], r.f, r.point);
+            st.add_particle_force(a.mask[r.i], r.f, r.point);
+            if let Some(loads) = st.loads.as_mut().filter(|_| a.mask[r.i] & st.group != 0) {
+                let impact = Impact {
+                    tri: r.key,
+                    f: r.f,
+                    x: r.x,
+                    v: a.v[r.i],
+                    point: r.point,
+                    vwall: r.vwall,
+                    ptype: a.type_[r.i],
+                };
+                loads.add(&st.mesh, &impact, sim.state.dt);
+            }
         }
         Ok(records)
     }
@@ -421,6 +436,29 @@ mod tests {
         }
     }
 
+    /// A sphere pressed onto a conveyor (`surface_vel -4.5 0 0` on the square) is dragged as
+    /// by a primitive plane sheared at the same speed (`shear x -4.5`): the same force and
+    /// velocity after 20 steps (to 1e-12: the mesh mixes its node velocities barycentrically).
+    /// Without surface_vel it is not dragged.
+    #[test]
+    fn a_conveyor_drags_as_a_sheared_plane() {
+        let f = square("belt");
+        let x = v(1e-3, 2e-3, R - 2e-5);
+        let steps = |fixes: &str| {
+            let sim = run(&deck(x, fixes).replace("run 0", "run 20")).unwrap();
+            (sim.state.atoms.f[0], sim.state.atoms.v[0])
+        };
+        let (fm, vm) = steps(&mesh_fixes(&f, "surface_vel -4.5 0. 0."));
+        let (fp, vp) = steps(&format!(
+            "fix w all wall/gran {LAW} primitive type 1 zplane 0.0 shear x -4.5"
+        ));
+        assert!(vp.x < -1e-3, "the sheared plane drags: {vp:?}");
+        assert!((fm - fp).norm() < 1e-12 * fp.norm(), "{fm:?} vs {fp:?}");
+        assert!((vm - vp).norm() < 1e-12 * vp.norm(), "{vm:?} vs {vp:?}");
+        let (_, still) = steps(&mesh_fixes(&f, ""));
+        assert!(still.x.abs() < 1e-9 * vp.x.abs(), "{still:?}");
+    }
+
     #[test]
     fn bad_mesh_input_is_an_error_with_the_word() {
         let f = square("bad");
@@ -460,6 +498,19 @@ mod tests {
             ),
         ));
         assert!(e.contains("linear/variable") && e.contains("spin"), "{e}");
+        let e = err_of(&deck(
+            x,
+            &format!("fix cad all mesh/surface file {f} type 1 surface_vel v_vx 0 0"),
+        ));
+        assert!(e.contains("surface_vel") && e.contains("v_vx"), "{e}");
+        let e = err_of(&deck(
+            x,
+            &format!(
+                "fix cad all mesh/surface file {f} type 1 surface_vel 1 0 0\n\
+                 fix mv all move/mesh mesh cad linear 1 0 0"
+            ),
+        ));
+        assert!(e.contains("surface_vel") && e.contains("cad"), "{e}");
     }
 
     /// mesh/surface keywords: scale, rotate and move in the given order.

@@ -3,6 +3,7 @@
 //! under its fix ID; fix move/mesh moves it and the mesh walls read it by that ID.
 
 use crate::math::Vec3;
+use crate::mesh::stress::TriangleLoads;
 use crate::mesh::trimesh::{rotate_vec, TriMesh};
 
 /// One mesh, shared by the mesh fix, its movers and the walls that use it.
@@ -25,6 +26,10 @@ pub struct MeshState {
     /// Number of move/mesh fixes on this mesh (LIGGGHTS registerMove); the first one defined
     /// clears the node velocities each step, the others add theirs.
     pub movers: usize,
+    /// The node velocities are a conveyor's (`surface_vel`), fixed at creation.
+    pub surface_vel: bool,
+    /// mesh/surface/stress: the load (and wear) of each triangle.
+    pub loads: Option<TriangleLoads>,
 }
 
 impl MeshState {
@@ -70,6 +75,22 @@ impl Meshes {
     pub fn remove(&mut self, id: &str) {
         self.meshes.retain(|m| m.0 != id);
     }
+    /// The bounds of every node of every mesh (None without meshes): LIGGGHTS shrink-wraps
+    /// the box around the meshes as around the particles (FixMesh::box_extent).
+    pub fn extent(&self) -> Option<(Vec3, Vec3)> {
+        let mut nodes = self
+            .meshes
+            .iter()
+            .flat_map(|m| m.1.mesh.nodes.iter().flatten());
+        let first = *nodes.next()?;
+        Some(nodes.fold((first, first), |(lo, hi), p| {
+            (
+                Vec3::new(lo.x.min(p.x), lo.y.min(p.y), lo.z.min(p.z)),
+                Vec3::new(hi.x.max(p.x), hi.y.max(p.y), hi.z.max(p.z)),
+            )
+        }))
+    }
+
     /// The IDs of the mesh fixes, in definition order.
     pub fn ids(&self) -> impl Iterator<Item = &str> {
         self.meshes.iter().map(|m| m.0.as_str())

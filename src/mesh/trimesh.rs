@@ -135,6 +135,21 @@ impl TriMesh {
         }
     }
 
+    /// A conveyor's belt velocity (mesh/surface `surface_vel`, LIGGGHTS setVel): every node of
+    /// a triangle gets `v` projected onto the triangle's plane and stretched back to |v|, so
+    /// the belt runs at the given speed along each face without moving the mesh.
+    pub fn set_surface_velocity(&mut self, v: Vec3) {
+        let speed = v.norm();
+        for (vel, n) in self.vel.iter_mut().zip(&self.normal) {
+            let mut t = v - *n * dot(v, *n);
+            let m = t.norm();
+            if m > 0.0 {
+                t = t * (1.0 / m) * speed;
+            }
+            *vel = [t; 3];
+        }
+    }
+
     /// Area of triangle t as LIGGGHTS calcArea computes it (from the unit edge vectors and
     /// the edge lengths), for area-weighted draws that reproduce its random stream.
     pub fn area(&self, t: usize) -> f64 {
@@ -467,6 +482,33 @@ mod tests {
 
     fn v(x: f64, y: f64, z: f64) -> Vec3 {
         Vec3::new(x, y, z)
+    }
+
+    /// A belt velocity with a component along the normal runs along each face at the full
+    /// speed: on a roof of two faces tilted +-30 degrees about x, v = (0, 3, 4) becomes the
+    /// in-plane direction of (0, 3, 4) scaled to 5, the same at every node.
+    #[test]
+    fn surface_velocity_runs_along_each_face_at_full_speed() {
+        let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+        let mut m = TriMesh::new(vec![
+            [v(0., 0., 0.), v(1., 0., 0.), v(0., c, s)],
+            [v(0., 0., 0.), v(0., -c, s), v(1., 0., 0.)],
+        ]);
+        m.set_surface_velocity(v(0., 3., 4.));
+        for t in 0..2 {
+            let n = m.normal[t];
+            let tangent = v(0., 3., 4.) - n * v(0., 3., 4.).dot(n);
+            let want = tangent / tangent.norm() * 5.0;
+            for node in m.vel[t] {
+                assert!((node - want).norm() < 1e-14, "{t}: {node:?} vs {want:?}");
+                assert!(node.dot(n).abs() < 1e-14, "in the plane");
+            }
+        }
+        // exactly along a face's normal: none (a round-off remainder would be stretched to
+        // the full speed, in LIGGGHTS too)
+        let mut flat = TriMesh::new(vec![[v(0., 0., 0.), v(1., 0., 0.), v(0., 1., 0.)]]);
+        flat.set_surface_velocity(v(0., 0., 2.));
+        assert_eq!(flat.vel[0], [Vec3::ZERO; 3]);
     }
 
     /// A unit square in z = 0 of two triangles sharing the diagonal (0,0)-(1,1).

@@ -5,7 +5,8 @@
 //! - [`vtk`]: `dump ID group vtk N file.vtp [cols...]` (or LIGGGHTS's `custom/vtk`), one .vtp
 //!   per frame plus a .pvd index.
 //! - [`mesh_stl`]: LIGGGHTS's `dump ID group mesh/stl N file*.stl [meshes]`, the mesh walls'
-//!   triangles per step.
+//!   triangles per step; [`mesh_vtk`]: its `dump mesh/gran/VTK`, one mesh's triangles with
+//!   their stress and wear per step, as legacy VTK.
 //! - [`dump_file`]: what the three share: `N file`, the `dump_modify` keywords of when and where
 //!   (append, delay, every, first, flush, pad) and the one write path (.gz included).
 //! - [`data`]: `read_data` / `write_data` for atom_style sphere.
@@ -28,6 +29,7 @@ pub mod dump_file;
 pub mod frame;
 pub mod local;
 pub mod mesh_stl;
+pub mod mesh_vtk;
 pub mod shortest;
 pub mod vtk;
 
@@ -38,7 +40,15 @@ pub use dump_file::DumpFile;
 pub use frame::{no_extra, Frame, GroupLookup};
 pub use mesh_stl::{no_meshes, MeshLookup};
 
-pub const DUMP_STYLES: &[&str] = &["custom", "local", "vtk", "custom/vtk", "mesh/stl"];
+pub const DUMP_STYLES: &[&str] = &[
+    "custom",
+    "local",
+    "vtk",
+    "custom/vtk",
+    "mesh/stl",
+    "mesh/gran/VTK",
+    "mesh/vtk",
+];
 
 /// One `dump` command's writer.
 pub struct Dump {
@@ -51,6 +61,7 @@ enum Style {
     Local(local::DumpLocal),
     Vtk(vtk::DumpVtk),
     MeshStl(mesh_stl::DumpMeshStl),
+    MeshVtk(mesh_vtk::DumpMeshVtk),
 }
 
 impl Dump {
@@ -67,12 +78,16 @@ impl Dump {
         let groupbit = group(g)?;
         // custom/vtk: LIGGGHTS's name for vtk
         let vtk = style.text.ends_with("vtk");
-        let (file, fw) = DumpFile::parse(id, &mut a, !vtk && style.text != "mesh/stl")?;
+        let mesh = style.text.starts_with("mesh/");
+        let (file, fw) = DumpFile::parse(id, &mut a, !vtk && !mesh)?;
         let style = match style.text.as_str() {
             "custom" => Style::Custom(dump::DumpCustom::parse(groupbit, fw, &mut a)?),
             // the computes choose their pairs: the group is accepted, as LAMMPS does
             "local" => Style::Local(local::DumpLocal::parse(fw, &mut a)?),
             "mesh/stl" => Style::MeshStl(mesh_stl::DumpMeshStl::parse(fw, meshes, &mut a)?),
+            "mesh/gran/VTK" | "mesh/vtk" => {
+                Style::MeshVtk(mesh_vtk::DumpMeshVtk::parse(fw, meshes, &mut a)?)
+            }
             _ => Style::Vtk(vtk::DumpVtk::parse(groupbit, fw, &mut a)?),
         };
         a.done()?;
@@ -103,6 +118,10 @@ impl Dump {
                 Style::Local(d) => (d.modify(kw, a)?, "dump local", local::MODIFY_KEYWORDS),
                 Style::Vtk(d) => (d.modify(kw, a)?, "dump vtk", vtk::MODIFY_KEYWORDS),
                 Style::MeshStl(d) => (d.modify(kw, a)?, "dump mesh/stl", mesh_stl::MODIFY_KEYWORDS),
+                Style::MeshVtk(d) => {
+                    let known = mesh_vtk::MODIFY_KEYWORDS;
+                    (d.modify(kw, a)?, "dump mesh/gran/VTK", known)
+                }
             };
             if !own && !self.file.modify(kw, a)? {
                 let mut all = [dump_file::SHARED_KEYWORDS, known].concat();
@@ -130,14 +149,17 @@ impl Dump {
             }
             Style::Local(d) => f.write_text(fr.step, |out, id| d.format_frame(fr, id, out)),
             Style::Vtk(d) => d.write(fr, f),
-            Style::MeshStl(d) => {
-                let name = f.frame_name(fr.step);
-                f.write_whole(&name, &d.format_frame(fr)?)?;
-                f.sched.written(fr.step);
-                Ok(())
-            }
+            Style::MeshStl(d) => whole_frame(f, fr.step, &d.format_frame(fr)?),
+            Style::MeshVtk(d) => whole_frame(f, fr.step, &d.format_frame(fr)?),
         }
     }
+}
+
+/// A file per step, written whole (the mesh dumps).
+fn whole_frame(f: &mut DumpFile, step: i64, bytes: &[u8]) -> Result<()> {
+    f.write_whole(&f.frame_name(step), bytes)?;
+    f.sched.written(step);
+    Ok(())
 }
 
 /// `write_dump group custom file cols... [modify keyword value ...]`: one frame now, unless

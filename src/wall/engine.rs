@@ -92,13 +92,15 @@ impl<'a> Laws<'a> {
 }
 
 /// One evaluated contact: particle `i` at `x` (radius `radius`) got `f` and `torque` from the
-/// wall at `point`.
+/// wall at `point` (surface part `key`, moving at `vwall` there).
 #[derive(Clone, Copy, Debug)]
 pub struct Record {
     pub i: usize,
     pub x: Vec3,
     pub radius: f64,
     pub point: Vec3,
+    pub key: usize,
+    pub vwall: Vec3,
     pub f: Vec3,
     pub torque: Vec3,
     pub touching: bool,
@@ -187,6 +189,8 @@ pub fn apply<G: Geometry>(
                         x: x[i],
                         radius: ri,
                         point: x[i] - t.delta,
+                        key: t.key,
+                        vwall: t.vwall,
                         f: cf.f,
                         torque: cf.torque_i,
                         touching: cf.touching,
