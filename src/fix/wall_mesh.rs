@@ -513,6 +513,34 @@ mod tests {
         assert!(e.contains("surface_vel") && e.contains("cad"), "{e}");
     }
 
+    /// wear finnie needs k_finnie; dump mesh/gran/VTK names what it cannot write.
+    #[test]
+    fn bad_wear_and_mesh_dump_input_is_an_error() {
+        let f = square("wear");
+        let x = v(0., 0., 2e-3);
+        let e = err_of(&deck(x, &mesh_fixes(&f, "wear finnie")));
+        assert!(e.contains("k_finnie") && e.contains("cad"), "{e}");
+        let e = err_of(&deck(x, &mesh_fixes(&f, "wear archard")));
+        assert!(e.contains("finnie") && e.contains("archard"), "{e}");
+        let dump = |d: &str| format!("{}\ndump d all {d}", mesh_fixes(&f, ""));
+        for (d, word) in [
+            ("mesh/gran/VTK 10 m_*.vtk vel cad", "vel"),
+            ("mesh/gran/VTK 10 m.vtk stress cad", "m.vtk"),
+            ("mesh/gran/VTK 10 m_*.vtk stress nosuch", "nosuch"),
+            ("mesh/gran/VTK 10 m_*.vtk cad", "no value"),
+            (
+                "mesh/vtk 10 m_*.vtk stress output interpolate",
+                "interpolate",
+            ),
+        ] {
+            let e = err_of(&deck(x, &dump(d)));
+            assert!(e.contains(word), "{d}: {e}");
+        }
+        // wear asked of a mesh without it: at the first frame (step 0)
+        let e = err_of(&deck(x, &dump("mesh/gran/VTK 10 m_*.vtk wear cad")));
+        assert!(e.contains("wear finnie") && e.contains("cad"), "{e}");
+    }
+
     /// mesh/surface keywords: scale, rotate and move in the given order.
     #[test]
     fn scale_rotate_move_place_the_mesh() {
