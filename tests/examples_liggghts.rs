@@ -210,3 +210,58 @@ fn tutorial_packing_grows_as_in_liggghts() {
         );
     }
 }
+
+/// fix insert/rate/region: insert/pack's sampling with a count per insertion from the rate,
+/// int(R K dt + u), capped at the total (nparticles 100 with `vel uniform`; mass and massrate
+/// with `vel constant`; nparticles INF, not capped). Every printed thermo row (step, atoms,
+/// spheres and mass inserted) and every dumped value (%20.15g) after each of five insertion
+/// steps is identical to liggghts's.
+#[test]
+fn insert_rate_region_inserts_what_liggghts_inserts() {
+    for (case, mass, n) in [("n", "0", "100"), ("mass", "1", "100"), ("inf", "0", "INF")] {
+        let dir = out_dir(&format!("insert_rate_region_{case}"));
+        let (ld, cd) = (dir.join("liggghts"), dir.join("csh"));
+        std::fs::create_dir_all(&ld).unwrap();
+        std::fs::create_dir_all(&cd).unwrap();
+        let vars = [("mass", mass), ("n", n)];
+        let d = deck("liggghts/insert_rate_region.in");
+        let lr = liggghts(&d, &vars, &ld, "liggghts");
+        let cr = csh_dem(&d, &vars, &cd, "csh");
+        let rows = |log: &std::path::Path| -> Vec<Vec<f64>> {
+            common::read_thermo(log)
+                .into_iter()
+                .flat_map(|t| t.rows)
+                .collect()
+        };
+        let (lt, ct) = (rows(&lr.log), rows(&cr.log));
+        assert!(
+            lt.len() > 40,
+            "{case}: liggghts printed {} thermo rows",
+            lt.len()
+        );
+        assert_eq!(
+            lt, ct,
+            "{case}: thermo rows (step atoms f_ins[1] f_ins[2]) differ"
+        );
+        let mut counts = Vec::new();
+        for i in 1..=5 {
+            let name = format!("ins{i}.dump");
+            let (l, c) = (atom_lines(&ld.join(&name)), atom_lines(&cd.join(&name)));
+            assert!(!l.is_empty(), "{case}: liggghts inserted nothing by {name}");
+            assert!(l == c, "{case}: {name} differs from liggghts's");
+            counts.push(l.len());
+        }
+        if n == "100" && mass == "0" {
+            assert_eq!(counts[4], 100, "{case}: nparticles 100 not met exactly");
+        }
+        if n == "INF" {
+            assert!(
+                counts[4] > counts[3],
+                "{case}: no fifth insertion without a total"
+            );
+        }
+        println!(
+            "{case}: spheres after each insertion {counts:?}, byte-identical, thermo identical"
+        );
+    }
+}

@@ -34,6 +34,7 @@ pub const STYLES: &[&str] = &[
     "particletemplate/sphere",
     "particledistribution/discrete",
     "insert/pack",
+    "insert/rate/region",
     "insert/stream",
     "adapt",
 ];
@@ -94,6 +95,9 @@ pub fn create(sim: &mut Simulation, head: &FixHead, args: &mut Args) -> Result<B
         "insert/pack" => Box::new(crate::liggghts::insert_pack::InsertPack::parse(
             id, bit, sim, args,
         )?),
+        "insert/rate/region" => Box::new(
+            crate::liggghts::insert_pack::InsertPack::parse_rate_region(id, bit, sim, args)?,
+        ),
         "insert/stream" => Box::new(crate::liggghts::insert_stream::InsertStream::parse(
             id, bit, sim, args,
         )?),

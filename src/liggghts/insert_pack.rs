@@ -11,6 +11,12 @@
 //! Monte Carlo (`ntry_mc` points, again before each insertion when a boundary is
 //! shrink-wrapped, as LIGGGHTS's box_change does), then draws the positions; the
 //! distribution's stream picks the templates ([`super::templates`]).
+//!
+//! `fix ID group insert/rate/region seed S distributiontemplate D (nparticles N|INF | mass
+//! M|INF) (particlerate R | massrate R) insert_every K region R ...` (LIGGGHTS's subclass of
+//! insert/pack) samples and checks overlaps the same way, but inserts int(R K dt + u) spheres
+//! each time (u from the fix's stream), capped at what is left of N (or of M over the expected
+//! mass), until the total is in.
 
 use super::templates::{self, Batch, ParticleDistribution};
 use crate::context::{Step, View};
@@ -35,6 +41,32 @@ enum Target {
     Mass(f64),
 }
 
+/// How many to insert each time: insert/pack's fill target, or insert/rate/region's rate.
+#[derive(Clone, Copy, Debug)]
+enum Count {
+    Fill(Target),
+    Rate(Rate),
+}
+
+/// A number of spheres or a mass of them (`nparticles`/`mass`, `particlerate`/`massrate`).
+#[derive(Clone, Copy, Debug)]
+enum Amount {
+    Particles(f64),
+    Mass(f64),
+}
+
+/// insert/rate/region's schedule. The totals become counts in the first run's setup (as
+/// LIGGGHTS's calc_insertion_properties), from the distribution's expected mass and dt.
+#[derive(Clone, Copy, Debug)]
+struct Rate {
+    /// None: `INF`, insert for ever.
+    total: Option<Amount>,
+    rate: Amount,
+    /// Spheres to insert in all (None: INF) and per insertion, once set up.
+    ninsert: Option<usize>,
+    per_insertion: f64,
+}
+
 /// Velocities of inserted spheres: mean and (uniform half-width or gaussian sigma).
 #[derive(Clone, Copy, Debug)]
 pub(super) enum Velocity {
@@ -45,10 +77,12 @@ pub(super) enum Velocity {
 
 pub struct InsertPack {
     id: String,
+    /// `insert/pack` or `insert/rate/region`.
+    style: &'static str,
     group: u32,
     distribution: String,
     region: String,
-    target: Target,
+    count: Count,
     /// Steps between insertions; 0 for `once`.
     every: i64,
     next: Option<i64>,
@@ -73,16 +107,37 @@ pub struct InsertPack {
 
 impl InsertPack {
     pub fn parse(id: String, group: u32, sim: &Simulation, args: &mut Args) -> Result<Self> {
+        Self::parse_style("insert/pack", id, group, sim, args)
+    }
+
+    pub fn parse_rate_region(
+        id: String,
+        group: u32,
+        sim: &Simulation,
+        args: &mut Args,
+    ) -> Result<Self> {
+        Self::parse_style("insert/rate/region", id, group, sim, args)
+    }
+
+    fn parse_style(
+        style: &'static str,
+        id: String,
+        group: u32,
+        sim: &Simulation,
+        args: &mut Args,
+    ) -> Result<Self> {
         sim.state.require_box(&args.command().name)?;
+        let rate_style = style == "insert/rate/region";
         args.choice("keyword", &["seed"])?;
         let seed_word = args.peek().cloned();
         let seed = templates::seed(args, "seed")?;
         let mut f = InsertPack {
             id,
+            style,
             group,
             distribution: String::new(),
             region: String::new(),
-            target: Target::Particles(0),
+            count: Count::Fill(Target::Particles(0)),
             every: -1,
             next: Some(sim.state.step + 1),
             max_attempt: 50,
@@ -104,6 +159,13 @@ impl InsertPack {
         let mut targets = Vec::new();
         let mut region_word = None;
         let mut dist_word = None;
+        let (mut totals, mut rates) = (Vec::new(), Vec::new());
+        const RATE_KEYWORDS: &[&str] = &["nparticles", "mass", "particlerate", "massrate"];
+        const TARGET_KEYWORDS: &[&str] = &[
+            "volumefraction_region",
+            "particles_in_region",
+            "mass_in_region",
+        ];
         const KEYWORDS: &[&str] = &[
             "distributiontemplate",
             "maxattempt",
@@ -117,16 +179,41 @@ impl InsertPack {
             "vel",
             "omega",
             "region",
-            "volumefraction_region",
-            "particles_in_region",
-            "mass_in_region",
             "ntry_mc",
             "warn_region",
             "check_dist_from_subdomain_border",
         ];
         while let Some(kw) = args.next_keyword() {
+            let rate_kw = RATE_KEYWORDS.contains(&kw.as_str());
+            let target_kw = TARGET_KEYWORDS.contains(&kw.as_str());
+            if rate_kw && !rate_style {
+                return Err(kw.err(
+                    "insert/pack fills a region to a target; nparticles, mass, particlerate and massrate belong to insert/rate/region",
+                ));
+            }
+            if target_kw && rate_style {
+                return Err(kw.err(
+                    "insert/rate/region inserts at a rate: a fill target has no effect (LIGGGHTS ignores it; remove it or use insert/pack)",
+                ));
+            }
             match kw.as_str() {
                 "distributiontemplate" => dist_word = Some(args.word("distribution ID")?),
+                "nparticles" | "mass" => {
+                    let inf = args.peek().is_some_and(|w| w.as_str() == "INF");
+                    let total = if inf {
+                        args.next_word();
+                        None
+                    } else if kw.as_str() == "nparticles" {
+                        Some(Amount::Particles(args.usize("nparticles")? as f64))
+                    } else {
+                        Some(Amount::Mass(args.positive("mass")?))
+                    };
+                    totals.push((kw, total));
+                }
+                "particlerate" => {
+                    rates.push((kw, Amount::Particles(args.positive("particlerate")?)))
+                }
+                "massrate" => rates.push((kw, Amount::Mass(args.positive("massrate")?))),
                 "maxattempt" => f.max_attempt = args.usize("maxattempt")?,
                 "insert_every" | "every" => {
                     if args.peek().is_some_and(|w| w.as_str() == "once") {
@@ -186,7 +273,15 @@ impl InsertPack {
                 "check_dist_from_subdomain_border" => {
                     f.check_border = args.yes_no("check_dist_from_subdomain_border")?
                 }
-                _ => return Err(unknown(kw, "fix insert/pack keyword", KEYWORDS)),
+                _ => {
+                    let own = if rate_style {
+                        RATE_KEYWORDS
+                    } else {
+                        TARGET_KEYWORDS
+                    };
+                    let list: Vec<&str> = KEYWORDS.iter().chain(own).copied().collect();
+                    return Err(unknown(kw, &format!("fix {style} keyword"), &list));
+                }
             }
         }
         let dw = dist_word.ok_or_else(|| args.missing("distributiontemplate ID"))?;
@@ -208,18 +303,11 @@ impl InsertPack {
         if f.every < 0 {
             return Err(args.missing("insert_every"));
         }
-        f.target = match targets.as_slice() {
-            [(_, t)] => *t,
-            [] => return Err(args.missing("volumefraction_region, particles_in_region or mass_in_region")),
-            [_, (w, _), ..] => {
-                return Err(w.err(
-                    "define exactly one of volumefraction_region, particles_in_region and mass_in_region",
-                ))
-            }
+        f.count = if rate_style {
+            Count::Rate(rate(f.every, &totals, &rates, args)?)
+        } else {
+            Count::Fill(fill_target(&targets, args)?)
         };
-        if let Target::Particles(0) = f.target {
-            return Err(args.missing("particles_in_region > 0"));
-        }
         if f.all_in {
             let (lo, hi) = reg.bounding_box().unwrap();
             if (0..3).any(|d| hi[d] - lo[d] < 2.0 * dist.max_radius()) {
@@ -230,6 +318,52 @@ impl InsertPack {
         }
         Ok(f)
     }
+}
+
+/// insert/pack's target: exactly one, and a particle count above 0.
+fn fill_target(targets: &[(&Word, Target)], args: &Args) -> Result<Target> {
+    let target = match targets {
+        [(_, t)] => *t,
+        [] => {
+            return Err(args.missing("volumefraction_region, particles_in_region or mass_in_region"))
+        }
+        [_, (w, _), ..] => return Err(w.err(
+            "define exactly one of volumefraction_region, particles_in_region and mass_in_region",
+        )),
+    };
+    if let Target::Particles(0) = target {
+        return Err(args.missing("particles_in_region > 0"));
+    }
+    Ok(target)
+}
+
+/// insert/rate/region's schedule: exactly one total and one rate, a periodic insertion
+/// (LIGGGHTS refuses `insert_every once` with a rate).
+fn rate(
+    every: i64,
+    totals: &[(&Word, Option<Amount>)],
+    rates: &[(&Word, Amount)],
+    args: &Args,
+) -> Result<Rate> {
+    let total = match totals {
+        [(_, t)] => *t,
+        [] => return Err(args.missing("nparticles or mass")),
+        [_, (w, _), ..] => return Err(w.err("define only one of nparticles and mass")),
+    };
+    let rate = match rates {
+        [(_, r)] => *r,
+        [] => return Err(args.missing("particlerate or massrate")),
+        [_, (w, _), ..] => return Err(w.err("define only one of particlerate and massrate")),
+    };
+    if every == 0 {
+        return Err(args.missing("insert_every K > 0 ('once' is not allowed with a rate)"));
+    }
+    Ok(Rate {
+        total,
+        rate,
+        ninsert: None,
+        per_insertion: 0.0,
+    })
 }
 
 pub(super) fn parse_vel(args: &mut Args) -> Result<Velocity> {
@@ -360,8 +494,8 @@ impl InsertPack {
             .find(|r| r.name == self.region)
             .ok_or_else(|| {
                 Error::new(format!(
-                    "fix {} insert/pack: region '{}' was deleted",
-                    self.id, self.region
+                    "fix {} {}: region '{}' was deleted",
+                    self.id, self.style, self.region
                 ))
             })
     }
@@ -382,8 +516,8 @@ impl InsertPack {
         }
         if hits == 0 {
             return Err(Error::new(format!(
-                "fix {} insert/pack: the region volume is 0 inside the box (Monte Carlo)",
-                self.id
+                "fix {} {}: the region volume is 0 inside the box (Monte Carlo)",
+                self.id, self.style
             )));
         }
         let extent = (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
@@ -403,7 +537,10 @@ impl InsertPack {
             }
         }
         let region_volume = self.region_volume.unwrap();
-        let (count, ratio) = match self.target {
+        let Count::Fill(target) = self.count else {
+            unreachable!("insert/rate/region counts by its rate")
+        };
+        let (count, ratio) = match target {
             Target::VolumeFraction(f) => (
                 ((f * region_volume - volume) / dist.volume_expect() + self.random.uniform())
                     as i64,
@@ -502,14 +639,18 @@ impl InsertPack {
         let reg = self.region(&sim.view())?.clone();
         if self.warn_region && Self::outside_fixed_box(&sim.view(), &reg) {
             return Err(Error::new(format!(
-                "fix {} insert/pack: the insertion region extends outside the box and a boundary is fixed (as LIGGGHTS, use non-fixed boundaries or warn_region no)",
-                self.id
+                "fix {} {}: the insertion region extends outside the box and a boundary is fixed (as LIGGGHTS, use non-fixed boundaries or warn_region no)",
+                self.id, self.style
             )));
         }
-        let (count, ratio) = {
-            let view = sim.view();
-            let dist = templates::distribution(&view, &self.distribution)?;
-            self.missing(&view, &reg, dist)
+        let (count, ratio) = match self.count {
+            Count::Fill(_) => {
+                let view = sim.view();
+                let dist = templates::distribution(&view, &self.distribution)?;
+                self.missing(&view, &reg, dist)
+            }
+            // LIGGGHTS's calc_maxtry for a rate: n maxattempt, as for an empty region
+            Count::Rate(rate) => (self.rate_count(&rate), 0.0),
         };
         if shrink_wrapped(&sim.state.domain) {
             // LIGGGHTS re-estimates the volume of a region in a changing box before each insertion
@@ -536,7 +677,52 @@ impl InsertPack {
         self.mass_inserted += mass;
         let done = (placed.len(), mass, self.ninserted, self.mass_inserted);
         report_insertion(sim, &self.id, self.verbose, done, batch.len());
-        self.next = (self.every > 0).then(|| sim.state.step + self.every);
+        let more = match self.count {
+            Count::Rate(Rate {
+                ninsert: Some(n), ..
+            }) => self.ninserted < n,
+            _ => true,
+        };
+        self.next = (self.every > 0 && more).then(|| sim.state.step + self.every);
+        Ok(())
+    }
+
+    /// LIGGGHTS FixInsert::calc_ninsert_this: int(R K dt + u), capped at what is left of the
+    /// total; the batch that reaches the total is drawn exact from then on.
+    fn rate_count(&mut self, rate: &Rate) -> usize {
+        let mut count = (rate.per_insertion + self.random.uniform()) as usize;
+        if let Some(n) = rate.ninsert {
+            if self.ninserted + count >= n {
+                count = n.saturating_sub(self.ninserted);
+                self.exact = true;
+            }
+        }
+        count
+    }
+
+    /// The rate's counts from the distribution's expected mass and the first run's dt
+    /// (LIGGGHTS FixInsertRateRegion::calc_insertion_properties).
+    fn set_up_rate(&mut self, sim: &View) -> Result<()> {
+        let Count::Rate(rate) = &mut self.count else {
+            return Ok(());
+        };
+        let mass_expect = templates::distribution(sim, &self.distribution)?.mass_expect();
+        rate.ninsert = match rate.total {
+            None => None,
+            Some(Amount::Particles(n)) => Some(n as usize),
+            Some(Amount::Mass(m)) => Some((m / mass_expect) as usize),
+        };
+        if rate.ninsert == Some(0) {
+            return Err(Error::new(format!(
+                "fix {} insert/rate/region: the mass to insert is less than one sphere's expected mass",
+                self.id
+            )));
+        }
+        let per_second = match rate.rate {
+            Amount::Particles(r) => r,
+            Amount::Mass(r) => r / mass_expect,
+        };
+        rate.per_insertion = per_second * (self.every as f64 * sim.state.dt);
         Ok(())
     }
 
@@ -562,13 +748,14 @@ impl Fix for InsertPack {
         &self.id
     }
     fn style(&self) -> &str {
-        "insert/pack"
+        self.style
     }
     /// The first run's setup estimates the region volume (LIGGGHTS FixInsert::setup, once).
     fn setup(&mut self, sim: &mut Step) -> Result<()> {
         if self.region_volume.is_none() {
             let reg = self.region(&sim.view())?.clone();
             self.region_volume = Some(self.volume_mc(&sim.view(), &reg)?);
+            self.set_up_rate(&sim.view())?;
         }
         Ok(())
     }
