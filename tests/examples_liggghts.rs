@@ -265,3 +265,50 @@ fn insert_rate_region_inserts_what_liggghts_inserts() {
         );
     }
 }
+
+/// insert/rate/region's bad or unsupported keywords stop `-check` with the deck's line and
+/// the word (no panic, exit 1): a fill target (LIGGGHTS would ignore it), `insert_every once`
+/// with a rate, two totals, two rates, no total, an unknown keyword, `nparticles 0`.
+#[test]
+fn insert_rate_region_refuses_bad_keywords() {
+    let dir = out_dir("insert_rate_region_errors");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(deck("liggghts/insert_rate_region.in")).unwrap();
+    let line = text
+        .lines()
+        .position(|l| l.contains("nparticles ${n}"))
+        .unwrap()
+        + 1;
+    for (from, to, word) in [
+        (
+            "ntry_mc 10000",
+            "ntry_mc 10000 particles_in_region 5",
+            "particles_in_region",
+        ),
+        ("insert_every ${every}", "insert_every once", "once"),
+        ("nparticles ${n}", "nparticles ${n} mass 1", "mass"),
+        (
+            "particlerate 2730",
+            "particlerate 2730 massrate 0.1",
+            "massrate",
+        ),
+        ("nparticles ${n} ", "", "nparticles or mass"),
+        ("ntry_mc 10000", "ntry_mc 10000 bogus 1", "bogus"),
+        ("nparticles ${n}", "nparticles 0", "nparticles must be > 0"),
+    ] {
+        let bad = dir.join("bad.in");
+        std::fs::write(&bad, text.replacen(from, to, 1)).unwrap();
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_csh-dem"))
+            .args(["-check", "-in"])
+            .arg(&bad)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{to}: {err}");
+        assert!(
+            err.contains(&format!("bad.in:{line}:")) && err.contains(word),
+            "{to}: the error names neither line {line} nor '{word}': {err}"
+        );
+    }
+}

@@ -204,7 +204,12 @@ impl InsertPack {
                         args.next_word();
                         None
                     } else if kw.as_str() == "nparticles" {
-                        Some(Amount::Particles(args.usize("nparticles")? as f64))
+                        let w = args.peek().cloned();
+                        let n = args.usize("nparticles")?;
+                        if n == 0 {
+                            return Err(w.unwrap().err("nparticles must be > 0 (or INF)"));
+                        }
+                        Some(Amount::Particles(n as f64))
                     } else {
                         Some(Amount::Mass(args.positive("mass")?))
                     };
@@ -217,7 +222,10 @@ impl InsertPack {
                 "maxattempt" => f.max_attempt = args.usize("maxattempt")?,
                 "insert_every" | "every" => {
                     if args.peek().is_some_and(|w| w.as_str() == "once") {
-                        args.next_word();
+                        let w = args.next_word().unwrap();
+                        if rate_style {
+                            return Err(w.err("'once' is not allowed with a rate (as LIGGGHTS)"));
+                        }
                         f.every = 0;
                     } else {
                         f.every = args.usize("insert_every")? as i64;
@@ -304,7 +312,7 @@ impl InsertPack {
             return Err(args.missing("insert_every"));
         }
         f.count = if rate_style {
-            Count::Rate(rate(f.every, &totals, &rates, args)?)
+            Count::Rate(rate(&totals, &rates, args)?)
         } else {
             Count::Fill(fill_target(&targets, args)?)
         };
@@ -337,10 +345,8 @@ fn fill_target(targets: &[(&Word, Target)], args: &Args) -> Result<Target> {
     Ok(target)
 }
 
-/// insert/rate/region's schedule: exactly one total and one rate, a periodic insertion
-/// (LIGGGHTS refuses `insert_every once` with a rate).
+/// insert/rate/region's schedule: exactly one total and one rate.
 fn rate(
-    every: i64,
     totals: &[(&Word, Option<Amount>)],
     rates: &[(&Word, Amount)],
     args: &Args,
@@ -355,9 +361,6 @@ fn rate(
         [] => return Err(args.missing("particlerate or massrate")),
         [_, (w, _), ..] => return Err(w.err("define only one of particlerate and massrate")),
     };
-    if every == 0 {
-        return Err(args.missing("insert_every K > 0 ('once' is not allowed with a rate)"));
-    }
     Ok(Rate {
         total,
         rate,
@@ -714,7 +717,7 @@ impl InsertPack {
         };
         if rate.ninsert == Some(0) {
             return Err(Error::new(format!(
-                "fix {} insert/rate/region: the mass to insert is less than one sphere's expected mass",
+                "fix {} insert/rate/region: the mass to insert is less than one sphere's expected mass (as LIGGGHTS, nothing to insert)",
                 self.id
             )));
         }
