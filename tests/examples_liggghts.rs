@@ -213,17 +213,23 @@ fn tutorial_packing_grows_as_in_liggghts() {
 
 /// fix insert/rate/region: insert/pack's sampling with a count per insertion from the rate,
 /// int(R K dt + u), capped at the total (nparticles 100 with `vel uniform`; mass and massrate
-/// with `vel constant`; nparticles INF, not capped). Every printed thermo row (step, atoms,
+/// with `vel constant`; nparticles INF, not capped; nparticles 100 with `random_distribute
+/// uncorrelated`, whose batches draw their share of the count). Every printed thermo row (step, atoms,
 /// spheres and mass inserted) and every dumped value (%20.15g) after each of five insertion
 /// steps is identical to liggghts's.
 #[test]
 fn insert_rate_region_inserts_what_liggghts_inserts() {
-    for (case, mass, n) in [("n", "0", "100"), ("mass", "1", "100"), ("inf", "0", "INF")] {
+    for (case, mass, n, dist) in [
+        ("n", "0", "100", "exact"),
+        ("mass", "1", "100", "exact"),
+        ("inf", "0", "INF", "exact"),
+        ("uncorrelated", "0", "100", "uncorrelated"),
+    ] {
         let dir = out_dir(&format!("insert_rate_region_{case}"));
         let (ld, cd) = (dir.join("liggghts"), dir.join("csh"));
         std::fs::create_dir_all(&ld).unwrap();
         std::fs::create_dir_all(&cd).unwrap();
-        let vars = [("mass", mass), ("n", n)];
+        let vars = [("mass", mass), ("n", n), ("dist", dist)];
         let d = deck("liggghts/insert_rate_region.in");
         let lr = liggghts(&d, &vars, &ld, "liggghts");
         let cr = csh_dem(&d, &vars, &cd, "csh");
@@ -251,7 +257,7 @@ fn insert_rate_region_inserts_what_liggghts_inserts() {
             assert!(l == c, "{case}: {name} differs from liggghts's");
             counts.push(l.len());
         }
-        if n == "100" && mass == "0" {
+        if case == "n" {
             assert_eq!(counts[4], 100, "{case}: nparticles 100 not met exactly");
         }
         if n == "INF" {

@@ -655,6 +655,13 @@ impl InsertPack {
             // LIGGGHTS's calc_maxtry for a rate: n maxattempt, as for an empty region
             Count::Rate(rate) => (self.rate_count(&rate), 0.0),
         };
+        // LIGGGHTS distribute_ninsert_this: an uncorrelated batch takes this domain's share,
+        // int(fraction n + u), with one domain holding the whole region (fraction 1)
+        let count = if self.exact {
+            count
+        } else {
+            (count as f64 + self.random.uniform()) as usize
+        };
         if shrink_wrapped(&sim.state.domain) {
             // LIGGGHTS re-estimates the volume of a region in a changing box before each insertion
             self.region_volume = Some(self.volume_mc(&sim.view(), &reg)?);
