@@ -15,15 +15,20 @@ use std::collections::BTreeMap;
 /// `vel uniform`, and into a block up to a volumefraction_region under shrink-wrapped
 /// boundaries (the region volume re-estimated by Monte Carlo before each insertion). Every
 /// dumped value (%20.15g) of the first insertion, and of the spheres the second one adds
-/// 3000 steps later, is identical to liggghts's.
+/// 3000 steps later, is identical to liggghts's; also in the cylinder with `random_distribute
+/// uncorrelated` (each batch draws its share of the count from the fix's stream).
 #[test]
 fn insert_pack_inserts_what_liggghts_inserts() {
-    for (case, cyl) in [("cylinder", "1"), ("block", "0")] {
+    for (case, cyl, dist) in [
+        ("cylinder", "1", "exact"),
+        ("block", "0", "exact"),
+        ("uncorrelated", "1", "uncorrelated"),
+    ] {
         let dir = out_dir(&format!("insert_pack_{case}"));
         let (ld, cd) = (dir.join("liggghts"), dir.join("csh"));
         std::fs::create_dir_all(&ld).unwrap();
         std::fs::create_dir_all(&cd).unwrap();
-        let vars = [("cyl", cyl)];
+        let vars = [("cyl", cyl), ("dist", dist)];
         liggghts(&deck("liggghts/insert_pack.in"), &vars, &ld, "liggghts");
         csh_dem(&deck("liggghts/insert_pack.in"), &vars, &cd, "csh");
         let (l1, c1) = (
