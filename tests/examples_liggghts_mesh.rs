@@ -155,17 +155,22 @@ fn tutorial_faces(dir: &Path) {
 
 /// The same seeds insert the same spheres through the same face: fix insert/stream on
 /// meshGran's face (20 spheres at step 1 and at step 401) and on insert_stream's (300 spheres
-/// of two templates at step 1). Every dumped value (%20.15g) of each insertion, and of the
+/// of two templates at step 1, also with `random_distribute uncorrelated`: the batch draws
+/// the box's share of the count, int(fraction n + u)). Every dumped value (%20.15g) of each insertion, and of the
 /// carried spheres one step later, is identical to liggghts's (reference/liggghts/insert_stream.in).
 #[test]
 fn insert_stream_inserts_what_liggghts_inserts() {
-    for (case, gran) in [("gran", "1"), ("stream", "0")] {
+    for (case, gran, dist) in [
+        ("gran", "1", "exact"),
+        ("stream", "0", "exact"),
+        ("uncorrelated", "0", "uncorrelated"),
+    ] {
         let dir = out_dir(&format!("insert_stream_{case}"));
         let (ld, cd) = (dir.join("liggghts"), dir.join("csh"));
         for d in [&ld, &cd] {
             tutorial_faces(d);
         }
-        let vars = [("gran", gran)];
+        let vars = [("gran", gran), ("dist", dist)];
         liggghts(&deck("liggghts/insert_stream.in"), &vars, &ld, "liggghts");
         csh_dem(&deck("liggghts/insert_stream.in"), &vars, &cd, "csh");
         let dumps: &[&str] = if gran == "1" {

@@ -461,6 +461,11 @@ impl InsertStream {
         if self.fraction.is_none() || shrink_wrapped(&sim.state.domain) {
             self.fraction = Some(self.measure_fraction(&sim.state.domain)?);
         }
+        // LIGGGHTS distribute_ninsert_this: an uncorrelated batch takes the box's share of
+        // the extruded volume, int(fraction n + u)
+        if !exact {
+            count = (self.fraction.unwrap() * count as f64 + self.random.uniform()) as usize;
+        }
         let batch = templates::distribution(&sim.view(), &self.distribution)?.batch(count, exact);
         let placed = self.place(sim.state, &batch);
         let mut tag = sim.state.atoms.max_tag();
