@@ -7,8 +7,8 @@
 //! - `fix ID group check/timestep/gran N fr fh` ([`timestep`]);
 //! - the commands `soft_particles yes|no` and `hard_particles yes|no` ([`commands`]);
 //! - insertion: `fix particletemplate/sphere`, `fix particledistribution/discrete`
-//!   ([`templates`]), `fix insert/pack` ([`insert_pack`]) and `fix insert/stream` through a
-//!   mesh face ([`insert_stream`]).
+//!   ([`templates`]), `fix insert/pack` and `fix insert/rate/region` ([`insert_pack`]) and
+//!   `fix insert/stream` through a mesh face ([`insert_stream`]).
 //!
 //! `atom_style granular`, `communicate single vel yes`, `neigh_modify delay`, `run N upto`,
 //! `fix nve/sphere` and `compute erotate/sphere` are LAMMPS commands csh-dem already has.
