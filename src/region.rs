@@ -789,8 +789,9 @@ impl Region {
     /// delta is recomputed from the moved surface point, and `vwall` is the surface velocity
     /// there (see [`Region::update_motion`]). Union/intersect (as LAMMPS): the members'
     /// contacts whose surface point lies outside every other closed member (union) or inside
-    /// every other member (intersect; see [`hides_contact`] for open members). `out` is cleared first; nothing is allocated once it has
-    /// capacity. Prism yields no contacts (`has_surface` is false).
+    /// every other member (intersect; see [`hides_contact`] for open members). `out` is
+    /// cleared first; nothing is allocated once it has capacity. Prism yields no contacts
+    /// (`has_surface` is false).
     pub fn surface(&self, x: Vec3, cutoff: f64, out: &mut Vec<SurfaceContact>) {
         out.clear();
         self.append_surface(x, cutoff, self.interior, out);

@@ -254,14 +254,7 @@ fn csh_law_table_berkovich_region_identical_on_1_to_4_ranks() {
 #[test]
 fn liggghts_mesh_wall_identical_on_1_to_4_ranks() {
     let dir = common::out_dir("mpi_mesh_inputs");
-    let stl = dir.join("tip.stl");
-    let st = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
-        .args(["berkovich", "-o"])
-        .arg(&stl)
-        .args(["--height", "6"])
-        .status()
-        .expect("csh-dem berkovich runs");
-    assert!(st.success(), "csh-dem berkovich failed");
+    let stl = common::berkovich_stl(&dir);
     let text = std::fs::read_to_string(common::deck("liggghts/mesh_berkovich.in")).unwrap();
     let run_line = "run             ${steps}";
     assert!(text.contains(run_line));

@@ -156,17 +156,9 @@ fn mesh_pyramid_corner_edge_and_face_contacts_of_a_turning_mesh() {
     );
 }
 
-/// The Berkovich STL of `csh-dem berkovich --height 6`, written into `dir`.
+/// The Berkovich STL of `csh-dem berkovich --height 6` in `dir`, as a deck word.
 fn berkovich_stl(dir: &Path) -> String {
-    let stl = dir.join("tip.stl");
-    let st = std::process::Command::new(env!("CARGO_BIN_EXE_csh-dem"))
-        .args(["berkovich", "-o"])
-        .arg(&stl)
-        .args(["--height", "6"])
-        .status()
-        .expect("csh-dem berkovich runs");
-    assert!(st.success(), "csh-dem berkovich failed");
-    path_str(&stl)
+    path_str(&common::berkovich_stl(dir))
 }
 
 #[test]

@@ -127,6 +127,19 @@ pub fn pack(dir: &Path, args: &[&str]) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
+/// The Berkovich STL of `csh-dem berkovich --height 6`, written into `dir`.
+pub fn berkovich_stl(dir: &Path) -> PathBuf {
+    let stl = dir.join("tip.stl");
+    let st = Command::new(env!("CARGO_BIN_EXE_csh-dem"))
+        .args(["berkovich", "-o"])
+        .arg(&stl)
+        .args(["--height", "6"])
+        .status()
+        .expect("csh-dem berkovich runs");
+    assert!(st.success(), "csh-dem berkovich failed");
+    stl
+}
+
 /// Runs `lmp -in deck` in `dir` with `-var` pairs, on `np` MPI ranks (1 = no mpirun).
 /// Output files named by the deck's variables land in `dir`; the log is `dir/<tag>.log`.
 pub fn lmp(deck: &Path, vars: &[(&str, &str)], dir: &Path, np: usize, tag: &str) -> Run {
