@@ -86,10 +86,11 @@ fn reset_timestep_shifts_the_stream_schedule() {
     );
 }
 
-/// Two templates (0.5/0.5 by mass, radii 5 and 4 mm) through a restart: 600 steps straight,
+/// Two templates (0.3/0.7 by mass, radii 5 and 4 mm) through a restart: 600 steps straight,
 /// or 300, a restart file and 300 more in a new process (the second insertion, at step 401,
 /// picks its templates after the split): the final particles are the same, byte for byte,
-/// with both radii among them.
+/// with both radii among them. With 0.5/0.5 a fresh stream happens to pick what the saved one
+/// picks; with 0.3/0.7 the test fails when the distribution's stream is left out of the restart.
 #[test]
 fn two_templates_insert_the_same_through_a_restart() {
     let dir = out_dir("insert_stream_restart_two");
