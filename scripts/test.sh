@@ -16,6 +16,8 @@ apt_missing=()
 command -v lmp >/dev/null 2>&1 || apt_missing+=(lammps)
 command -v liggghts >/dev/null 2>&1 || apt_missing+=(liggghts)
 command -v mpirun >/dev/null 2>&1 || apt_missing+=(openmpi-bin)
+# the mpi crate finds Open MPI through mpicc (openmpi-bin) or pkg-config
+command -v pkg-config >/dev/null 2>&1 || apt_missing+=(pkg-config)
 # the `mpi` feature (tests/mpi.rs): Open MPI's headers and libclang for the mpi crate's bindgen
 for pkg in libopenmpi-dev libclang-dev; do
     dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "ok installed" || apt_missing+=("$pkg")
